@@ -1,0 +1,59 @@
+//! The crate's single error type.
+//!
+//! Every variant names the offending parameter and the range it must lie in, so a command
+//! line or a scenario loader can show it to a person unchanged.
+
+/// Errors from constructing squall models with invalid parameters.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A numeric parameter is outside its allowed range (or not finite).
+    #[error("{name} must be {allowed}, got {value}")]
+    OutOfRange {
+        /// Parameter name, as spelled in the API and in scenario files (with its unit).
+        name: &'static str,
+        /// The offending value.
+        value: f64,
+        /// The allowed range, in words (e.g. "finite and > 0 m").
+        allowed: &'static str,
+    },
+    /// A parameter combination that cannot be satisfied.
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// Result alias for squall.
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Check that `value` is finite and strictly positive.
+pub fn require_positive(name: &'static str, value: f64, allowed: &'static str) -> Result<f64> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(Error::OutOfRange { name, value, allowed })
+    }
+}
+
+/// Check that `value` is finite and not negative.
+pub fn require_non_negative(name: &'static str, value: f64, allowed: &'static str) -> Result<f64> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(Error::OutOfRange { name, value, allowed })
+    }
+}
+
+/// Check that `value` is finite and within `[lo, hi]`.
+pub fn require_within(
+    name: &'static str,
+    value: f64,
+    lo: f64,
+    hi: f64,
+    allowed: &'static str,
+) -> Result<f64> {
+    if value.is_finite() && value >= lo && value <= hi {
+        Ok(value)
+    } else {
+        Err(Error::OutOfRange { name, value, allowed })
+    }
+}

@@ -1,0 +1,42 @@
+//! # squall — the atmosphere for flight simulators
+//!
+//! squall implements the atmospheric system of Robinson & Reid, *Modeling of Turbulence and
+//! Downbursts for Flight Simulators*, J. Aircraft 27(3), 1990 (AIAA 89-3224): continuous
+//! turbulence, discrete gusts, wind shear and downbursts, and their coupling into an
+//! aircraft's equations of motion (the paper's Eqs. 1–7).
+//!
+//! ## Conventions a user can get wrong
+//! * **Units** are SI everywhere: m, s, m/s, rad, kg. Names carry the unit
+//!   (`airspeed_m_s`, `length_scale_m`). Imperial figures from MIL-F-8785C are converted
+//!   once, where the table is defined.
+//! * **Frames** are named as in the paper: F_E is ground-fixed, flat earth, x north, y east,
+//!   z **down** (NED), origin on the ground, so height above ground is `h = −z`.
+//!   F_B is the body frame, x forward, y right wing, z down.
+//! * **Wind** `W` is the velocity of the air relative to F_E (Eq. 3: `V_E = V + W`). A
+//!   downdraft has `W_z > 0` (NED). A "wind from the north" has `W_x < 0`.
+//! * **Gradients** are `∂W_i/∂x_j` with row `i` the wind component and column `j` the
+//!   direction of differentiation, in 1/s.
+//! * **Gust rotation rates** follow Eq. 7: `p_G = ∂W_z/∂y`, `q_G = −∂W_z/∂x`,
+//!   `r1_G = −∂W_x/∂y`, `r2_G = ∂W_y/∂x`, in body axes; a rigidly rotating air mass
+//!   `W = ω × r` gives exactly `(p_G, q_G, r_G) = ω`.
+//! * **The Eq. 5 trap**: see [`coupling`]. `Ẇ_B` in Eq. 5 is the rate of change of the
+//!   *body-axis components* of the wind; squall returns it and, separately, the earth-frame
+//!   rate rotated into body axes, and says which equation each belongs in.
+//!
+//! ## Reproducibility
+//! Every random process draws from its own named stream of a portable generator
+//! ([`rng`]), derived from one master seed with a documented mixing function. The same
+//! scenario and seed give bit-identical output on every platform and thread count for a
+//! given squall version.
+#![forbid(unsafe_code)]
+
+pub mod coupling;
+pub mod error;
+pub mod field;
+pub mod frames;
+pub mod profile;
+pub mod rng;
+pub mod units;
+
+pub use error::{Error, Result};
+pub use field::{Mat3, Vec3, WindField, WindFieldExt, WindSample};
