@@ -1,1 +1,297 @@
-pub fn _x(){}
+//! Wind in the equations of motion: Robinson & Reid (1990) Eqs. 1–7, with the four-point
+//! aircraft model of Etkin (*The Turbulent Wind and its Effect on Flight*, UTIAS Review 44,
+//! 1980).
+//!
+//! This is the one place where wind enters an aircraft model. Given a [`WindField`] and the
+//! aircraft's kinematic state it returns, in body axes F_B:
+//! * `W_B`, the wind at the c.g. (Eq. 3: `V_E = V + W`, so the air-relative velocity is
+//!   `V_B = C_BE V_E − W_B`);
+//! * the rate of the wind along the trajectory, in the two forms explained below;
+//! * the gust rotation rates `ω_W = (p_G, q_G, r1_G, r2_G)` of Eq. 7, from finite
+//!   differences over the four points and from the analytic gradient.
+//!
+//! ## The frame convention of Ẇ in Eq. 5 (read this)
+//! Eq. 5, `V̇_B = A_B/m + g_B − Ẇ_B − ω̃_B (V_B + W_B)`, follows from Eq. 1 only if `Ẇ_B`
+//! is the rate of change of the **body-axis components** of the wind,
+//! `Ẇ_B = d(C_BE W_E)/dt = C_BE (dW_E/dt) − ω_B × W_B`.
+//! The natural quantity to compute is the earth-frame material derivative rotated into body
+//! axes, `C_BE dW_E/dt` with `dW_E/dt = ∂W/∂t + (∇W) V_E`; used with Eq. 5 as written it
+//! counts `ω × W` twice (≈ 0.05 g at q = 2°/s in a 15 m/s wind — the size of a windshear
+//! F-factor). squall therefore returns both and names the equation each belongs in:
+//!
+//! | field of [`Disturbance`] | symbol | use it in |
+//! |---|---|---|
+//! | `wind_component_rate_body_m_s2` | `d(W_B)/dt` | Eq. 5: `V̇ = A/m + g − Ẇ_B − ω × (V + W)` |
+//! | `wind_rate_in_body_m_s2` | `C_BE dW_E/dt` | `V̇ = A/m + g − C_BE dW_E/dt − ω × V` |
+//!
+//! [`air_velocity_rate_eq5`] and [`air_velocity_rate_earth_form`] implement the two and are
+//! tested equal.
+//!
+//! ## Four-point model
+//! Points, in body axes: F at the c.g. (origin), wing points L/R at `(x_w, ∓s_y, 0)`, tail T at
+//! `(−l_h, 0, 0)`. With `u, v, w` the body components of the wind at each point:
+//! `p_G = (w_R − w_L)/(2 s_y)`, `r1_G = −(u_R − u_L)/(2 s_y)`,
+//! `q_G = −(w_F − w_T)/l_h`, `r2_G = (v_F − v_T)/l_h` — the finite-difference forms of Eq. 7
+//! (`p_G = ∂W_z/∂y`, `q_G = −∂W_z/∂x`, `r1_G = −∂W_x/∂y`, `r2_G = ∂W_y/∂x`). The sign
+//! convention is fixed by a rigidly rotating air mass `W = ω × r`, which yields
+//! `(p_G, q_G, r1_G, r2_G) = (p, q, r, r)` exactly. In a frozen field and straight flight the
+//! tail sees the c.g.'s wind `l_h/V` earlier, so `q_G` carries the same information as the
+//! pitch-gust time delay of Eq. 17. Etkin's exact point locations were not available; the
+//! geometry is configurable and defaults to the 747 (`s_y = b/2 = 29.82 m`,
+//! `l_h = 32.5 m`, aircraft-747.md §1.1).
+
+use crate::error::{Result, require_finite_vec, require_positive};
+use crate::field::{Mat3, Vec3, WindField};
+use serde::{Deserialize, Serialize};
+
+/// Where the four points sit, in body axes.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FourPointGeometry {
+    /// `x_w`, body-x station of the two wing points relative to the c.g., m (forward +).
+    pub wing_station_x_m: f64,
+    /// `s_y`, lateral distance of each wing point from the plane of symmetry, m.
+    pub wing_point_offset_m: f64,
+    /// `l_h`, distance from the c.g. aft to the tail point, m.
+    pub tail_arm_m: f64,
+}
+
+impl Default for FourPointGeometry {
+    fn default() -> Self {
+        Self::boeing_747()
+    }
+}
+
+impl FourPointGeometry {
+    /// The 747 of Robinson & Reid: span 59.64 m (Hanke & Nordwall, NASA CR-114494), wing
+    /// points at the tips (the paper: "independent gusts at each wingtip"), tail arm
+    /// 32.5 m (JSBSim B747 `htailarm`).
+    pub fn boeing_747() -> Self {
+        Self { wing_station_x_m: 0.0, wing_point_offset_m: 59.64 / 2.0, tail_arm_m: 32.5 }
+    }
+
+    /// A validated geometry: `wing_point_offset_m` and `tail_arm_m` finite and > 0,
+    /// `wing_station_x_m` finite.
+    pub fn new(wing_station_x_m: f64, wing_point_offset_m: f64, tail_arm_m: f64) -> Result<Self> {
+        crate::error::require_within("wing_station_x_m", wing_station_x_m, -1e4, 1e4, "finite (m)")?;
+        require_positive("wing_point_offset_m", wing_point_offset_m, "finite and > 0 m")?;
+        require_positive("tail_arm_m", tail_arm_m, "finite and > 0 m")?;
+        Ok(Self { wing_station_x_m, wing_point_offset_m, tail_arm_m })
+    }
+
+    /// Wing points at the elliptic-loading equivalent spacing `s_y = π b/8` for span
+    /// `span_m` (an alternative to the wingtips; Etkin 1980).
+    pub fn with_effective_span(span_m: f64, tail_arm_m: f64) -> Result<Self> {
+        require_positive("span_m", span_m, "finite and > 0 m")?;
+        Self::new(0.0, std::f64::consts::PI * span_m / 8.0, tail_arm_m)
+    }
+
+    /// The four points in body axes, m, in the order F (c.g.), L, R, T.
+    pub fn points_body_m(&self) -> [Vec3; 4] {
+        let (xw, s, l) = (self.wing_station_x_m, self.wing_point_offset_m, self.tail_arm_m);
+        [Vec3::zeros(), Vec3::new(xw, -s, 0.0), Vec3::new(xw, s, 0.0), Vec3::new(-l, 0.0, 0.0)]
+    }
+}
+
+/// The aircraft's kinematic state as the atmosphere needs it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AircraftKinematics {
+    /// c.g. position in F_E (NED), m.
+    pub position_ned_m: Vec3,
+    /// Inertial (ground-relative) velocity `V_E` in F_E components, m/s.
+    pub velocity_ned_m_s: Vec3,
+    /// `C_BE`, DCM from F_E to F_B components.
+    pub dcm_ned_to_body: Mat3,
+    /// Body angular rates `ω_B = (p, q, r)` relative to F_E, rad/s.
+    pub body_rates_rad_s: Vec3,
+}
+
+/// Gust rotation rates of Eq. 7, rad/s.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct GustRates {
+    /// `p_G = ∂W_z/∂y` (body), rad/s.
+    pub p_g_rad_s: f64,
+    /// `q_G = −∂W_z/∂x` (body), rad/s.
+    pub q_g_rad_s: f64,
+    /// `r1_G = −∂W_x/∂y` (body), rad/s; dominant in the 747's rolling moment.
+    pub r1_g_rad_s: f64,
+    /// `r2_G = ∂W_y/∂x` (body), rad/s; dominant in the 747's yawing moment and side force.
+    pub r2_g_rad_s: f64,
+}
+
+impl GustRates {
+    /// Eq. 7 from the body-axis gradient `∂W_Bi/∂x_Bj` (1/s).
+    pub fn from_body_gradient(g: &Mat3) -> Self {
+        Self { p_g_rad_s: g[(2, 1)], q_g_rad_s: -g[(2, 0)], r1_g_rad_s: -g[(0, 1)], r2_g_rad_s: g[(1, 0)] }
+    }
+}
+
+/// How [`Disturbance::gust_rates`] is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GustRateMethod {
+    /// Finite differences over the four points (four field samples per call; the paper's
+    /// method).
+    #[default]
+    FourPoint,
+    /// The analytic gradient at the c.g. (one sample per call).
+    Gradient,
+}
+
+/// Everything the equations of motion need from the atmosphere at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Disturbance {
+    /// Wind at the c.g., F_E (NED) components, m/s.
+    pub wind_ned_m_s: Vec3,
+    /// `W_B`, wind at the c.g. in body components, m/s.
+    pub wind_body_m_s: Vec3,
+    /// `dW_E/dt = ∂W/∂t + (∇W) V_E` along the trajectory, F_E components, m/s².
+    pub wind_rate_ned_m_s2: Vec3,
+    /// `C_BE dW_E/dt`: the earth-frame rate in body components, m/s². Belongs in
+    /// `V̇ = A/m + g − C_BE dW_E/dt − ω × V`.
+    pub wind_rate_in_body_m_s2: Vec3,
+    /// `d(W_B)/dt = C_BE dW_E/dt − ω_B × W_B`: the rate of the body-axis components, m/s².
+    /// This is Eq. 5's `Ẇ_B`, for `V̇ = A/m + g − Ẇ_B − ω × (V + W)`.
+    pub wind_component_rate_body_m_s2: Vec3,
+    /// Wind gradient at the c.g. in body axes, `∂W_Bi/∂x_Bj`, 1/s.
+    pub gradient_body_per_s: Mat3,
+    /// `ω_W` by the model's [`GustRateMethod`], rad/s.
+    pub gust_rates: GustRates,
+    /// `ω_W` from the analytic gradient at the c.g. (always available), rad/s.
+    pub gust_rates_from_gradient: GustRates,
+}
+
+impl Disturbance {
+    /// Air-relative velocity in body axes, `V_B = C_BE V_E − W_B` (Eq. 3), m/s.
+    pub fn air_velocity_body_m_s(&self, kin: &AircraftKinematics) -> Vec3 {
+        kin.dcm_ned_to_body * kin.velocity_ned_m_s - self.wind_body_m_s
+    }
+
+    /// Eq. 6, `ω_rel = ω_B − ω_W`, for the aerodynamic model.
+    pub fn relative_rates(&self, body_rates_rad_s: &Vec3) -> RelativeRates {
+        let g = &self.gust_rates;
+        RelativeRates {
+            p_rad_s: body_rates_rad_s.x - g.p_g_rad_s,
+            q_rad_s: body_rates_rad_s.y - g.q_g_rad_s,
+            r_roll_rad_s: body_rates_rad_s.z - g.r1_g_rad_s,
+            r_yaw_rad_s: body_rates_rad_s.z - g.r2_g_rad_s,
+        }
+    }
+}
+
+/// Air-relative body rates of Eq. 6. The yaw rate appears twice because the 747's rolling
+/// moment responds to `r1_G` and its yawing moment and side force to `r2_G` (Robinson & Reid,
+/// after Eq. 7).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RelativeRates {
+    /// `p − p_G`, rad/s.
+    pub p_rad_s: f64,
+    /// `q − q_G`, rad/s.
+    pub q_rad_s: f64,
+    /// `r − r1_G`, for the rolling moment, rad/s.
+    pub r_roll_rad_s: f64,
+    /// `r − r2_G`, for the yawing moment and side force, rad/s.
+    pub r_yaw_rad_s: f64,
+}
+
+/// The four-point aircraft model: samples a field at the c.g., wing points and tail.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FourPointModel {
+    geometry: FourPointGeometry,
+    method: GustRateMethod,
+    points_body_m: [Vec3; 4],
+}
+
+impl FourPointModel {
+    /// A model with the given geometry and gust-rate method.
+    pub fn new(geometry: FourPointGeometry, method: GustRateMethod) -> Self {
+        Self { geometry, method, points_body_m: geometry.points_body_m() }
+    }
+
+    /// The geometry.
+    pub fn geometry(&self) -> &FourPointGeometry {
+        &self.geometry
+    }
+
+    /// The wind terms at time `t_s` (s) for an aircraft in state `kin`. Allocates nothing;
+    /// one field sample for [`GustRateMethod::Gradient`], four for
+    /// [`GustRateMethod::FourPoint`].
+    pub fn evaluate<F: WindField + ?Sized>(&self, field: &F, kin: &AircraftKinematics, t_s: f64) -> Disturbance {
+        let c = &kin.dcm_ned_to_body;
+        let cg = field.sample(kin.position_ned_m, t_s);
+        let wind_body = c * cg.wind_ned_m_s;
+        let rate_ned = cg.rate_along(&kin.velocity_ned_m_s);
+        let rate_in_body = c * rate_ned;
+        let component_rate = rate_in_body - kin.body_rates_rad_s.cross(&wind_body);
+        let grad_body = c * cg.gradient_ned_per_s * c.transpose();
+        let from_gradient = GustRates::from_body_gradient(&grad_body);
+        let gust_rates = match self.method {
+            GustRateMethod::Gradient => from_gradient,
+            GustRateMethod::FourPoint => {
+                let at = |i: usize| {
+                    let p = kin.position_ned_m + c.transpose() * self.points_body_m[i];
+                    c * field.sample(p, t_s).wind_ned_m_s
+                };
+                let (wl, wr, wt) = (at(1), at(2), at(3));
+                let wf = wind_body;
+                let (s2, lh) = (2.0 * self.geometry.wing_point_offset_m, self.geometry.tail_arm_m);
+                GustRates {
+                    p_g_rad_s: (wr.z - wl.z) / s2,
+                    q_g_rad_s: -(wf.z - wt.z) / lh,
+                    r1_g_rad_s: -(wr.x - wl.x) / s2,
+                    r2_g_rad_s: (wf.y - wt.y) / lh,
+                }
+            }
+        };
+        Disturbance {
+            wind_ned_m_s: cg.wind_ned_m_s,
+            wind_body_m_s: wind_body,
+            wind_rate_ned_m_s2: rate_ned,
+            wind_rate_in_body_m_s2: rate_in_body,
+            wind_component_rate_body_m_s2: component_rate,
+            gradient_body_per_s: grad_body,
+            gust_rates,
+            gust_rates_from_gradient: from_gradient,
+        }
+    }
+}
+
+/// Eq. 5 as the paper writes it: `V̇_B = A_B/m + g_B − Ẇ_B − ω̃_B (V_B + W_B)` with `Ẇ_B`
+/// the rate of the body-axis wind components. All vectors in body axes; `specific_force`
+/// is `A_B/m` (m/s²), `gravity_body` is `g_B` (m/s²), `v_air_body` is `V_B` (m/s).
+pub fn air_velocity_rate_eq5(
+    specific_force_body_m_s2: &Vec3,
+    gravity_body_m_s2: &Vec3,
+    body_rates_rad_s: &Vec3,
+    v_air_body_m_s: &Vec3,
+    d: &Disturbance,
+) -> Vec3 {
+    specific_force_body_m_s2 + gravity_body_m_s2
+        - d.wind_component_rate_body_m_s2
+        - body_rates_rad_s.cross(&(v_air_body_m_s + d.wind_body_m_s))
+}
+
+/// The equivalent earth-rate form: `V̇_B = A_B/m + g_B − C_BE dW_E/dt − ω̃_B V_B`.
+pub fn air_velocity_rate_earth_form(
+    specific_force_body_m_s2: &Vec3,
+    gravity_body_m_s2: &Vec3,
+    body_rates_rad_s: &Vec3,
+    v_air_body_m_s: &Vec3,
+    d: &Disturbance,
+) -> Vec3 {
+    specific_force_body_m_s2 + gravity_body_m_s2 - d.wind_rate_in_body_m_s2 - body_rates_rad_s.cross(v_air_body_m_s)
+}
+
+/// Check a kinematic state for finiteness (used by simulators before calling
+/// [`FourPointModel::evaluate`]; the evaluation itself never fails).
+pub fn validate_kinematics(kin: &AircraftKinematics) -> Result<()> {
+    require_finite_vec("position_ned_m", &kin.position_ned_m)?;
+    require_finite_vec("velocity_ned_m_s", &kin.velocity_ned_m_s)?;
+    require_finite_vec("body_rates_rad_s", &kin.body_rates_rad_s)?;
+    let orth = (kin.dcm_ned_to_body * kin.dcm_ned_to_body.transpose() - Mat3::identity()).abs().max();
+    if !(orth <= 1e-6) {
+        return Err(crate::error::Error::Invalid(format!(
+            "dcm_ned_to_body must be orthonormal (|C Cᵀ − I| ≤ 1e-6), got an error of {orth:e}"
+        )));
+    }
+    Ok(())
+}

@@ -57,3 +57,13 @@ pub fn require_within(
         Err(Error::OutOfRange { name, value, allowed })
     }
 }
+
+/// Check that every component of a 3-vector is finite.
+pub fn require_finite_vec(name: &'static str, v: &crate::field::Vec3) -> Result<()> {
+    for x in v.iter() {
+        if !x.is_finite() {
+            return Err(Error::OutOfRange { name, value: *x, allowed: "finite in every component" });
+        }
+    }
+    Ok(())
+}
