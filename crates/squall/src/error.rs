@@ -27,30 +27,16 @@ pub type Result<T> = std::result::Result<T, Error>;
 
 /// Check that `value` is finite and strictly positive.
 pub fn require_positive(name: &'static str, value: f64, allowed: &'static str) -> Result<f64> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(Error::OutOfRange { name, value, allowed })
-    }
+    if value.is_finite() && value > 0.0 { Ok(value) } else { Err(Error::OutOfRange { name, value, allowed }) }
 }
 
 /// Check that `value` is finite and not negative.
 pub fn require_non_negative(name: &'static str, value: f64, allowed: &'static str) -> Result<f64> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(Error::OutOfRange { name, value, allowed })
-    }
+    if value.is_finite() && value >= 0.0 { Ok(value) } else { Err(Error::OutOfRange { name, value, allowed }) }
 }
 
 /// Check that `value` is finite and within `[lo, hi]`.
-pub fn require_within(
-    name: &'static str,
-    value: f64,
-    lo: f64,
-    hi: f64,
-    allowed: &'static str,
-) -> Result<f64> {
+pub fn require_within(name: &'static str, value: f64, lo: f64, hi: f64, allowed: &'static str) -> Result<f64> {
     if value.is_finite() && value >= lo && value <= hi {
         Ok(value)
     } else {

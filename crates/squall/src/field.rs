@@ -353,7 +353,9 @@ mod tests {
             a.gradient_ned_per_s,
             n.gradient_ned_per_s
         );
-        assert!((a.time_rate_ned_m_s2 - n.time_rate_ned_m_s2).abs().max() < 1e-6 * (1.0 + a.time_rate_ned_m_s2.abs().max()));
+        assert!(
+            (a.time_rate_ned_m_s2 - n.time_rate_ned_m_s2).abs().max() < 1e-6 * (1.0 + a.time_rate_ned_m_s2.abs().max())
+        );
     }
 
     #[test]

@@ -104,7 +104,11 @@ impl AirData {
     pub fn from_air_velocity_body(v_air_body_m_s: &Vec3) -> Self {
         let airspeed = v_air_body_m_s.norm();
         if airspeed == 0.0 || !airspeed.is_finite() {
-            return Self { airspeed_m_s: if airspeed.is_finite() { 0.0 } else { airspeed }, alpha_rad: 0.0, beta_rad: 0.0 };
+            return Self {
+                airspeed_m_s: if airspeed.is_finite() { 0.0 } else { airspeed },
+                alpha_rad: 0.0,
+                beta_rad: 0.0,
+            };
         }
         let alpha = v_air_body_m_s.z.atan2(v_air_body_m_s.x);
         let beta = (v_air_body_m_s.y / airspeed).clamp(-1.0, 1.0).asin();

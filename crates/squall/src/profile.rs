@@ -326,7 +326,12 @@ impl Esdu85020 {
     /// Build the profile. `roughness_length_m` in (0, 2] m, `reference_speed_m_s` in
     /// (0, 100] m/s at `reference_height_m` in [1, 300] m (the usual 10 m),
     /// `latitude_rad` with |φ| in [5°, 90°] (the model is not defined near the equator).
-    pub fn new(roughness_length_m: f64, reference_speed_m_s: f64, reference_height_m: f64, latitude_rad: f64) -> Result<Self> {
+    pub fn new(
+        roughness_length_m: f64,
+        reference_speed_m_s: f64,
+        reference_height_m: f64,
+        latitude_rad: f64,
+    ) -> Result<Self> {
         require_within("roughness_length_m", roughness_length_m, 1e-5, 2.0, "finite, within [1e-5, 2] m")?;
         require_within("reference_speed_m_s", reference_speed_m_s, 1e-3, 100.0, "finite, within [0.001, 100] m/s")?;
         require_within("reference_height_m", reference_height_m, 1.0, 300.0, "finite, within [1, 300] m")?;
@@ -336,12 +341,20 @@ impl Esdu85020 {
             )));
         }
         let lat = latitude_rad.abs();
-        require_within("latitude_rad", lat, 5f64.to_radians(), std::f64::consts::FRAC_PI_2, "|φ| within [5°, 90°] (in rad)")?;
+        require_within(
+            "latitude_rad",
+            lat,
+            5f64.to_radians(),
+            std::f64::consts::FRAC_PI_2,
+            "|φ| within [5°, 90°] (in rad)",
+        )?;
         let f = 2.0 * EARTH_RATE_RAD_S * lat.sin();
         let u_star = (VON_KARMAN_CONSTANT * reference_speed_m_s - 34.5 * f * reference_height_m)
             / (reference_height_m / roughness_length_m).ln();
         if !(u_star > 0.0) {
-            return Err(Error::Invalid("ESDU 85020: the reference wind is too weak for these parameters (u* ≤ 0)".into()));
+            return Err(Error::Invalid(
+                "ESDU 85020: the reference wind is too weak for these parameters (u* ≤ 0)".into(),
+            ));
         }
         let depth = u_star / (6.0 * f);
         Ok(Self {
@@ -400,7 +413,8 @@ impl TurbulenceProfile for Esdu85020 {
         let (z0, us, f, h) = (self.roughness_length_m, self.friction_velocity_m_s, self.coriolis_per_s, self.depth_m);
         let eta = 1.0 - 6.0 * f * z / us;
         // ESDU 85020 eq. 4.2
-        let su = us * 7.5 * eta * (0.538 + 0.09 * (z / z0).ln()).powf(eta.powi(16)) / (1.0 + 0.156 * (us / (f * z0)).ln());
+        let su =
+            us * 7.5 * eta * (0.538 + 0.09 * (z / z0).ln()).powf(eta.powi(16)) / (1.0 + 0.156 * (us / (f * z0)).ln());
         // eqs. 4.4, 4.5
         let c4 = (std::f64::consts::PI * z / (2.0 * h)).cos().powi(4);
         let sv = su * (1.0 - 0.22 * c4);
@@ -417,7 +431,14 @@ impl TurbulenceProfile for Esdu85020 {
         // eqs. 7.1, 7.2
         let lv = 0.5 * lu * (sv / su).powi(3);
         let lw = 0.5 * lu * (sw / su).powi(3);
-        TurbulenceScales { sigma_u_m_s: su, sigma_v_m_s: sv, sigma_w_m_s: sw, length_u_m: lu, length_v_m: lv, length_w_m: lw }
+        TurbulenceScales {
+            sigma_u_m_s: su,
+            sigma_v_m_s: sv,
+            sigma_w_m_s: sw,
+            length_u_m: lu,
+            length_v_m: lv,
+            length_w_m: lw,
+        }
     }
 }
 
@@ -472,7 +493,12 @@ impl MeanWindProfile {
     /// A profile of `reference_speed_m_s` (≥ 0, ≤ 100 m/s) at `reference_height_m` (> 0),
     /// blowing **from** `from_direction_rad` (clockwise from north), with the default
     /// blend height of 1 m.
-    pub fn new(reference_speed_m_s: f64, reference_height_m: f64, law: MeanWindLaw, from_direction_rad: f64) -> Result<Self> {
+    pub fn new(
+        reference_speed_m_s: f64,
+        reference_height_m: f64,
+        law: MeanWindLaw,
+        from_direction_rad: f64,
+    ) -> Result<Self> {
         Self::with_blend_height(reference_speed_m_s, reference_height_m, law, from_direction_rad, 1.0)
     }
 
@@ -508,7 +534,12 @@ impl MeanWindProfile {
                 }
             }
             MeanWindLaw::Esdu85020 { roughness_length_m, latitude_rad } => {
-                let e = Esdu85020::new(roughness_length_m, reference_speed_m_s.max(1e-3), reference_height_m, latitude_rad)?;
+                let e = Esdu85020::new(
+                    roughness_length_m,
+                    reference_speed_m_s.max(1e-3),
+                    reference_height_m,
+                    latitude_rad,
+                )?;
                 esdu = Some(e);
             }
         }
@@ -633,7 +664,9 @@ mod tests {
                 for edge in [MilF8785c::LOW_ALTITUDE_TOP_M, MilF8785c::HIGH_ALTITUDE_BOTTOM_M] {
                     let a = m.at_height(edge - 1e-7);
                     let b = m.at_height(edge + 1e-7);
-                    for (x, y) in a.sigmas_m_s().iter().zip(b.sigmas_m_s()).chain(a.lengths_m().iter().zip(b.lengths_m())) {
+                    for (x, y) in
+                        a.sigmas_m_s().iter().zip(b.sigmas_m_s()).chain(a.lengths_m().iter().zip(b.lengths_m()))
+                    {
                         assert!((x - y).abs() < 1e-6, "{sev:?} {form:?} jump at {edge} m: {x} vs {y}");
                     }
                 }
@@ -648,7 +681,9 @@ mod tests {
     /// model-spec.md §5 check 13: POE table values and interpolation at 2000 ft.
     #[test]
     fn mil_exceedance_interpolation() {
-        let at = |sev: Severity, h_ft: f64| MilF8785c::new(sev, SpectrumForm::Dryden).at_height(h_ft * FOOT_M).sigma_u_m_s / FOOT_M;
+        let at = |sev: Severity, h_ft: f64| {
+            MilF8785c::new(sev, SpectrumForm::Dryden).at_height(h_ft * FOOT_M).sigma_u_m_s / FOOT_M
+        };
         assert!(close(at(Severity::Light, 2000.0), 6.9625, 1e-9));
         assert!(close(at(Severity::Moderate, 2000.0), 9.7250, 1e-9));
         assert!(close(at(Severity::Severe, 2000.0), 18.2750, 1e-9));

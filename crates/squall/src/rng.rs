@@ -118,10 +118,22 @@ mod tests {
 
     #[test]
     fn streams_are_distinct_and_repeatable() {
-        let a: Vec<u64> = { let mut r = stream(7, "a"); (0..4).map(|_| r.next_u64()).collect() };
-        let a2: Vec<u64> = { let mut r = stream(7, "a"); (0..4).map(|_| r.next_u64()).collect() };
-        let b: Vec<u64> = { let mut r = stream(7, "b"); (0..4).map(|_| r.next_u64()).collect() };
-        let c: Vec<u64> = { let mut r = stream(8, "a"); (0..4).map(|_| r.next_u64()).collect() };
+        let a: Vec<u64> = {
+            let mut r = stream(7, "a");
+            (0..4).map(|_| r.next_u64()).collect()
+        };
+        let a2: Vec<u64> = {
+            let mut r = stream(7, "a");
+            (0..4).map(|_| r.next_u64()).collect()
+        };
+        let b: Vec<u64> = {
+            let mut r = stream(7, "b");
+            (0..4).map(|_| r.next_u64()).collect()
+        };
+        let c: Vec<u64> = {
+            let mut r = stream(8, "a");
+            (0..4).map(|_| r.next_u64()).collect()
+        };
         assert_eq!(a, a2);
         assert_ne!(a, b);
         assert_ne!(a, c);

@@ -7,7 +7,7 @@ use squall::coupling::{
     air_velocity_rate_eq5, validate_kinematics,
 };
 use squall::field::{SteadyWind, TestField, WindFieldExt};
-use squall::frames::{dcm_ned_to_body, euler_rates_from_body_rates, EulerAngles};
+use squall::frames::{EulerAngles, dcm_ned_to_body, euler_rates_from_body_rates};
 use squall::{Mat3, Vec3, WindField, WindSample};
 
 /// A rigidly rotating air mass `W = W0 + Ω × (x − x0)` (NED), an exact oracle for Eq. 7.
@@ -28,7 +28,12 @@ impl WindField for RigidRotation {
 }
 
 fn kin(p: Vec3, v: Vec3, e: EulerAngles, w: Vec3) -> AircraftKinematics {
-    AircraftKinematics { position_ned_m: p, velocity_ned_m_s: v, dcm_ned_to_body: e.dcm_ned_to_body(), body_rates_rad_s: w }
+    AircraftKinematics {
+        position_ned_m: p,
+        velocity_ned_m_s: v,
+        dcm_ned_to_body: e.dcm_ned_to_body(),
+        body_rates_rad_s: w,
+    }
 }
 
 proptest! {
@@ -92,7 +97,11 @@ fn tail_delay_relation_in_a_frozen_field() {
             let dw: f64 = k.iter().enumerate().map(|(i, k)| k * (k * p.x + i as f64).cos()).sum();
             let mut g = Mat3::zeros();
             g[(2, 0)] = dw;
-            WindSample { wind_ned_m_s: Vec3::new(0.0, 0.0, w), gradient_ned_per_s: g, time_rate_ned_m_s2: Vec3::zeros() }
+            WindSample {
+                wind_ned_m_s: Vec3::new(0.0, 0.0, w),
+                gradient_ned_per_s: g,
+                time_rate_ned_m_s2: Vec3::zeros(),
+            }
         }
     }
     let v = 77.0;
@@ -133,8 +142,13 @@ fn wind_rate_along_path_matches_finite_difference() {
             let fd_body = (wb(t + h) - wb(t - h)) / (2.0 * h);
             let fd_ned = (wn(t + h) - wn(t - h)) / (2.0 * h);
             assert!((d.wind_rate_ned_m_s2 - fd_ned).norm() < 1e-6, "earth rate, t = {t}");
-            assert!((d.wind_component_rate_body_m_s2 - fd_body).norm() < 1e-6, "component rate, t = {t}, yaw {yaw_rate}");
-            assert!((d.wind_rate_in_body_m_s2 - dcm_ned_to_body(0.4 + yaw_rate * t, theta, phi) * fd_ned).norm() < 1e-6);
+            assert!(
+                (d.wind_component_rate_body_m_s2 - fd_body).norm() < 1e-6,
+                "component rate, t = {t}, yaw {yaw_rate}"
+            );
+            assert!(
+                (d.wind_rate_in_body_m_s2 - dcm_ned_to_body(0.4 + yaw_rate * t, theta, phi) * fd_ned).norm() < 1e-6
+            );
             if yaw_rate != 0.0 {
                 // The two rates differ by ω × W_B: the Eq. 5 trap is real here.
                 assert!((d.wind_component_rate_body_m_s2 - d.wind_rate_in_body_m_s2).norm() > 1e-2);

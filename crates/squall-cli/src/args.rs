@@ -1,0 +1,134 @@
+//! Command-line definitions (clap derive). Units are in every option name.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// squall: turbulence, gusts, wind shear and downbursts for flight simulators
+/// (Robinson & Reid, J. Aircraft 1990), coupled into an aircraft's equations of motion.
+#[derive(Debug, Parser)]
+#[command(name = "squall", version, propagate_version = true)]
+pub struct Cli {
+    /// Master seed; every noise source derives its own named stream from it.
+    #[arg(long, global = true, default_value_t = 1, value_name = "N")]
+    pub seed: u64,
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Print turbulence intensities, length scales and the mean wind at a height.
+    Profile(ProfileArgs),
+    /// Generate a turbulence time history (Dryden, von Kármán, M1, SDG).
+    Turbulence(StubArgs),
+    /// Generate a 3-D spectral turbulence box (M3/M4).
+    #[command(name = "box")]
+    Box_(StubArgs),
+    /// Sample, draw or fit downburst models.
+    Downburst(StubArgs),
+    /// Fly one scenario.
+    Run(StubArgs),
+    /// Fly many scenarios and seeds.
+    Campaign(StubArgs),
+    /// Run the paper's study on the built-in scenarios and write a report.
+    Demo(StubArgs),
+    /// Evaluation statistics: ANOVA, paired comparisons, Latin squares.
+    Stats(StubArgs),
+    /// Write the verification report (every model against its theory).
+    Verify(StubArgs),
+}
+
+/// Arguments of a command that is not implemented yet.
+#[derive(Debug, Args)]
+pub struct StubArgs {
+    /// (accepted and ignored until the command exists)
+    #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
+    pub rest: Vec<String>,
+}
+
+/// Which intensity/scale model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ProfileModel {
+    /// MIL-F-8785C (low altitude below 1000 ft, exceedance curves above 2000 ft).
+    #[value(name = "mil-f-8785c")]
+    MilF8785c,
+    /// ESDU 85020 neutral boundary layer.
+    #[value(name = "esdu-85020")]
+    Esdu85020,
+}
+
+/// MIL-F-8785C severity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SeverityArg {
+    /// W20 = 15 kt, exceedance 1e-2.
+    Light,
+    /// W20 = 30 kt, exceedance 1e-3.
+    Moderate,
+    /// W20 = 45 kt, exceedance 1e-5.
+    Severe,
+}
+
+/// Spectral form for the MIL-F-8785C scales.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FormArg {
+    /// Dryden (L = 1750 ft above 2000 ft).
+    Dryden,
+    /// von Kármán (L = 2500 ft above 2000 ft).
+    VonKarman,
+}
+
+/// Mean-wind law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MeanWindArg {
+    /// U = U_ref (h/h_ref)^α, α from Counihan's relation with z0 unless --exponent is given.
+    PowerLaw,
+    /// U = U_ref ln(h/z0)/ln(h_ref/z0).
+    LogLaw,
+    /// ESDU 85020 log-linear profile.
+    #[value(name = "esdu-85020")]
+    Esdu85020,
+}
+
+/// `squall profile`.
+#[derive(Debug, Args)]
+pub struct ProfileArgs {
+    /// Height above ground level, m (finite, ≥ 0).
+    #[arg(long, value_name = "H", allow_negative_numbers = true)]
+    pub height_m: f64,
+    /// Intensity and scale model.
+    #[arg(long, value_enum, default_value_t = ProfileModel::MilF8785c)]
+    pub model: ProfileModel,
+    /// MIL-F-8785C severity (sets W20 and the exceedance curve).
+    #[arg(long, value_enum, default_value_t = SeverityArg::Moderate)]
+    pub severity: SeverityArg,
+    /// MIL-F-8785C: W20, wind speed at 20 ft that sets the low-altitude intensity, m/s
+    /// (overrides the severity's value; within [0, 100]).
+    #[arg(long, value_name = "W", allow_negative_numbers = true)]
+    pub w20_m_s: Option<f64>,
+    /// MIL-F-8785C: spectral form the length scales are for.
+    #[arg(long, value_enum, default_value_t = FormArg::Dryden)]
+    pub form: FormArg,
+    /// Mean wind speed at the reference height, m/s (the paper: 8 m/s at 10 m).
+    #[arg(long, default_value_t = 8.0, allow_negative_numbers = true)]
+    pub reference_wind_m_s: f64,
+    /// Reference height of the mean wind, m.
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+    pub reference_height_m: f64,
+    /// Surface roughness length z0, m (ESDU 85020, log law, Counihan exponent).
+    #[arg(long, default_value_t = 0.03, allow_negative_numbers = true)]
+    pub roughness_length_m: f64,
+    /// Latitude for ESDU 85020's Coriolis parameter, degrees (|φ| within [5, 90]).
+    #[arg(long, default_value_t = 43.7, allow_negative_numbers = true)]
+    pub latitude_deg: f64,
+    /// Mean-wind law [default: power-law with --model mil-f-8785c, esdu-85020 with
+    /// --model esdu-85020].
+    #[arg(long, value_enum)]
+    pub mean_wind: Option<MeanWindArg>,
+    /// Power-law exponent α (default: Counihan's relation for z0).
+    #[arg(long, allow_negative_numbers = true)]
+    pub exponent: Option<f64>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}

@@ -1,0 +1,25 @@
+//! One module per subcommand.
+
+mod profile;
+
+use crate::args::{Cli, Command};
+use crate::error::{CliResult, fail};
+
+/// Dispatch a parsed command line.
+pub fn run(cli: &Cli) -> CliResult {
+    match &cli.command {
+        Command::Profile(a) => profile::run(a),
+        Command::Turbulence(_) => not_yet("turbulence", 3),
+        Command::Box_(_) => not_yet("box", 4),
+        Command::Downburst(_) => not_yet("downburst", 5),
+        Command::Run(_) => not_yet("run", 6),
+        Command::Campaign(_) => not_yet("campaign", 6),
+        Command::Demo(_) => not_yet("demo", 6),
+        Command::Stats(_) => not_yet("stats", 7),
+        Command::Verify(_) => not_yet("verify", 3),
+    }
+}
+
+fn not_yet(name: &str, issue: u32) -> CliResult {
+    fail(format!("squall {name} is not yet implemented (tracked in issue {issue})"))
+}
