@@ -7,9 +7,9 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 #[derive(Debug, Parser)]
 #[command(name = "squall", version, propagate_version = true)]
 pub struct Cli {
-    /// Master seed; every noise source derives its own named stream from it.
-    #[arg(long, global = true, default_value_t = 1, value_name = "N")]
-    pub seed: u64,
+    /// Master seed; every noise source derives its own named stream from it [default: 1].
+    #[arg(long, global = true, value_name = "N")]
+    pub seed: Option<u64>,
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
@@ -34,9 +34,50 @@ pub enum Command {
     /// Run the paper's study on the built-in scenarios and write a report.
     Demo(StubArgs),
     /// Evaluation statistics: ANOVA, paired comparisons, Latin squares.
-    Stats(StubArgs),
+    #[command(subcommand)]
+    Stats(StatsCommand),
     /// Write the verification report (every model against its theory).
     Verify(StubArgs),
+}
+
+/// `squall stats …`.
+#[derive(Debug, Subcommand)]
+pub enum StatsCommand {
+    /// Two-way ANOVA without replication from a long-format CSV with columns
+    /// subject,treatment,value and an optional scale column (one table per scale plus a
+    /// summary like the paper's Table 2).
+    Anova(StatsFileArgs),
+    /// Paired comparisons from a CSV with columns judge,winner,loser: circular triads,
+    /// consistence per judge, agreement u, Kendall's W and the overall ranking.
+    Paired(StatsFileArgs),
+    /// A Latin-square presentation order (Williams-balanced for an even number of models);
+    /// randomised when --seed is given.
+    LatinSquare(LatinSquareArgs),
+}
+
+/// A CSV input and an output format.
+#[derive(Debug, Args)]
+pub struct StatsFileArgs {
+    /// Input CSV file (with a header row).
+    pub file: std::path::PathBuf,
+    /// Print JSON instead of tables.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `squall stats latin-square`.
+#[derive(Debug, Args)]
+pub struct LatinSquareArgs {
+    /// Number of models (within [2, 64]).
+    #[arg(long)]
+    pub n: usize,
+    /// Model names, comma-separated (default M1, M2, …).
+    #[arg(long, value_delimiter = ',')]
+    pub models: Option<Vec<String>>,
+    /// For an odd number of models, print the 2n-row Williams design balanced for
+    /// first-order carry-over instead of a single square.
+    #[arg(long)]
+    pub balanced: bool,
 }
 
 /// Arguments of a command that is not implemented yet.

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 mod profile;
+mod stats;
 
 use crate::args::{Cli, Command};
 use crate::error::{CliResult, fail};
@@ -15,7 +16,7 @@ pub fn run(cli: &Cli) -> CliResult {
         Command::Run(_) => not_yet("run", 6),
         Command::Campaign(_) => not_yet("campaign", 6),
         Command::Demo(_) => not_yet("demo", 6),
-        Command::Stats(_) => not_yet("stats", 7),
+        Command::Stats(c) => stats::run(c, cli),
         Command::Verify(_) => not_yet("verify", 3),
     }
 }

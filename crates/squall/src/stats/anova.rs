@@ -113,7 +113,9 @@ impl TwoWayAnova {
         let s = y.len();
         let t = y.first().map_or(0, |r| r.len());
         if s < 2 || t < 2 {
-            return Err(Error::Invalid(format!("ANOVA needs at least two subjects and two treatments (got {s} and {t})")));
+            return Err(Error::Invalid(format!(
+                "ANOVA needs at least two subjects and two treatments (got {s} and {t})"
+            )));
         }
         if subjects.len() != s || treatments.len() != t {
             return Err(Error::Invalid("ANOVA labels do not match the data matrix".into()));
@@ -123,17 +125,18 @@ impl TwoWayAnova {
                 return Err(Error::Invalid(format!("subject {} has {} values, expected {t}", subjects[i], row.len())));
             }
             if let Some(j) = row.iter().position(|v| !v.is_finite()) {
-                return Err(Error::Invalid(format!("value for subject {} treatment {} is not finite", subjects[i], treatments[j])));
+                return Err(Error::Invalid(format!(
+                    "value for subject {} treatment {} is not finite",
+                    subjects[i], treatments[j]
+                )));
             }
         }
         let n = (s * t) as f64;
         let grand = y.iter().flatten().sum::<f64>() / n;
         let ss_tot: f64 = y.iter().flatten().map(|v| (v - grand).powi(2)).sum();
         let ss_subj: f64 = y.iter().map(|r| (r.iter().sum::<f64>() / t as f64 - grand).powi(2)).sum::<f64>() * t as f64;
-        let ss_treat: f64 = (0..t)
-            .map(|j| (y.iter().map(|r| r[j]).sum::<f64>() / s as f64 - grand).powi(2))
-            .sum::<f64>()
-            * s as f64;
+        let ss_treat: f64 =
+            (0..t).map(|j| (y.iter().map(|r| r[j]).sum::<f64>() / s as f64 - grand).powi(2)).sum::<f64>() * s as f64;
         // Clamp round-off: the residual of an additive data set is exactly zero in theory.
         let ss_res = (ss_tot - ss_subj - ss_treat).max(0.0);
         let df_res = (s - 1) * (t - 1);
@@ -182,7 +185,9 @@ impl TwoWayAnova {
         }
         let (s, t) = (subjects.len(), treatments.len());
         if s < 2 || t < 2 {
-            return Err(Error::Invalid(format!("ANOVA needs at least two subjects and two treatments (got {s} and {t})")));
+            return Err(Error::Invalid(format!(
+                "ANOVA needs at least two subjects and two treatments (got {s} and {t})"
+            )));
         }
         let mut y = vec![vec![0.0; t]; s];
         for i in 0..s {
@@ -226,7 +231,11 @@ pub fn anova_by_scale(obs: &[(String, Observation)]) -> Result<Vec<(String, TwoW
     scales
         .into_iter()
         .zip(groups)
-        .map(|(s, g)| TwoWayAnova::from_observations(&g).map(|a| (s.clone(), a)).map_err(|e| Error::Invalid(format!("scale {s:?}: {e}"))))
+        .map(|(s, g)| {
+            TwoWayAnova::from_observations(&g)
+                .map(|a| (s.clone(), a))
+                .map_err(|e| Error::Invalid(format!("scale {s:?}: {e}")))
+        })
         .collect()
 }
 
@@ -255,7 +264,14 @@ mod tests {
     /// Critical values quoted in model-spec.md §4.2: P(F > F_crit) = 10/5/2.5 %.
     #[test]
     fn critical_f_values() {
-        for (f, df1, p) in [(2.2730, 5, 10.0), (2.9013, 5, 5.0), (3.5764, 5, 2.5), (2.4898, 3, 10.0), (3.2874, 3, 5.0), (4.1528, 3, 2.5)] {
+        for (f, df1, p) in [
+            (2.2730, 5, 10.0),
+            (2.9013, 5, 5.0),
+            (3.5764, 5, 2.5),
+            (2.4898, 3, 10.0),
+            (3.2874, 3, 5.0),
+            (4.1528, 3, 2.5),
+        ] {
             let got = f_survival_percent(f, df1, 15).unwrap();
             assert!((got - p).abs() < 2e-3, "F({df1},15) = {f}: {got} %");
         }
@@ -277,7 +293,10 @@ mod tests {
         assert!((a.treatment_effect.sum_of_squares - 14.0).abs() < 1e-12);
         assert!((a.residual.sum_of_squares - 2.0).abs() < 1e-12);
         assert!((a.total.sum_of_squares - 24.0).abs() < 1e-12);
-        assert_eq!((a.subject_effect.degrees_of_freedom, a.residual.degrees_of_freedom, a.total.degrees_of_freedom), (2, 4, 8));
+        assert_eq!(
+            (a.subject_effect.degrees_of_freedom, a.residual.degrees_of_freedom, a.total.degrees_of_freedom),
+            (2, 4, 8)
+        );
         assert!((a.subject_effect.f_value.unwrap() - 8.0).abs() < 1e-12);
         assert!((a.treatment_effect.f_value.unwrap() - 14.0).abs() < 1e-12);
         // F(2, 4) survival has the closed form (1 + F/2)^(−2): F = 8 → 1/25 = 4 %;
@@ -305,7 +324,8 @@ mod tests {
         o.push(obs(6, "a", "x", 3.0));
         let e = TwoWayAnova::from_observations(&o).unwrap_err().to_string();
         assert!(e.contains("row 6") && e.contains("row 2"), "{e}");
-        let e = TwoWayAnova::from_observations(&[obs(2, "a", "x", 1.0), obs(3, "a", "y", 1.0)]).unwrap_err().to_string();
+        let e =
+            TwoWayAnova::from_observations(&[obs(2, "a", "x", 1.0), obs(3, "a", "y", 1.0)]).unwrap_err().to_string();
         assert!(e.contains("two subjects"), "{e}");
         let e = TwoWayAnova::from_observations(&[obs(9, "a", "x", f64::NAN)]).unwrap_err().to_string();
         assert!(e.contains("row 9"), "{e}");

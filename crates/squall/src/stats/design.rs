@@ -48,7 +48,7 @@ fn check_n(n: usize) -> Result<()> {
 /// and the row order are permuted at random (stream `"design/latin-square"`).
 pub fn latin_square(n: usize, seed: Option<u64>) -> Result<Vec<Vec<usize>>> {
     check_n(n)?;
-    let first = if n % 2 == 0 { williams_first_row(n) } else { (0..n).collect() };
+    let first = if n.is_multiple_of(2) { williams_first_row(n) } else { (0..n).collect() };
     let square = cyclic_from(&first);
     Ok(match seed {
         Some(s) => randomise(square, n, s),

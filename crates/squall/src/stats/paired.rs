@@ -177,7 +177,11 @@ impl PairedComparisons {
                 ranks: ranks_from_scores(&wins[k]),
             });
         }
-        let sigma: usize = (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).filter(|(i, j)| i != j).map(|(i, j)| choose2(gamma[i][j])).sum();
+        let sigma: usize = (0..n)
+            .flat_map(|i| (0..n).map(move |j| (i, j)))
+            .filter(|(i, j)| i != j)
+            .map(|(i, j)| choose2(gamma[i][j]))
+            .sum();
         let agreement = 2.0 * sigma as f64 / (choose2(m) * choose2(n)) as f64 - 1.0;
         let rank_sums: Vec<f64> = (0..n).map(|j| summaries.iter().map(|s| s.ranks[j]).sum()).collect();
         let w = kendall_w_from_rank_sums(&rank_sums, m);
@@ -186,7 +190,9 @@ impl PairedComparisons {
             * ChiSquared::new(n as f64 - 1.0).map_err(|e| Error::Invalid(format!("χ² distribution: {e}")))?.sf(chi2);
         let total_wins: Vec<usize> = (0..n).map(|j| gamma[j].iter().sum()).collect();
         let mut ranking: Vec<usize> = (0..n).collect();
-        ranking.sort_by(|&a, &b| rank_sums[a].total_cmp(&rank_sums[b]).then(total_wins[b].cmp(&total_wins[a])).then(a.cmp(&b)));
+        ranking.sort_by(|&a, &b| {
+            rank_sums[a].total_cmp(&rank_sums[b]).then(total_wins[b].cmp(&total_wins[a])).then(a.cmp(&b))
+        });
         Ok(Self {
             objects,
             judges: summaries,

@@ -67,7 +67,11 @@ impl Moments {
 /// `k = 0..=max_lag` (y lags x by k samples), by FFT in O(N log N).
 pub fn cross_correlation(x: &[f64], y: &[f64], max_lag: usize) -> Result<Vec<f64>> {
     if x.len() != y.len() || x.is_empty() {
-        return Err(Error::Invalid(format!("cross-correlation needs two equal, non-empty series (got {} and {})", x.len(), y.len())));
+        return Err(Error::Invalid(format!(
+            "cross-correlation needs two equal, non-empty series (got {} and {})",
+            x.len(),
+            y.len()
+        )));
     }
     let n = x.len();
     let max_lag = max_lag.min(n - 1);
@@ -190,7 +194,7 @@ pub fn welch_psd(x: &[f64], sample_rate_hz: f64, segment_len: usize, overlap: us
         start += step;
     }
     let scale = 1.0 / (sample_rate_hz * wss * segments as f64);
-    let nyquist_bin = if segment_len % 2 == 0 { Some(acc.len() - 1) } else { None };
+    let nyquist_bin = if segment_len.is_multiple_of(2) { Some(acc.len() - 1) } else { None };
     let density: Vec<f64> = acc
         .iter()
         .enumerate()
