@@ -36,6 +36,7 @@ pub mod field;
 pub mod frames;
 pub mod profile;
 pub mod rng;
+pub mod spectra;
 pub mod stats;
 pub mod units;
 
