@@ -33,6 +33,7 @@
 pub mod coupling;
 pub mod error;
 pub mod field;
+pub mod filters;
 pub mod frames;
 pub mod profile;
 pub mod rng;

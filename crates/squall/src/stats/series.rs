@@ -108,6 +108,20 @@ pub fn autocorrelation(x: &[f64], max_lag: usize) -> Result<Vec<f64>> {
     cross_correlation(x, x, max_lag)
 }
 
+/// Bartlett's (1946) large-sample standard error of the sample autocorrelation at lag `k`
+/// of a Gaussian process with theoretical autocorrelation `rho(j)` (`rho(0) = 1`) from `n`
+/// samples: `var r_k ≈ (1/n) Σ_j [ρ_j² + ρ_{j+k}ρ_{j−k} − 4ρ_kρ_jρ_{j−k} + 2ρ_k²ρ_j²]`,
+/// the sum over |j| ≤ `horizon`.
+pub fn bartlett_standard_error(rho: impl Fn(i64) -> f64, k: i64, n: usize, horizon: i64) -> f64 {
+    let rk = rho(k);
+    let mut s = 0.0;
+    for j in -horizon..=horizon {
+        let rj = rho(j);
+        s += rj * rj + rho(j + k) * rho(j - k) - 4.0 * rk * rj * rho(j - k) + 2.0 * rk * rk * rj * rj;
+    }
+    (s.max(0.0) / n as f64).sqrt()
+}
+
 /// Data window for Welch's method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Window {

@@ -1,0 +1,551 @@
+//! Shaping filters: continuous state-space models of the gust spectra and their
+//! discretisation.
+//!
+//! A shaping system is `dx = A x dt + b dW`, `y = C x`, driven by **one** white-noise
+//! source of unit intensity (`E[n(t)n(t')] = δ(t − t')`). Several outputs may share the
+//! source (Robinson & Reid 1990, M1: u_G with r1_G, w_G with p_G), so a system has one `b`
+//! and several output rows.
+//!
+//! Discretisation (model-spec.md §2.3 "Exact discrete time"):
+//! * [`Discretisation::Exact`]: `Φ = e^{AΔt}` and the noise covariance
+//!   `Q = ∫₀^{Δt} e^{Aτ} b bᵀ e^{Aᵀτ} dτ` by Van Loan's method (*IEEE Trans. Autom. Control*
+//!   23(3), 1978): with `M = [[−A, bbᵀ], [0, Aᵀ]]Δt` and `e^M = [[·, F12], [0, F22]]`,
+//!   `Φ = F22ᵀ`, `Q = F22ᵀ F12`. Then `x_{k+1} = Φ x_k + G η_k` with `GGᵀ = Q`, η ~ N(0, I):
+//!   the sampled process has exactly the continuous autocovariance at the sample lags.
+//! * [`Discretisation::Tustin`]: bilinear transform with the noise sampled once per step,
+//!   `x_{k+1} = (I − AΔt/2)⁻¹[(I + AΔt/2) x_k + b √Δt η_k]` (as in Yeager, NASA
+//!   CR-1998-206937); accurate to O((Δt/T)²).
+//!
+//! Retuning (new airspeed, height or step) keeps the state's *normalised* coordinates:
+//! with `P = S Sᵀ` the stationary state covariance (Cholesky), `x' = S' S⁻¹ x`, so a state
+//! that was stationary stays stationary for the new filter — no jump in output variance.
+//! Filters start from a draw of their stationary distribution (no warm-up transient).
+
+use crate::error::{Error, Result};
+use crate::rng::{NoiseRng, standard_normal};
+use nalgebra::{DMatrix, DVector};
+use realfft::num_complex::Complex;
+
+/// A continuous-time shaping system `dx = A x dt + b dW`, `y = C x` (unit-intensity noise).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StateSpace {
+    /// State matrix A (n × n), 1/s.
+    pub a: DMatrix<f64>,
+    /// Noise input b (n).
+    pub b: DVector<f64>,
+    /// Output matrix C (m × n).
+    pub c: DMatrix<f64>,
+}
+
+/// Multiply two polynomials given by ascending coefficients.
+pub fn polymul(p: &[f64], q: &[f64]) -> Vec<f64> {
+    let mut r = vec![0.0; p.len() + q.len() - 1];
+    for (i, a) in p.iter().enumerate() {
+        for (j, b) in q.iter().enumerate() {
+            r[i + j] += a * b;
+        }
+    }
+    r
+}
+
+impl StateSpace {
+    /// Controllable canonical realisation of the strictly proper
+    /// `H(s) = (n0 + n1 s + …)/(d0 + d1 s + … + d_N s^N)` (ascending coefficients).
+    pub fn from_transfer_function(num: &[f64], den: &[f64]) -> Result<Self> {
+        let n = den.len().saturating_sub(1);
+        if n == 0 || num.len() > n || den[n] == 0.0 || den.iter().chain(num).any(|v| !v.is_finite()) {
+            return Err(Error::Invalid(format!(
+                "a shaping filter must be strictly proper with finite coefficients (numerator degree {}, denominator degree {n})",
+                num.len().saturating_sub(1)
+            )));
+        }
+        let dn = den[n];
+        let mut a = DMatrix::zeros(n, n);
+        for i in 0..n - 1 {
+            a[(i, i + 1)] = 1.0;
+        }
+        for j in 0..n {
+            a[(n - 1, j)] = -den[j] / dn;
+        }
+        let mut b = DVector::zeros(n);
+        b[n - 1] = 1.0;
+        let mut c = DMatrix::zeros(1, n);
+        for (j, v) in num.iter().enumerate() {
+            c[(0, j)] = v / dn;
+        }
+        Ok(Self { a, b, c })
+    }
+
+    /// Several systems driven by the **same** noise source: block-diagonal A, stacked b,
+    /// each output reading its own states.
+    pub fn sharing_noise(parts: &[StateSpace]) -> Self {
+        let n: usize = parts.iter().map(|p| p.a.nrows()).sum();
+        let m: usize = parts.iter().map(|p| p.c.nrows()).sum();
+        let mut a = DMatrix::zeros(n, n);
+        let mut b = DVector::zeros(n);
+        let mut c = DMatrix::zeros(m, n);
+        let (mut off, mut row) = (0, 0);
+        for p in parts {
+            let k = p.a.nrows();
+            a.view_mut((off, off), (k, k)).copy_from(&p.a);
+            b.rows_mut(off, k).copy_from(&p.b);
+            c.view_mut((row, off), (p.c.nrows(), k)).copy_from(&p.c);
+            off += k;
+            row += p.c.nrows();
+        }
+        Self { a, b, c }
+    }
+
+    /// Number of states.
+    pub fn states(&self) -> usize {
+        self.a.nrows()
+    }
+
+    /// Stationary state covariance P: `A P + P Aᵀ + b bᵀ = 0` (Kronecker form, LU).
+    pub fn stationary_covariance(&self) -> Result<DMatrix<f64>> {
+        let n = self.states();
+        let i = DMatrix::<f64>::identity(n, n);
+        let k = self.a.kronecker(&i) + i.kronecker(&self.a);
+        let bb = &self.b * self.b.transpose();
+        let rhs = DVector::from_iterator(n * n, bb.iter().map(|v| -v));
+        let sol = k.lu().solve(&rhs).ok_or_else(|| Error::Invalid("shaping filter is not stable (singular Lyapunov equation)".into()))?;
+        let p = DMatrix::from_column_slice(n, n, sol.as_slice());
+        Ok((&p + p.transpose()) * 0.5)
+    }
+
+    /// Stationary output covariance `C P Cᵀ`.
+    pub fn output_covariance(&self) -> Result<DMatrix<f64>> {
+        let p = self.stationary_covariance()?;
+        Ok(&self.c * p * self.c.transpose())
+    }
+
+    /// Frequency response of output `row` at ω (rad/s): `C (jωI − A)⁻¹ b`.
+    pub fn frequency_response(&self, row: usize, omega_rad_s: f64) -> Complex<f64> {
+        let n = self.states();
+        let m = DMatrix::<Complex<f64>>::from_fn(n, n, |i, j| {
+            let d = if i == j { Complex::new(0.0, omega_rad_s) } else { Complex::new(0.0, 0.0) };
+            d - Complex::new(self.a[(i, j)], 0.0)
+        });
+        let b = DVector::<Complex<f64>>::from_fn(n, |i, _| Complex::new(self.b[i], 0.0));
+        let x = m.lu().solve(&b).unwrap_or_else(|| DVector::zeros(n));
+        (0..n).map(|j| x[j] * self.c[(row, j)]).sum()
+    }
+}
+
+/// How a continuous filter is turned into a recursion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Discretisation {
+    /// Matrix exponential + Van Loan noise covariance (exact at the samples).
+    #[default]
+    Exact,
+    /// Bilinear (Tustin) transform, one noise draw per step.
+    Tustin,
+}
+
+/// A discretised shaping system with its state; stepping allocates nothing.
+#[derive(Debug, Clone)]
+pub struct DiscreteShaping {
+    n: usize,
+    r: usize,
+    m: usize,
+    phi: Vec<f64>,
+    g: Vec<f64>,
+    c: Vec<f64>,
+    x: Vec<f64>,
+    xn: Vec<f64>,
+    eta: Vec<f64>,
+    chol_p: DMatrix<f64>,
+    p: DMatrix<f64>,
+    phi_m: DMatrix<f64>,
+}
+
+fn discretise(ss: &StateSpace, dt: f64, method: Discretisation) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
+    let n = ss.states();
+    match method {
+        Discretisation::Exact => {
+            let mut m = DMatrix::zeros(2 * n, 2 * n);
+            m.view_mut((0, 0), (n, n)).copy_from(&(-&ss.a * dt));
+            m.view_mut((0, n), (n, n)).copy_from(&(&ss.b * ss.b.transpose() * dt));
+            m.view_mut((n, n), (n, n)).copy_from(&(ss.a.transpose() * dt));
+            let e = m.exp();
+            let f12 = e.view((0, n), (n, n)).into_owned();
+            let f22 = e.view((n, n), (n, n)).into_owned();
+            let phi = f22.transpose();
+            let q = &phi * f12;
+            let q = (&q + q.transpose()) * 0.5;
+            // G with G Gᵀ = Q from the symmetric eigen-decomposition, dropping directions
+            // below 1e-15 of the largest (below double-precision resolution of Q).
+            let eig = q.symmetric_eigen();
+            let lmax = eig.eigenvalues.iter().cloned().fold(0.0, f64::max);
+            let keep: Vec<usize> = (0..n).filter(|&i| eig.eigenvalues[i] > 1e-15 * lmax).collect();
+            let mut g = DMatrix::zeros(n, keep.len().max(1));
+            for (k, &i) in keep.iter().enumerate() {
+                let s = eig.eigenvalues[i].sqrt();
+                for row in 0..n {
+                    g[(row, k)] = eig.eigenvectors[(row, i)] * s;
+                }
+            }
+            Ok((phi, g))
+        }
+        Discretisation::Tustin => {
+            let i = DMatrix::<f64>::identity(n, n);
+            let left = (&i - &ss.a * (dt / 2.0))
+                .try_inverse()
+                .ok_or_else(|| Error::Invalid("Tustin transform is singular for this step".into()))?;
+            let phi = &left * (&i + &ss.a * (dt / 2.0));
+            let g = &left * &ss.b * dt.sqrt();
+            Ok((phi, DMatrix::from_column_slice(n, 1, g.as_slice())))
+        }
+    }
+}
+
+/// Stationary covariance of `x_{k+1} = Φ x_k + G η_k` by Smith's doubling.
+fn discrete_stationary(phi: &DMatrix<f64>, g: &DMatrix<f64>) -> DMatrix<f64> {
+    let mut a = phi.clone();
+    let mut p = g * g.transpose();
+    for _ in 0..80 {
+        let next = &p + &a * &p * a.transpose();
+        a = &a * &a;
+        let done = a.amax() < 1e-18;
+        p = next;
+        if done {
+            break;
+        }
+    }
+    (&p + p.transpose()) * 0.5
+}
+
+fn cholesky_lower(p: &DMatrix<f64>) -> Result<DMatrix<f64>> {
+    let n = p.nrows();
+    let scale = p.amax().max(f64::MIN_POSITIVE);
+    for jitter in [0.0, 1e-14, 1e-12, 1e-10] {
+        if let Some(c) = (p + DMatrix::<f64>::identity(n, n) * (jitter * scale)).cholesky() {
+            return Ok(c.l());
+        }
+    }
+    Err(Error::Invalid("shaping filter has a singular stationary covariance".into()))
+}
+
+impl DiscreteShaping {
+    /// Discretise `ss` with step `dt_s` (> 0, finite).
+    pub fn new(ss: &StateSpace, dt_s: f64, method: Discretisation) -> Result<Self> {
+        crate::error::require_positive("dt_s", dt_s, "finite and > 0 s")?;
+        let (phi, g) = discretise(ss, dt_s, method)?;
+        let p = match method {
+            Discretisation::Exact => ss.stationary_covariance()?,
+            Discretisation::Tustin => discrete_stationary(&phi, &g),
+        };
+        let chol_p = cholesky_lower(&p)?;
+        let (n, r, m) = (ss.states(), g.ncols(), ss.c.nrows());
+        Ok(Self {
+            n,
+            r,
+            m,
+            phi: row_major(&phi),
+            g: row_major(&g),
+            c: row_major(&ss.c),
+            x: vec![0.0; n],
+            xn: vec![0.0; n],
+            eta: vec![0.0; r],
+            chol_p,
+            p,
+            phi_m: phi,
+        })
+    }
+
+    /// Draw the state from the stationary distribution, `x = S η`.
+    pub fn initialise_stationary(&mut self, rng: &mut NoiseRng) {
+        let z = DVector::from_fn(self.n, |_, _| standard_normal(rng));
+        let x = &self.chol_p * z;
+        self.x.copy_from_slice(x.as_slice());
+    }
+
+    /// Re-discretise for a new system or step, mapping the state through normalised
+    /// coordinates so that its distribution stays stationary (`x' = S' S⁻¹ x`).
+    pub fn retune(&mut self, ss: &StateSpace, dt_s: f64, method: Discretisation) -> Result<()> {
+        let mut next = Self::new(ss, dt_s, method)?;
+        if next.n == self.n {
+            let x = DVector::from_column_slice(&self.x);
+            let z = self.chol_p.solve_lower_triangular(&x).unwrap_or_else(|| DVector::zeros(self.n));
+            let xn = &next.chol_p * z;
+            next.x.copy_from_slice(xn.as_slice());
+        }
+        *self = next;
+        Ok(())
+    }
+
+    /// Advance one step with fresh noise from `rng`. Allocates nothing.
+    #[inline]
+    pub fn step(&mut self, rng: &mut NoiseRng) {
+        for e in self.eta.iter_mut() {
+            *e = standard_normal(rng);
+        }
+        let (n, r) = (self.n, self.r);
+        for i in 0..n {
+            let mut s = 0.0;
+            let prow = &self.phi[i * n..(i + 1) * n];
+            for j in 0..n {
+                s += prow[j] * self.x[j];
+            }
+            let grow = &self.g[i * r..(i + 1) * r];
+            for j in 0..r {
+                s += grow[j] * self.eta[j];
+            }
+            self.xn[i] = s;
+        }
+        std::mem::swap(&mut self.x, &mut self.xn);
+    }
+
+    /// Output `i` for the current state.
+    #[inline]
+    pub fn output(&self, i: usize) -> f64 {
+        let row = &self.c[i * self.n..(i + 1) * self.n];
+        row.iter().zip(&self.x).map(|(a, b)| a * b).sum()
+    }
+
+    /// Number of outputs.
+    pub fn outputs(&self) -> usize {
+        self.m
+    }
+
+    /// Number of normal draws per step.
+    pub fn noise_dimension(&self) -> usize {
+        self.r
+    }
+
+    /// Exact covariance between output `i` at step k and output `j` at step k + `lag` of the
+    /// stationary recursion: `C_j Φ^lag P C_iᵀ`.
+    pub fn autocovariance(&self, i: usize, j: usize, lag: usize) -> f64 {
+        let c = DMatrix::from_row_slice(self.m, self.n, &self.c);
+        let mut pk = self.p.clone();
+        for _ in 0..lag {
+            pk = &self.phi_m * pk;
+        }
+        (c.row(j) * pk * c.row(i).transpose())[(0, 0)]
+    }
+}
+
+fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
+    let mut v = Vec::with_capacity(m.len());
+    for i in 0..m.nrows() {
+        for j in 0..m.ncols() {
+            v.push(m[(i, j)]);
+        }
+    }
+    v
+}
+
+/// Unit-σ transfer functions of the MIL-F-8785C shaping filters for unit-intensity noise
+/// (model-spec.md §2.3, the √π of the spec's intensity-π noise folded into the gain). `t`
+/// is `L/V` (s), `v` the airspeed (m/s), `b` the span (m). Each returns (numerator,
+/// denominator), ascending powers of s.
+pub mod tf {
+    use std::f64::consts::PI;
+
+    /// Dryden u: `√(2T)/(1 + T s)`.
+    pub fn dryden_u(t: f64) -> (Vec<f64>, Vec<f64>) {
+        (vec![(2.0 * t).sqrt()], vec![1.0, t])
+    }
+    /// Dryden v, w: `√T (1 + √3 T s)/(1 + T s)²`.
+    pub fn dryden_vw(t: f64) -> (Vec<f64>, Vec<f64>) {
+        let k = t.sqrt();
+        (vec![k, k * 3f64.sqrt() * t], vec![1.0, 2.0 * t, t * t])
+    }
+    /// von Kármán u, rational approximation (MathWorks Aerospace Blockset):
+    /// `√(2T)(1 + 0.25T s)/(1 + 1.357T s + 0.1987T² s²)` (variance 0.9687 σ²).
+    pub fn von_karman_u(t: f64) -> (Vec<f64>, Vec<f64>) {
+        let k = (2.0 * t).sqrt();
+        (vec![k, k * 0.25 * t], vec![1.0, 1.357 * t, 0.1987 * t * t])
+    }
+    /// von Kármán v, w, rational approximation:
+    /// `√T (1 + 2.7478T s + 0.3398T² s²)/(1 + 2.9958T s + 1.9754T² s² + 0.1539T³ s³)`
+    /// (variance 0.9623 σ²).
+    pub fn von_karman_vw(t: f64) -> (Vec<f64>, Vec<f64>) {
+        let k = t.sqrt();
+        (vec![k, k * 2.7478 * t, k * 0.3398 * t * t], vec![1.0, 2.9958 * t, 1.9754 * t * t, 0.1539 * t * t * t])
+    }
+    /// Dryden p for σw = 1: `√(0.8π/V) (π/(4b))^{1/6} / (Lw^{1/3}(1 + (4b/(πV)) s))`.
+    pub fn roll(v: f64, lw: f64, b: f64) -> (Vec<f64>, Vec<f64>) {
+        let k = (0.8 * PI / v).sqrt() * (PI / (4.0 * b)).powf(1.0 / 6.0) / lw.powf(1.0 / 3.0);
+        (vec![k], vec![1.0, 4.0 * b / (PI * v)])
+    }
+    /// `∓(s/V)/(1 + τ s)` applied to a parent (num, den): q uses sign −1 and
+    /// τ = 4b/(πV) on w; r uses sign +1 and τ = 3b/(πV) on v.
+    pub fn rate_of(parent: (Vec<f64>, Vec<f64>), sign: f64, v: f64, tau: f64) -> (Vec<f64>, Vec<f64>) {
+        let num = super::polymul(&[0.0, sign / v], &parent.0);
+        let den = super::polymul(&[1.0, tau], &parent.1);
+        // drop a leading zero coefficient of the numerator is not needed: ascending order.
+        (num, den)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::stream;
+    use crate::spectra::{Component, Spectra1d, integrate_0_inf};
+    use crate::profile::TurbulenceScales;
+    use std::f64::consts::PI;
+
+    fn ss(tf: (Vec<f64>, Vec<f64>)) -> StateSpace {
+        StateSpace::from_transfer_function(&tf.0, &tf.1).unwrap()
+    }
+
+    /// Check 9: Lyapunov variance of the Dryden filters with unit σ is 1; the u AR(1)
+    /// coefficients at V = 77 m/s, L = 300 m, Δt = 0.02 s are a = 0.99487982 and
+    /// gain 0.10106505.
+    #[test]
+    fn dryden_filters_have_unit_variance_and_the_ar1_coefficients() {
+        let t = 300.0 / 77.0;
+        for f in [tf::dryden_u(t), tf::dryden_vw(t)] {
+            assert!((ss(f).output_covariance().unwrap()[(0, 0)] - 1.0).abs() < 1e-12);
+        }
+        let d = DiscreteShaping::new(&ss(tf::dryden_u(t)), 0.02, Discretisation::Exact).unwrap();
+        let c = d.c[0];
+        assert!((d.phi[0] - 0.99487982).abs() < 1e-8);
+        // output gain per unit normal = c·g
+        assert!(((c * d.g[0]).abs() - 0.10106505).abs() < 1e-8, "{}", c * d.g[0]);
+    }
+
+    /// Check 14: the von Kármán rational approximations: variances 0.9687 and 0.9623 σ²,
+    /// PSD ratios to the exact spectra at ΩL = 0.1, 1, 3, 10.
+    #[test]
+    fn von_karman_approximations() {
+        let (l, v) = (300.0, 77.0);
+        let t = l / v;
+        let u = ss(tf::von_karman_u(t));
+        let w = ss(tf::von_karman_vw(t));
+        assert!((u.output_covariance().unwrap()[(0, 0)] - 0.9687).abs() < 1e-3);
+        assert!((w.output_covariance().unwrap()[(0, 0)] - 0.9623).abs() < 1e-3);
+        let vk = Spectra1d::von_karman(TurbulenceScales::isotropic(1.0, l).unwrap(), 60.0);
+        let ratios_u = [1.0011, 1.0069, 0.9698, 1.0180];
+        let ratios_w = [1.0030, 1.0058, 0.9835, 0.9742];
+        for (k, ol) in [0.1, 1.0, 3.0, 10.0].iter().enumerate() {
+            let om = ol / l; // rad/m
+            let omega = om * v; // rad/s
+            // One-sided temporal PSD per rad/s of a unit-intensity-driven filter: |H|²/π.
+            let s_u = u.frequency_response(0, omega).norm_sqr() / PI;
+            let s_w = w.frequency_response(0, omega).norm_sqr() / PI;
+            let exact_u = vk.psd(Component::U, om) / v;
+            let exact_w = vk.psd(Component::W, om) / v;
+            assert!((s_u / exact_u - ratios_u[k]).abs() < 1e-3, "u at ΩL = {ol}: {}", s_u / exact_u);
+            assert!((s_w / exact_w - ratios_w[k]).abs() < 1e-3, "w at ΩL = {ol}: {}", s_w / exact_w);
+        }
+    }
+
+    /// The filters reproduce the MIL spectra exactly: |H(jω)|²/π = Φ(ω/V)/V for u, w, p, q,
+    /// r, including the shared-noise products for q and r.
+    #[test]
+    fn frequency_responses_equal_the_spectra() {
+        let (l, v, b) = (250.0, 70.0, 59.64);
+        let d = Spectra1d::dryden(TurbulenceScales::isotropic(1.0, l).unwrap(), b);
+        let t = l / v;
+        let cases = [
+            (Component::U, tf::dryden_u(t)),
+            (Component::W, tf::dryden_vw(t)),
+            (Component::P, tf::roll(v, l, b)),
+            (Component::Q, tf::rate_of(tf::dryden_vw(t), -1.0, v, 4.0 * b / (PI * v))),
+            (Component::R, tf::rate_of(tf::dryden_vw(t), 1.0, v, 3.0 * b / (PI * v))),
+        ];
+        for (c, f) in cases {
+            let s = ss(f);
+            for omega in [1e-3, 0.05, 0.3, 1.0, 5.0, 30.0] {
+                let got = s.frequency_response(0, omega).norm_sqr() / PI;
+                let want = d.psd(c, omega / v) / v;
+                assert!((got / want - 1.0).abs() < 1e-10, "{c:?} at ω = {omega}: {got} vs {want}");
+            }
+            // and the Lyapunov variance equals the spectral integral
+            let var = s.output_covariance().unwrap()[(0, 0)];
+            let int = integrate_0_inf(|om| d.psd(c, om));
+            assert!((var / int - 1.0).abs() < 1e-6, "{c:?}: {var} vs {int}");
+        }
+    }
+
+    /// Exact discretisation: the recursion's autocovariance at lag k equals the continuous
+    /// correlation at kΔt (Dryden u: e^{−x/L}; w: (1 − x/2L)e^{−x/L}, x = VkΔt).
+    #[test]
+    fn exact_discretisation_reproduces_the_continuous_correlation() {
+        let (l, v, dt) = (300.0, 77.0, 0.05);
+        let d = Spectra1d::dryden(TurbulenceScales::isotropic(1.0, l).unwrap(), 60.0);
+        for (c, f) in [(Component::U, tf::dryden_u(l / v)), (Component::W, tf::dryden_vw(l / v))] {
+            let f = DiscreteShaping::new(&ss(f), dt, Discretisation::Exact).unwrap();
+            for lag in [0usize, 1, 5, 20, 78, 200] {
+                let want = d.correlation(c, v * dt * lag as f64).unwrap();
+                let got = f.autocovariance(0, 0, lag);
+                assert!((got - want).abs() < 1e-10, "{c:?} lag {lag}: {got} vs {want}");
+            }
+        }
+        // Tustin with noise scaled by √Δt through (I − AΔt/2)⁻¹ keeps the stationary
+        // covariance exactly (Φ P Φᵀ − P = h L(AP + PAᵀ)Lᵀ = −Q), but not the correlation
+        // at non-zero lags: close, not exact.
+        let t = DiscreteShaping::new(&ss(tf::dryden_vw(l / v)), dt, Discretisation::Tustin).unwrap();
+        assert!((t.autocovariance(0, 0, 0) - 1.0).abs() < 1e-12);
+        let want = d.correlation(Component::W, v * dt * 20.0).unwrap();
+        let err = (t.autocovariance(0, 0, 20) - want).abs();
+        assert!(err > 1e-7 && err < 1e-2, "Tustin lag-20 error {err}");
+    }
+
+    /// The same, statistically, from a simulated record (and the stationary start): the
+    /// sample autocorrelation of 2e5 samples is within 4 Bartlett standard errors of the
+    /// theory (the estimator's bias (1 − k/N) is < 5e-4 here and neglected).
+    #[test]
+    fn simulated_record_matches_the_correlation() {
+        let (l, v, dt) = (300.0, 77.0, 0.05);
+        let mut f = DiscreteShaping::new(&ss(tf::dryden_vw(l / v)), dt, Discretisation::Exact).unwrap();
+        let mut rng = stream(11, "filters/test");
+        f.initialise_stationary(&mut rng);
+        let n = 200_000;
+        let x: Vec<f64> = (0..n).map(|_| { f.step(&mut rng); f.output(0) }).collect();
+        let r = crate::stats::autocorrelation(&x, 100).unwrap();
+        let d = Spectra1d::dryden(TurbulenceScales::isotropic(1.0, l).unwrap(), 60.0);
+        let rho = |j: i64| d.correlation(Component::W, v * dt * j as f64).unwrap();
+        let var0 = r[0];
+        // Variance of a Gaussian process's sample variance: (2/N) Σ_j ρ_j² (σ = 1).
+        let sum_rho2: f64 = (-2000..=2000).map(|j| rho(j).powi(2)).sum();
+        let se_var = (2.0 * sum_rho2 / n as f64).sqrt();
+        assert!((var0 - 1.0).abs() < 4.0 * se_var, "variance {var0} (SE {se_var})");
+        for lag in [10usize, 40, 100] {
+            let se = crate::stats::series::bartlett_standard_error(rho, lag as i64, n, 2000);
+            let want = rho(lag as i64);
+            let r = r[lag] / var0;
+            assert!((r - want).abs() < 4.0 * se, "lag {lag}: {r} vs {want} (SE {se})");
+        }
+    }
+
+    /// Retuning keeps a stationary state stationary: the ensemble variance of the output
+    /// right after a change of time constant stays σ² (and jumps if the state were copied
+    /// unmapped).
+    #[test]
+    fn retuning_keeps_the_variance() {
+        let dt = 0.02;
+        let (t1, t2) = (2.0, 6.0);
+        let mut mapped = 0.0;
+        let mut naive = 0.0;
+        let runs = 4000;
+        for k in 0..runs {
+            let mut rng = stream(k, "filters/retune");
+            let mut f = DiscreteShaping::new(&ss(tf::dryden_vw(t1)), dt, Discretisation::Exact).unwrap();
+            f.initialise_stationary(&mut rng);
+            f.step(&mut rng);
+            let x_old = f.x.clone();
+            f.retune(&ss(tf::dryden_vw(t2)), dt, Discretisation::Exact).unwrap();
+            mapped += f.output(0).powi(2);
+            let g = DiscreteShaping::new(&ss(tf::dryden_vw(t2)), dt, Discretisation::Exact).unwrap();
+            let y: f64 = (0..g.n).map(|j| g.c[j] * x_old[j]).sum();
+            naive += y * y;
+        }
+        let (mapped, naive) = (mapped / runs as f64, naive / runs as f64);
+        // SE of a variance estimate from 4000 Gaussian samples: √(2/4000) = 0.022.
+        assert!((mapped - 1.0).abs() < 0.09, "mapped variance {mapped}");
+        assert!((naive - 1.0).abs() > 0.2, "unmapped copy should jump: {naive}");
+    }
+
+    #[test]
+    fn bad_filters_are_rejected() {
+        assert!(StateSpace::from_transfer_function(&[1.0, 1.0], &[1.0, 1.0]).is_err());
+        assert!(StateSpace::from_transfer_function(&[1.0], &[1.0, 0.0]).is_err());
+        assert!(DiscreteShaping::new(&ss(tf::dryden_u(1.0)), 0.0, Discretisation::Exact).is_err());
+        assert!(DiscreteShaping::new(&ss(tf::dryden_u(1.0)), f64::NAN, Discretisation::Exact).is_err());
+    }
+}
