@@ -108,7 +108,10 @@ impl StateSpace {
         let k = self.a.kronecker(&i) + i.kronecker(&self.a);
         let bb = &self.b * self.b.transpose();
         let rhs = DVector::from_iterator(n * n, bb.iter().map(|v| -v));
-        let sol = k.lu().solve(&rhs).ok_or_else(|| Error::Invalid("shaping filter is not stable (singular Lyapunov equation)".into()))?;
+        let sol = k
+            .lu()
+            .solve(&rhs)
+            .ok_or_else(|| Error::Invalid("shaping filter is not stable (singular Lyapunov equation)".into()))?;
         let p = DMatrix::from_column_slice(n, n, sol.as_slice());
         Ok((&p + p.transpose()) * 0.5)
     }
@@ -383,9 +386,9 @@ pub mod tf {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::profile::TurbulenceScales;
     use crate::rng::stream;
     use crate::spectra::{Component, Spectra1d, integrate_0_inf};
-    use crate::profile::TurbulenceScales;
     use std::f64::consts::PI;
 
     fn ss(tf: (Vec<f64>, Vec<f64>)) -> StateSpace {
@@ -496,7 +499,12 @@ mod tests {
         let mut rng = stream(11, "filters/test");
         f.initialise_stationary(&mut rng);
         let n = 200_000;
-        let x: Vec<f64> = (0..n).map(|_| { f.step(&mut rng); f.output(0) }).collect();
+        let x: Vec<f64> = (0..n)
+            .map(|_| {
+                f.step(&mut rng);
+                f.output(0)
+            })
+            .collect();
         let r = crate::stats::autocorrelation(&x, 100).unwrap();
         let d = Spectra1d::dryden(TurbulenceScales::isotropic(1.0, l).unwrap(), 60.0);
         let rho = |j: i64| d.correlation(Component::W, v * dt * j as f64).unwrap();

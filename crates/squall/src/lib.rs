@@ -39,6 +39,7 @@ pub mod profile;
 pub mod rng;
 pub mod spectra;
 pub mod stats;
+pub mod turbulence;
 pub mod units;
 
 pub use error::{Error, Result};

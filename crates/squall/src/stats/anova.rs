@@ -281,7 +281,14 @@ mod tests {
     /// treatments F(3, 15)) give back the printed percentages.
     #[test]
     fn table_2_implied_f_values() {
-        for (f, df1, p) in [(5.6504, 5, 0.4), (1.6889, 3, 21.2), (6.5664, 5, 0.2), (3.9613, 3, 2.9), (4.1091, 5, 1.5), (4.5163, 3, 1.9)] {
+        for (f, df1, p) in [
+            (5.6504, 5, 0.4),
+            (1.6889, 3, 21.2),
+            (6.5664, 5, 0.2),
+            (3.9613, 3, 2.9),
+            (4.1091, 5, 1.5),
+            (4.5163, 3, 1.9),
+        ] {
             let got = f_survival_percent(f, df1, 15).unwrap();
             assert_eq!(format!("{got:.1}"), format!("{p:.1}"), "F({df1},15) = {f}");
         }

@@ -1,0 +1,956 @@
+//! Time-domain turbulence for a simulator frame loop: MIL-F-8785C Dryden and von Kármán
+//! filter models, the modulated model M1, statistical discrete gusts M2, and the patchy
+//! σ(t) modulation of Robinson & Reid (1990) Eqs. 15–17.
+//!
+//! Every model implements [`TurbulenceModel`]: each frame the simulator passes airspeed
+//! (m/s), height above ground (m) and the step (s) and gets a [`GustSample`] — u, v, w
+//! (m/s) and p, q, r (rad/s) along the aircraft's flight path, which the simulator treats
+//! as body-axis gusts (Eqs. 1, 3, 6). Intensities and scales follow the height through a
+//! [`crate::profile::TurbulenceProfile`]. Each noise source draws from its own named
+//! stream of the master seed. A step allocates nothing.
+//!
+//! ## What is the paper's and what is ours
+//! * **M1** (paper: "Modulated Turbulence Model", after Van de Moesdijk, Fokker A161):
+//!   Dryden u, v, w; roll and yaw gust filters; pitch gust by the tail delay of Eq. 17; noise
+//!   shared as stated (u_G with r1_G, w_G with p_G, v_G alone); all outputs multiplied by the
+//!   same σ(t). Van de Moesdijk's p and r filters were not available: p is MIL-F-8785C's,
+//!   r1 the analogous first-order filter on the u source (model-spec.md §2.3 [A]). The
+//!   paper found delay-based pitch gusts unrealistic; [`PitchGust::MilFilter`] switches to
+//!   the MIL q filter.
+//! * **M2** (paper: RAE statistical discrete gusts, Tomlinson TM FS-46 — not available):
+//!   the documented substitute of model-spec.md §2.4 — ramp-plus-exponential-washout
+//!   elements in octave bands of gust length, Poisson arrivals, random sign; variance and
+//!   kurtosis exact by Campbell's theorem. The paper's intermittency F = 0.4 for kurtosis 5
+//!   is mapped as `kurtosis = 3/(1 − F)` (F read as the fraction of time without turbulence;
+//!   Tomlinson's definition could not be checked). p_G and r1_G come from independent w and
+//!   u trains at each wingtip, pitch from Eq. 17.
+//! * **σ(t)** (paper: Eqs. 15–16, Press AGARD 115): `w = σ(t) z(t)` with
+//!   `σ²/σ0² = (1 − c) + c (y1² + … + yn²)/n`, y_i independent unit-variance
+//!   second-order low-pass Gaussian processes (R_yy smooth at 0, Eq. 16). Then
+//!   `kurtosis = 3(1 + 2c²/n)` exactly; n = 3, c = 1 gives the paper's 5 (model-spec.md
+//!   §2.2). Any kurtosis in [3, 9] is reachable.
+
+use crate::error::{Error, Result, require_positive, require_within};
+use crate::filters::{DiscreteShaping, Discretisation, StateSpace, tf};
+use crate::profile::{TurbulenceProfile, TurbulenceScales};
+use crate::rng::{NoiseRng, stream};
+use rand::RngExt;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Gusts at the aircraft for one frame.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct GustSample {
+    /// u_G, longitudinal gust, m/s.
+    pub u_m_s: f64,
+    /// v_G, lateral gust, m/s.
+    pub v_m_s: f64,
+    /// w_G, vertical gust (positive down), m/s.
+    pub w_m_s: f64,
+    /// p_G, roll gust, rad/s.
+    pub p_rad_s: f64,
+    /// q_G, pitch gust, rad/s.
+    pub q_rad_s: f64,
+    /// r_G, yaw gust, rad/s: r1_G (from u) for M1 and M2, MIL's r (from v, r2-like) for the
+    /// Dryden and von Kármán models.
+    pub r_rad_s: f64,
+}
+
+/// A time-domain turbulence generator stepped once per simulator frame.
+pub trait TurbulenceModel: Send {
+    /// Advance by `dt_s` (> 0) at airspeed `airspeed_m_s` (≥ 0) and height `height_m` above
+    /// ground, and return the gusts. Never fails; documented results for degenerate inputs
+    /// (below [`HOLD_AIRSPEED_M_S`] the frozen field is not traversed: the gusts hold).
+    fn step(&mut self, airspeed_m_s: f64, height_m: f64, dt_s: f64) -> GustSample;
+}
+
+/// Below this airspeed (m/s) a frozen turbulence field is not traversed: filter states,
+/// gust trains and the σ(t) modulator hold and the outputs stay constant (the continuous
+/// limit V → 0 of a frozen field; patches are regions of the air mass).
+pub const HOLD_AIRSPEED_M_S: f64 = 0.1;
+
+/// How the pitch gust q_G is produced in M1 and M2.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PitchGust {
+    /// Eq. 17: `q_G = −[w(t) − w(t − l_h/V)]/l_h`, the α_G at the tail delayed by l_h/V
+    /// (the paper's method, found unrealistic by its pilots).
+    #[default]
+    TailDelay,
+    /// MIL-F-8785C q filter on the w source.
+    MilFilter,
+}
+
+/// Settings common to the time-domain models.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TimeDomainSettings {
+    /// Wing span b for the rotary gusts, m (747: 59.64).
+    pub span_m: f64,
+    /// Tail arm l_h for the Eq. 17 delay, m (747: 32.5).
+    pub tail_arm_m: f64,
+    /// Target kurtosis of the σ(t) modulation, within [3, 9] (3 = Gaussian). For M2 it is
+    /// the kurtosis of the gust trains.
+    pub kurtosis: f64,
+    /// Time constant T_σ of the σ(t) generator's second-order filters, s (≫ L/V).
+    pub patch_time_constant_s: f64,
+    /// Filter discretisation.
+    pub discretisation: Discretisation,
+    /// Retune the filters when L/V or b/V changes by more than this fraction.
+    pub retune_tolerance: f64,
+    /// Pitch gust method for M1 and M2.
+    pub pitch_gust: PitchGust,
+}
+
+impl Default for TimeDomainSettings {
+    fn default() -> Self {
+        Self {
+            span_m: 59.64,
+            tail_arm_m: 32.5,
+            kurtosis: 3.0,
+            patch_time_constant_s: 60.0,
+            discretisation: Discretisation::Exact,
+            retune_tolerance: 0.01,
+            pitch_gust: PitchGust::TailDelay,
+        }
+    }
+}
+
+impl TimeDomainSettings {
+    /// Check every field, naming the first bad one.
+    pub fn validate(&self) -> Result<()> {
+        require_positive("span_m", self.span_m, "finite and > 0 m")?;
+        require_positive("tail_arm_m", self.tail_arm_m, "finite and > 0 m")?;
+        require_within("kurtosis", self.kurtosis, 3.0, 9.0, "within [3, 9] (3 = Gaussian)")?;
+        require_positive("patch_time_constant_s", self.patch_time_constant_s, "finite and > 0 s")?;
+        require_within("retune_tolerance", self.retune_tolerance, 0.0, 0.5, "within [0, 0.5]")?;
+        Ok(())
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// σ(t) modulation, Eqs. 15–16
+// ---------------------------------------------------------------------------------------
+
+/// The patchy-turbulence modulator: a slowly varying factor `m(t) = σ(t)/σ0` with
+/// `E m² = 1` and `3 E m⁴/(E m²)² = kurtosis` (module docs).
+#[derive(Debug, Clone)]
+pub struct PatchModulator {
+    n: usize,
+    c: f64,
+    filters: Vec<DiscreteShaping>,
+    rngs: Vec<NoiseRng>,
+    dt_s: f64,
+    time_constant_s: f64,
+    method: Discretisation,
+}
+
+impl PatchModulator {
+    /// Number of squared processes n and weight c for a kurtosis K ∈ [3, 9]:
+    /// `K = 3(1 + 2c²/n)` with c ≤ 1 (so σ² ≥ 0).
+    pub fn chi_parameters(kurtosis: f64) -> Result<(usize, f64)> {
+        require_within("kurtosis", kurtosis, 3.0, 9.0, "within [3, 9] (3 = Gaussian)")?;
+        let excess = kurtosis / 3.0 - 1.0; // = 2c²/n
+        if excess == 0.0 {
+            return Ok((3, 0.0));
+        }
+        let n = ((2.0 / excess + 1e-9).floor() as usize).clamp(1, 3);
+        Ok((n, (n as f64 * excess / 2.0).sqrt().min(1.0)))
+    }
+
+    /// A modulator for `kurtosis` with filter time constant `time_constant_s`, drawing
+    /// from streams `"{prefix}/sigma/1"` … of `seed`.
+    pub fn new(
+        kurtosis: f64,
+        time_constant_s: f64,
+        dt_s: f64,
+        method: Discretisation,
+        seed: u64,
+        prefix: &str,
+    ) -> Result<Self> {
+        let (n, c) = Self::chi_parameters(kurtosis)?;
+        require_positive("patch_time_constant_s", time_constant_s, "finite and > 0 s")?;
+        let ss = Self::shaping(time_constant_s)?;
+        let mut filters = Vec::with_capacity(n);
+        let mut rngs = Vec::with_capacity(n);
+        for i in 0..n {
+            let mut rng = stream(seed, &format!("{prefix}/sigma/{}", i + 1));
+            let mut f = DiscreteShaping::new(&ss, dt_s, method)?;
+            f.initialise_stationary(&mut rng);
+            filters.push(f);
+            rngs.push(rng);
+        }
+        Ok(Self { n, c, filters, rngs, dt_s, time_constant_s, method })
+    }
+
+    /// Unit-variance `y` filter `2√T/(1 + T s)²`, `R_yy(τ) = (1 + |τ|/T) e^{−|τ|/T}`.
+    fn shaping(t: f64) -> Result<StateSpace> {
+        StateSpace::from_transfer_function(&[2.0 * t.sqrt()], &[1.0, 2.0 * t, t * t])
+    }
+
+    /// The current factor `m = σ(t)/σ0`.
+    #[inline]
+    pub fn factor(&self) -> f64 {
+        if self.c == 0.0 {
+            return 1.0;
+        }
+        let s: f64 = self.filters.iter().map(|f| f.output(0).powi(2)).sum::<f64>() / self.n as f64;
+        ((1.0 - self.c) + self.c * s).max(0.0).sqrt()
+    }
+
+    /// Advance by `dt_s` (retuning if the step changed) and return the new factor.
+    pub fn step(&mut self, dt_s: f64) -> f64 {
+        if self.c == 0.0 {
+            return 1.0;
+        }
+        if dt_s != self.dt_s {
+            if let Ok(ss) = Self::shaping(self.time_constant_s) {
+                for f in &mut self.filters {
+                    let _ = f.retune(&ss, dt_s, self.method);
+                }
+            }
+            self.dt_s = dt_s;
+        }
+        for (f, r) in self.filters.iter_mut().zip(&mut self.rngs) {
+            f.step(r);
+        }
+        self.factor()
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Shaping-filter groups (one noise source each)
+// ---------------------------------------------------------------------------------------
+
+/// Which σ multiplies an output of a group.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Sigma {
+    U,
+    V,
+    W,
+}
+
+/// Which [`GustSample`] field an output feeds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Slot {
+    U,
+    V,
+    W,
+    P,
+    Q,
+    R,
+}
+
+/// An output of a filter group: its transfer function (unit σ) and where it goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Out {
+    DrydenU,
+    DrydenV,
+    DrydenW,
+    VonKarmanU,
+    VonKarmanV,
+    VonKarmanW,
+    /// MIL p on σw, L_w.
+    Roll,
+    /// r1 [A]: first-order filter on the u source, scale L_u, σu.
+    YawFromU,
+    /// MIL q from w (family from the flag).
+    PitchFromW(bool),
+    /// MIL r from v (family from the flag).
+    YawFromV(bool),
+}
+
+impl Out {
+    fn slot_sigma(self) -> (Slot, Sigma) {
+        match self {
+            Out::DrydenU | Out::VonKarmanU => (Slot::U, Sigma::U),
+            Out::DrydenV | Out::VonKarmanV => (Slot::V, Sigma::V),
+            Out::DrydenW | Out::VonKarmanW => (Slot::W, Sigma::W),
+            Out::Roll => (Slot::P, Sigma::W),
+            Out::YawFromU => (Slot::R, Sigma::U),
+            Out::PitchFromW(_) => (Slot::Q, Sigma::W),
+            Out::YawFromV(_) => (Slot::R, Sigma::V),
+        }
+    }
+
+    /// (num, den) for unit σ at airspeed v with scales l = [Lu, Lv, Lw] and span b, and
+    /// the variance normalisation of the von Kármán approximations.
+    fn transfer(self, v: f64, l: [f64; 3], b: f64) -> (Vec<f64>, Vec<f64>) {
+        let (tu, tv, tw) = (l[0] / v, l[1] / v, l[2] / v);
+        let vk_u = |t| normalised(tf::von_karman_u(t));
+        let vk_vw = |t| normalised(tf::von_karman_vw(t));
+        match self {
+            Out::DrydenU => tf::dryden_u(tu),
+            Out::DrydenV => tf::dryden_vw(tv),
+            Out::DrydenW => tf::dryden_vw(tw),
+            Out::VonKarmanU => vk_u(tu),
+            Out::VonKarmanV => vk_vw(tv),
+            Out::VonKarmanW => vk_vw(tw),
+            Out::Roll => tf::roll(v, l[2], b),
+            Out::YawFromU => tf::roll(v, l[0], b),
+            Out::PitchFromW(vk) => {
+                let parent = if vk { vk_vw(tw) } else { tf::dryden_vw(tw) };
+                tf::rate_of(parent, -1.0, v, 4.0 * b / (PI * v))
+            }
+            Out::YawFromV(vk) => {
+                let parent = if vk { vk_vw(tv) } else { tf::dryden_vw(tv) };
+                tf::rate_of(parent, 1.0, v, 3.0 * b / (PI * v))
+            }
+        }
+    }
+}
+
+/// Scale a von Kármán rational approximation to unit variance (its raw variance is
+/// 0.9687 for u and 0.9623 for v, w; model-spec.md §2.6): keeps σ exact, raises the PSD by
+/// ≈ 3–4 %.
+fn normalised(f: (Vec<f64>, Vec<f64>)) -> (Vec<f64>, Vec<f64>) {
+    let var = StateSpace::from_transfer_function(&f.0, &f.1)
+        .and_then(|s| s.output_covariance())
+        .map(|c| c[(0, 0)])
+        .unwrap_or(1.0);
+    let k = 1.0 / var.sqrt();
+    (f.0.iter().map(|x| x * k).collect(), f.1)
+}
+
+/// Stationary variance of one output of the MIL models' filters as implemented (σ and
+/// scales from `scales`, airspeed `airspeed_m_s`, span `span_m`), from the Lyapunov
+/// equation of the shaping filter. Equals [`crate::spectra::Spectra1d::variance`] for the
+/// Dryden filters; for von Kármán it includes the rational approximation's error (u, v, w
+/// exact after normalisation; q and r a few per cent low, because the approximations
+/// under-represent the high frequencies that the rate filters weight by Ω²).
+pub fn mil_filter_variance(
+    von_karman: bool,
+    c: crate::spectra::Component,
+    scales: &TurbulenceScales,
+    airspeed_m_s: f64,
+    span_m: f64,
+) -> Result<f64> {
+    use crate::spectra::Component as C;
+    let out = match (c, von_karman) {
+        (C::U, false) => Out::DrydenU,
+        (C::V, false) => Out::DrydenV,
+        (C::W, false) => Out::DrydenW,
+        (C::U, true) => Out::VonKarmanU,
+        (C::V, true) => Out::VonKarmanV,
+        (C::W, true) => Out::VonKarmanW,
+        (C::P, _) => Out::Roll,
+        (C::Q, vk) => Out::PitchFromW(vk),
+        (C::R, vk) => Out::YawFromV(vk),
+    };
+    let ss = group_system(&[out], airspeed_m_s, scales.lengths_m(), span_m)?;
+    let sigma = match out.slot_sigma().1 {
+        Sigma::U => scales.sigma_u_m_s,
+        Sigma::V => scales.sigma_v_m_s,
+        Sigma::W => scales.sigma_w_m_s,
+    };
+    Ok(ss.output_covariance()?[(0, 0)] * sigma * sigma)
+}
+
+#[derive(Debug, Clone)]
+struct FilterGroup {
+    outs: Vec<Out>,
+    filter: DiscreteShaping,
+    rng: NoiseRng,
+}
+
+fn group_system(outs: &[Out], v: f64, l: [f64; 3], b: f64) -> Result<StateSpace> {
+    let parts: Result<Vec<StateSpace>> = outs
+        .iter()
+        .map(|o| {
+            let (n, d) = o.transfer(v, l, b);
+            StateSpace::from_transfer_function(&n, &d)
+        })
+        .collect();
+    Ok(StateSpace::sharing_noise(&parts?))
+}
+
+/// The tuning point of a filter bank: airspeed, scales, span and step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Tuning {
+    v: f64,
+    l: [f64; 3],
+    dt: f64,
+}
+
+impl Tuning {
+    fn needs_retune(&self, v: f64, l: [f64; 3], dt: f64, tol: f64) -> bool {
+        if dt != self.dt {
+            return true;
+        }
+        let rel = |a: f64, b: f64| ((a - b) / b).abs() > tol;
+        // time constants L/V and b/V
+        rel(v, self.v) || (0..3).any(|i| rel(l[i] / v, self.l[i] / self.v))
+    }
+}
+
+/// A bank of filter groups with retuning, producing a unit-σ-scaled sample.
+#[derive(Debug, Clone)]
+struct FilterBank {
+    groups: Vec<FilterGroup>,
+    tuning: Tuning,
+    settings: TimeDomainSettings,
+}
+
+impl FilterBank {
+    fn new(
+        layout: &[(&str, Vec<Out>)],
+        scales: &TurbulenceScales,
+        v: f64,
+        dt: f64,
+        settings: TimeDomainSettings,
+        seed: u64,
+    ) -> Result<Self> {
+        let v = v.max(HOLD_AIRSPEED_M_S);
+        let l = scales.lengths_m();
+        let mut groups = Vec::with_capacity(layout.len());
+        for (name, outs) in layout {
+            let ss = group_system(outs, v, l, settings.span_m)?;
+            let mut rng = stream(seed, name);
+            let mut filter = DiscreteShaping::new(&ss, dt, settings.discretisation)?;
+            filter.initialise_stationary(&mut rng);
+            groups.push(FilterGroup { outs: outs.clone(), filter, rng });
+        }
+        Ok(Self { groups, tuning: Tuning { v, l, dt }, settings })
+    }
+
+    /// Advance and write σ-scaled outputs into `g` (only the slots this bank owns).
+    fn step(&mut self, v: f64, scales: &TurbulenceScales, dt: f64, g: &mut GustSample) {
+        let l = scales.lengths_m();
+        let moving = v >= HOLD_AIRSPEED_M_S && dt > 0.0;
+        if moving && self.tuning.needs_retune(v, l, dt, self.settings.retune_tolerance) {
+            for grp in &mut self.groups {
+                if let Ok(ss) = group_system(&grp.outs, v, l, self.settings.span_m) {
+                    // A failed retune (impossible for valid inputs) keeps the old filter.
+                    let _ = grp.filter.retune(&ss, dt, self.settings.discretisation);
+                }
+            }
+            self.tuning = Tuning { v, l, dt };
+        }
+        for grp in &mut self.groups {
+            if moving {
+                grp.filter.step(&mut grp.rng);
+            }
+            for (i, o) in grp.outs.iter().enumerate() {
+                let (slot, sig) = o.slot_sigma();
+                let s = match sig {
+                    Sigma::U => scales.sigma_u_m_s,
+                    Sigma::V => scales.sigma_v_m_s,
+                    Sigma::W => scales.sigma_w_m_s,
+                };
+                let y = s * grp.filter.output(i);
+                match slot {
+                    Slot::U => g.u_m_s = y,
+                    Slot::V => g.v_m_s = y,
+                    Slot::W => g.w_m_s = y,
+                    Slot::P => g.p_rad_s = y,
+                    Slot::Q => g.q_rad_s = y,
+                    Slot::R => g.r_rad_s = y,
+                }
+            }
+        }
+    }
+}
+
+fn check_step_inputs(scales: &TurbulenceScales, airspeed_m_s: f64, dt_s: f64) -> Result<()> {
+    require_within("airspeed_m_s", airspeed_m_s, 0.0, 1e4, "finite, within [0, 1e4] m/s")?;
+    require_positive("dt_s", dt_s, "finite and > 0 s")?;
+    for (name, v) in
+        [("sigma_u_m_s", scales.sigma_u_m_s), ("sigma_v_m_s", scales.sigma_v_m_s), ("sigma_w_m_s", scales.sigma_w_m_s)]
+    {
+        crate::error::require_non_negative(name, v, "finite and ≥ 0 m/s")?;
+    }
+    for (name, v) in
+        [("length_u_m", scales.length_u_m), ("length_v_m", scales.length_v_m), ("length_w_m", scales.length_w_m)]
+    {
+        require_positive(name, v, "finite and > 0 m")?;
+    }
+    Ok(())
+}
+
+/// Sanitise per-frame inputs so that a NaN or negative value from a host can never poison
+/// the state: NaN airspeed → hold, non-positive or NaN step → no advance.
+#[inline]
+fn sanitise(v: f64, dt: f64) -> (f64, f64) {
+    let v = if v.is_finite() { v.max(0.0) } else { 0.0 };
+    let dt = if dt.is_finite() && dt > 0.0 { dt } else { 0.0 };
+    (v, dt)
+}
+
+// ---------------------------------------------------------------------------------------
+// MIL-F-8785C Dryden / von Kármán model
+// ---------------------------------------------------------------------------------------
+
+/// The MIL-F-8785C continuous turbulence model with Dryden or von Kármán filters:
+/// independent noise sources for u, v, w and p (streams `mil/u`, `mil/v`, `mil/w`,
+/// `mil/p`); q from w and r from v share their parents' sources; optional σ(t) patchiness.
+pub struct MilTurbulence<P: TurbulenceProfile> {
+    profile: P,
+    bank: FilterBank,
+    modulator: PatchModulator,
+}
+
+impl<P: TurbulenceProfile> MilTurbulence<P> {
+    /// Dryden (`von_karman = false`) or von Kármán filters, intensities from `profile`,
+    /// starting at `airspeed_m_s`, `height_m` with step `dt_s`.
+    pub fn new(
+        von_karman: bool,
+        profile: P,
+        settings: TimeDomainSettings,
+        airspeed_m_s: f64,
+        height_m: f64,
+        dt_s: f64,
+        seed: u64,
+    ) -> Result<Self> {
+        settings.validate()?;
+        let scales = profile.at_height(height_m);
+        check_step_inputs(&scales, airspeed_m_s, dt_s)?;
+        let (u, v, w) = if von_karman {
+            (Out::VonKarmanU, Out::VonKarmanV, Out::VonKarmanW)
+        } else {
+            (Out::DrydenU, Out::DrydenV, Out::DrydenW)
+        };
+        let layout = [
+            ("mil/u", vec![u]),
+            ("mil/v", vec![v, Out::YawFromV(von_karman)]),
+            ("mil/w", vec![w, Out::PitchFromW(von_karman)]),
+            ("mil/p", vec![Out::Roll]),
+        ];
+        let bank = FilterBank::new(&layout, &scales, airspeed_m_s, dt_s, settings, seed)?;
+        let modulator = PatchModulator::new(
+            settings.kurtosis,
+            settings.patch_time_constant_s,
+            dt_s,
+            settings.discretisation,
+            seed,
+            "mil",
+        )?;
+        Ok(Self { profile, bank, modulator })
+    }
+}
+
+impl<P: TurbulenceProfile> TurbulenceModel for MilTurbulence<P> {
+    fn step(&mut self, airspeed_m_s: f64, height_m: f64, dt_s: f64) -> GustSample {
+        let (v, dt) = sanitise(airspeed_m_s, dt_s);
+        let scales = self.profile.at_height(height_m);
+        let mut g = GustSample::default();
+        self.bank.step(v, &scales, dt, &mut g);
+        let m = if dt > 0.0 && v >= HOLD_AIRSPEED_M_S { self.modulator.step(dt) } else { self.modulator.factor() };
+        scale(&mut g, m);
+        g
+    }
+}
+
+fn scale(g: &mut GustSample, m: f64) {
+    g.u_m_s *= m;
+    g.v_m_s *= m;
+    g.w_m_s *= m;
+    g.p_rad_s *= m;
+    g.q_rad_s *= m;
+    g.r_rad_s *= m;
+}
+
+// ---------------------------------------------------------------------------------------
+// Eq. 17 tail delay
+// ---------------------------------------------------------------------------------------
+
+/// A fixed-capacity history of w for the Eq. 17 pitch gust, linear interpolation between
+/// samples. The delay `l_h/V` is capped at the history length (documented: with 8192 frames
+/// of history, V ≥ l_h/(8192 Δt), e.g. ≥ 4 m/s at 1 kHz for the 747).
+#[derive(Debug, Clone)]
+struct DelayLine {
+    w: Vec<f64>,
+    t: Vec<f64>,
+    head: usize,
+    len: usize,
+    now: f64,
+}
+
+impl DelayLine {
+    const CAPACITY: usize = 8192;
+
+    fn new() -> Self {
+        Self { w: vec![0.0; Self::CAPACITY], t: vec![0.0; Self::CAPACITY], head: 0, len: 0, now: 0.0 }
+    }
+
+    fn push(&mut self, dt: f64, w: f64) {
+        self.now += dt;
+        self.head = (self.head + 1) % Self::CAPACITY;
+        self.w[self.head] = w;
+        self.t[self.head] = self.now;
+        self.len = (self.len + 1).min(Self::CAPACITY);
+    }
+
+    /// w at `now − delay`, linearly interpolated; the oldest sample beyond the history.
+    fn at_delay(&self, delay: f64) -> f64 {
+        if self.len == 0 {
+            return 0.0;
+        }
+        let target = self.now - delay;
+        let mut i = self.head;
+        for _ in 0..self.len - 1 {
+            let j = (i + Self::CAPACITY - 1) % Self::CAPACITY;
+            if self.t[j] <= target {
+                let (t0, t1) = (self.t[j], self.t[i]);
+                let s = if t1 > t0 { (target - t0) / (t1 - t0) } else { 0.0 };
+                return self.w[j] + s * (self.w[i] - self.w[j]);
+            }
+            i = j;
+        }
+        self.w[i]
+    }
+}
+
+/// Eq. 17 pitch gust from the delay line: `q_G = −[w(t) − w(t − l_h/V)]/l_h`.
+fn tail_delay_q(line: &DelayLine, w_now: f64, v: f64, l_h: f64) -> f64 {
+    if v < HOLD_AIRSPEED_M_S {
+        return 0.0;
+    }
+    -(w_now - line.at_delay(l_h / v)) / l_h
+}
+
+// ---------------------------------------------------------------------------------------
+// M1, the modulated model
+// ---------------------------------------------------------------------------------------
+
+/// M1, Robinson & Reid's modulated turbulence model (module docs): Dryden u, v, w, p and
+/// r1 with shared noise (streams `m1/u-r1`, `m1/w-p`, `m1/v`), q by Eq. 17 (or the MIL
+/// filter), all outputs multiplied by one σ(t) (streams `m1/sigma/*`).
+pub struct M1<P: TurbulenceProfile> {
+    profile: P,
+    bank: FilterBank,
+    modulator: PatchModulator,
+    delay: DelayLine,
+    settings: TimeDomainSettings,
+}
+
+impl<P: TurbulenceProfile> M1<P> {
+    /// Build M1; `settings.kurtosis` defaults to 3 in [`TimeDomainSettings::default`] —
+    /// the paper used 5.
+    pub fn new(
+        profile: P,
+        settings: TimeDomainSettings,
+        airspeed_m_s: f64,
+        height_m: f64,
+        dt_s: f64,
+        seed: u64,
+    ) -> Result<Self> {
+        settings.validate()?;
+        let scales = profile.at_height(height_m);
+        check_step_inputs(&scales, airspeed_m_s, dt_s)?;
+        let mut w_group = vec![Out::DrydenW, Out::Roll];
+        if settings.pitch_gust == PitchGust::MilFilter {
+            w_group.push(Out::PitchFromW(false));
+        }
+        let layout =
+            [("m1/u-r1", vec![Out::DrydenU, Out::YawFromU]), ("m1/w-p", w_group), ("m1/v", vec![Out::DrydenV])];
+        let bank = FilterBank::new(&layout, &scales, airspeed_m_s, dt_s, settings, seed)?;
+        let modulator = PatchModulator::new(
+            settings.kurtosis,
+            settings.patch_time_constant_s,
+            dt_s,
+            settings.discretisation,
+            seed,
+            "m1",
+        )?;
+        Ok(Self { profile, bank, modulator, delay: DelayLine::new(), settings })
+    }
+}
+
+impl<P: TurbulenceProfile> TurbulenceModel for M1<P> {
+    fn step(&mut self, airspeed_m_s: f64, height_m: f64, dt_s: f64) -> GustSample {
+        let (v, dt) = sanitise(airspeed_m_s, dt_s);
+        let scales = self.profile.at_height(height_m);
+        let mut g = GustSample::default();
+        self.bank.step(v, &scales, dt, &mut g);
+        let m = if dt > 0.0 && v >= HOLD_AIRSPEED_M_S { self.modulator.step(dt) } else { self.modulator.factor() };
+        scale(&mut g, m);
+        if self.settings.pitch_gust == PitchGust::TailDelay {
+            if dt > 0.0 {
+                self.delay.push(dt, g.w_m_s);
+            }
+            g.q_rad_s = tail_delay_q(&self.delay, g.w_m_s, v, self.settings.tail_arm_m);
+        }
+        g
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// M2, statistical discrete gusts
+// ---------------------------------------------------------------------------------------
+
+/// Gust lengths of the SDG bands as multiples of the component's length scale L:
+/// octaves from L/32 to 2L [A].
+pub const SDG_BAND_LENGTHS_OVER_L: [f64; 7] = [1.0 / 32.0, 1.0 / 16.0, 1.0 / 8.0, 0.25, 0.5, 1.0, 2.0];
+
+/// The ramp-and-washout element per unit amplitude, over distance s (m) from its start,
+/// gust length H (ramp length = washout length = H): `s/H` on [0, H], `e^{−(s−H)/H}` after.
+pub fn sdg_element(s_m: f64, gust_length_m: f64) -> f64 {
+    if s_m < 0.0 {
+        0.0
+    } else if s_m <= gust_length_m {
+        s_m / gust_length_m
+    } else {
+        (-(s_m - gust_length_m) / gust_length_m).exp()
+    }
+}
+
+/// Campbell-theorem calibration of the SDG trains (model-spec.md §2.4): with ramp =
+/// washout = H_j, `∫g² = (5/6)H_j`, `∫g⁴ = 0.45 H_j`. Band amplitudes
+/// `A_j = a σ (H_j/L)^{1/3}` and arrival rates per metre `ν_j = c/H_j` (equal coverage)
+/// give `var = c a² σ² (5/6) Σh^{2/3}` and excess kurtosis
+/// `0.45 Σh^{4/3}/(c (5/6)² (Σh^{2/3})²)`; solving for `c` and `a` sets both exactly.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SdgCalibration {
+    /// Coverage `c = ν_j H_j` (mean number of gusts of a band starting within one length).
+    pub coverage: f64,
+    /// Amplitude factor `a` (per unit σ).
+    pub amplitude: f64,
+}
+
+impl SdgCalibration {
+    /// Calibrate for kurtosis K > 3 (and ≤ 9).
+    pub fn for_kurtosis(kurtosis: f64) -> Result<Self> {
+        if !(kurtosis > 3.0 && kurtosis <= 9.0) {
+            return Err(Error::OutOfRange {
+                name: "kurtosis",
+                value: kurtosis,
+                allowed: "within (3, 9] for discrete gusts",
+            });
+        }
+        let s23: f64 = SDG_BAND_LENGTHS_OVER_L.iter().map(|h| h.powf(2.0 / 3.0)).sum();
+        let s43: f64 = SDG_BAND_LENGTHS_OVER_L.iter().map(|h| h.powf(4.0 / 3.0)).sum();
+        let coverage = 0.45 * s43 / ((kurtosis - 3.0) * (25.0 / 36.0) * s23 * s23);
+        let amplitude = (1.0 / (coverage * (5.0 / 6.0) * s23)).sqrt();
+        Ok(Self { coverage, amplitude })
+    }
+
+    /// Intermittency F ↔ kurtosis: `K = 3/(1 − F)` (module docs; F = 0.4 ↔ K = 5).
+    pub fn kurtosis_from_intermittency(f: f64) -> Result<f64> {
+        require_within("intermittency", f, 0.0, 2.0 / 3.0, "within (0, 2/3] (kurtosis 3/(1 − F) ≤ 9)")?;
+        if f == 0.0 {
+            return Err(Error::OutOfRange { name: "intermittency", value: f, allowed: "within (0, 2/3]" });
+        }
+        Ok(3.0 / (1.0 - f))
+    }
+
+    /// Theoretical variance per unit σ² (= 1 by construction) and kurtosis of a train.
+    pub fn moments(&self) -> (f64, f64) {
+        let s23: f64 = SDG_BAND_LENGTHS_OVER_L.iter().map(|h| h.powf(2.0 / 3.0)).sum();
+        let s43: f64 = SDG_BAND_LENGTHS_OVER_L.iter().map(|h| h.powf(4.0 / 3.0)).sum();
+        let a2 = self.amplitude * self.amplitude;
+        let var = self.coverage * a2 * (5.0 / 6.0) * s23;
+        let k4 = self.coverage * a2 * a2 * 0.45 * s43;
+        (var, 3.0 + k4 / (var * var))
+    }
+}
+
+const SDG_RAMP_CAPACITY: usize = 16;
+
+/// One band of a gust train: ramps in progress (fixed capacity FIFO) and the summed
+/// washout of finished gusts.
+#[derive(Debug, Clone)]
+struct SdgBand {
+    ramp_start: [f64; SDG_RAMP_CAPACITY],
+    ramp_amp: [f64; SDG_RAMP_CAPACITY],
+    ramp_len: [f64; SDG_RAMP_CAPACITY],
+    head: usize,
+    count: usize,
+    washout: f64,
+    next_arrival: f64,
+    /// `e^{−ds/H}` for the last (ds, H), recomputed only when either changes.
+    decay_key: (f64, f64),
+    decay: f64,
+}
+
+/// A unit-σ SDG gust train along the flight path (distance domain, so airspeed changes and
+/// V → 0 are exact: the train is a frozen spatial pattern).
+#[derive(Debug, Clone)]
+struct SdgTrain {
+    bands: [SdgBand; 7],
+    rng: NoiseRng,
+    distance: f64,
+    calibration: SdgCalibration,
+    /// Band amplitudes per unit σ, `a (H_j/L)^{1/3}`.
+    amps: [f64; 7],
+    /// Gusts dropped because a band's ramp FIFO was full (probability ~1e-30 per gust).
+    dropped: u64,
+}
+
+impl SdgTrain {
+    fn new(seed: u64, name: &str, calibration: SdgCalibration, length_scale_m: f64) -> Self {
+        let mut rng = stream(seed, name);
+        let bands = std::array::from_fn(|j| {
+            let h = SDG_BAND_LENGTHS_OVER_L[j] * length_scale_m;
+            let rate = calibration.coverage / h;
+            // Start in statistical equilibrium: pre-existing washout from gusts that began
+            // before s = 0 is approximated by running the band over 40 lengths below.
+            let next = -40.0 * h + exp_draw(&mut rng) / rate;
+            SdgBand {
+                ramp_start: [0.0; SDG_RAMP_CAPACITY],
+                ramp_amp: [0.0; SDG_RAMP_CAPACITY],
+                ramp_len: [0.0; SDG_RAMP_CAPACITY],
+                head: 0,
+                count: 0,
+                washout: 0.0,
+                next_arrival: next,
+                decay_key: (f64::NAN, f64::NAN),
+                decay: 1.0,
+            }
+        });
+        let amps = std::array::from_fn(|j| calibration.amplitude * SDG_BAND_LENGTHS_OVER_L[j].powf(1.0 / 3.0));
+        let mut t = Self { bands, rng, distance: -40.0 * 2.0 * length_scale_m, calibration, amps, dropped: 0 };
+        // Warm up over the longest band's 40 lengths, in steps of the shortest gust length
+        // so the ramp buffers never hold more than a few gusts.
+        let step = SDG_BAND_LENGTHS_OVER_L[0] * length_scale_m;
+        while t.distance < 0.0 {
+            let ds = step.min(-t.distance);
+            t.advance(ds, length_scale_m);
+        }
+        t
+    }
+
+    /// Advance by `ds` metres with the current scale `l` and return the unit-σ value.
+    fn advance(&mut self, ds: f64, l: f64) -> f64 {
+        let s_new = self.distance + ds;
+        let mut total = 0.0;
+        for (j, band) in self.bands.iter_mut().enumerate() {
+            let h = SDG_BAND_LENGTHS_OVER_L[j] * l;
+            let rate = self.calibration.coverage / h;
+            let amp = self.amps[j];
+            // washout decay over the step
+            if band.decay_key != (ds, h) {
+                band.decay_key = (ds, h);
+                band.decay = (-ds / h).exp();
+            }
+            band.washout *= band.decay;
+            // spawn arrivals within (s, s_new]
+            while band.next_arrival <= s_new {
+                let sign = if self.rng.random::<bool>() { amp } else { -amp };
+                if band.count < SDG_RAMP_CAPACITY {
+                    let k = (band.head + band.count) % SDG_RAMP_CAPACITY;
+                    band.ramp_start[k] = band.next_arrival;
+                    band.ramp_amp[k] = sign;
+                    band.ramp_len[k] = h;
+                    band.count += 1;
+                } else {
+                    self.dropped += 1;
+                }
+                band.next_arrival += exp_draw(&mut self.rng) / rate;
+            }
+            // retire finished ramps into the washout (FIFO: starts are ordered)
+            while band.count > 0 {
+                let k = band.head;
+                let end = band.ramp_start[k] + band.ramp_len[k];
+                if end > s_new {
+                    break;
+                }
+                band.washout += band.ramp_amp[k] * (-(s_new - end) / band.ramp_len[k]).exp();
+                band.head = (band.head + 1) % SDG_RAMP_CAPACITY;
+                band.count -= 1;
+            }
+            let mut ramps = 0.0;
+            for i in 0..band.count {
+                let k = (band.head + i) % SDG_RAMP_CAPACITY;
+                ramps += band.ramp_amp[k] * (s_new - band.ramp_start[k]) / band.ramp_len[k];
+            }
+            total += band.washout + ramps;
+        }
+        self.distance = s_new;
+        total
+    }
+}
+
+fn exp_draw(rng: &mut NoiseRng) -> f64 {
+    // Inverse transform of a uniform in (0, 1].
+    let u: f64 = 1.0 - rng.random::<f64>();
+    -u.ln()
+}
+
+/// M2, statistical discrete gusts (module docs): seven independent unit-σ trains
+/// (streams `sdg/u`, `sdg/v`, `sdg/w`, `sdg/u-left`, `sdg/u-right`, `sdg/w-left`,
+/// `sdg/w-right`) scaled by σ(h); `p_G = (w_R − w_L)/b`, `r1_G = −(u_R − u_L)/b`; q by
+/// Eq. 17 or the finite difference of the w train over the tail arm.
+pub struct StatisticalDiscreteGusts<P: TurbulenceProfile> {
+    profile: P,
+    trains: [SdgTrain; 7],
+    delay: DelayLine,
+    settings: TimeDomainSettings,
+}
+
+impl<P: TurbulenceProfile> StatisticalDiscreteGusts<P> {
+    /// Build M2 for `settings.kurtosis` (> 3; the paper's F = 0.4 is kurtosis 5).
+    pub fn new(profile: P, settings: TimeDomainSettings, height_m: f64, seed: u64) -> Result<Self> {
+        settings.validate()?;
+        let cal = SdgCalibration::for_kurtosis(settings.kurtosis)?;
+        let scales = profile.at_height(height_m);
+        check_step_inputs(&scales, 0.0, 1.0)?;
+        let names = ["sdg/u", "sdg/v", "sdg/w", "sdg/u-left", "sdg/u-right", "sdg/w-left", "sdg/w-right"];
+        let l = [0, 1, 2, 0, 0, 2, 2].map(|i| scales.lengths_m()[i]);
+        let trains = std::array::from_fn(|i| SdgTrain::new(seed, names[i], cal, l[i]));
+        Ok(Self { profile, trains, delay: DelayLine::new(), settings })
+    }
+
+    /// The calibration in use.
+    pub fn calibration(&self) -> SdgCalibration {
+        self.trains[0].calibration
+    }
+
+    /// Gusts dropped by full ramp buffers so far (expected 0).
+    pub fn dropped_gusts(&self) -> u64 {
+        self.trains.iter().map(|t| t.dropped).sum()
+    }
+}
+
+impl<P: TurbulenceProfile> TurbulenceModel for StatisticalDiscreteGusts<P> {
+    fn step(&mut self, airspeed_m_s: f64, height_m: f64, dt_s: f64) -> GustSample {
+        let (v, dt) = sanitise(airspeed_m_s, dt_s);
+        let s = self.profile.at_height(height_m);
+        let ds = if v >= HOLD_AIRSPEED_M_S { v * dt } else { 0.0 };
+        let l = s.lengths_m();
+        let mut x = [0.0; 7];
+        for (i, t) in self.trains.iter_mut().enumerate() {
+            let li = l[[0, 1, 2, 0, 0, 2, 2][i]];
+            x[i] = t.advance(ds, li);
+        }
+        let b = self.settings.span_m;
+        let mut g = GustSample {
+            u_m_s: s.sigma_u_m_s * x[0],
+            v_m_s: s.sigma_v_m_s * x[1],
+            w_m_s: s.sigma_w_m_s * x[2],
+            p_rad_s: s.sigma_w_m_s * (x[6] - x[5]) / b,
+            q_rad_s: 0.0,
+            r_rad_s: -s.sigma_u_m_s * (x[4] - x[3]) / b,
+        };
+        if dt > 0.0 {
+            self.delay.push(dt, g.w_m_s);
+        }
+        g.q_rad_s = match self.settings.pitch_gust {
+            PitchGust::TailDelay | PitchGust::MilFilter => {
+                tail_delay_q(&self.delay, g.w_m_s, v, self.settings.tail_arm_m)
+            }
+        };
+        g
+    }
+}
+
+/// A profile that is either fixed, MIL-F-8785C or ESDU 85020 (for configuration files and
+/// the CLI, without dynamic dispatch).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Intensity {
+    /// Fixed σ and L.
+    Fixed(TurbulenceScales),
+    /// MIL-F-8785C versus height.
+    Mil(crate::profile::MilF8785c),
+    /// ESDU 85020 versus height.
+    Esdu(crate::profile::Esdu85020),
+}
+
+impl TurbulenceProfile for Intensity {
+    #[inline]
+    fn at_height(&self, h_m: f64) -> TurbulenceScales {
+        match self {
+            Intensity::Fixed(s) => *s,
+            Intensity::Mil(m) => m.at_height(h_m),
+            Intensity::Esdu(e) => e.at_height(h_m),
+        }
+    }
+}

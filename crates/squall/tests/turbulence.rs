@@ -1,0 +1,372 @@
+//! Statistical acceptance of the time-domain turbulence models (issue 3), with fixed
+//! seeds and tolerances derived from the record length (each derivation is written next to
+//! its assertion).
+//!
+//! Standard errors used:
+//! * sample variance of a Gaussian process: `SE = sqrt(∫₀^∞ S(f)² df / (N Δt))` with S the
+//!   one-sided PSD per Hz (Parseval form of `var(ĉ₀) = (2/N) Σ_k R_k²`);
+//! * sample autocorrelation: Bartlett's formula (`stats::series::bartlett_standard_error`);
+//! * Welch band means: `1/sqrt(bins × segments × 0.5)` relative (Hann, 50 % overlap,
+//!   conservatively counting each segment as half an independent χ²₂ estimate);
+//! * replicated records: the t-statistic of independent seeds.
+
+use squall::filters::{StateSpace, tf};
+use squall::profile::TurbulenceScales;
+use squall::spectra::{Component, Spectra1d, integrate_0_inf, temporal_psd_per_hz};
+use squall::stats::{Moments, Window, autocorrelation, cross_correlation, welch_psd};
+use squall::turbulence::{
+    GustSample, M1, MilTurbulence, PatchModulator, PitchGust, SdgCalibration, StatisticalDiscreteGusts,
+    TimeDomainSettings, TurbulenceModel, mil_filter_variance,
+};
+
+const V: f64 = 77.0;
+const B: f64 = 59.64;
+
+fn scales() -> TurbulenceScales {
+    TurbulenceScales {
+        sigma_u_m_s: 2.0,
+        sigma_v_m_s: 1.6,
+        sigma_w_m_s: 1.3,
+        length_u_m: 300.0,
+        length_v_m: 220.0,
+        length_w_m: 150.0,
+    }
+}
+
+fn record(model: &mut dyn TurbulenceModel, n: usize, dt: f64) -> Vec<GustSample> {
+    (0..n).map(|_| model.step(V, 300.0, dt)).collect()
+}
+
+fn series(r: &[GustSample], c: Component) -> Vec<f64> {
+    r.iter()
+        .map(|g| match c {
+            Component::U => g.u_m_s,
+            Component::V => g.v_m_s,
+            Component::W => g.w_m_s,
+            Component::P => g.p_rad_s,
+            Component::Q => g.q_rad_s,
+            Component::R => g.r_rad_s,
+        })
+        .collect()
+}
+
+/// One-sided temporal PSD per Hz including aliasing of the sampled process (exact
+/// discretisation samples the continuous process, whose spectrum folds at f_s/2).
+fn theory_psd(sp: &Spectra1d, c: Component, f: f64, dt: f64) -> f64 {
+    let fs = 1.0 / dt;
+    let s = |f: f64| temporal_psd_per_hz(|om| sp.psd(c, om), V, f.abs());
+    (1..=20).map(|k| s(f + k as f64 * fs) + s(f - k as f64 * fs)).sum::<f64>() + s(f)
+}
+
+fn variance_se(sp: &Spectra1d, c: Component, n: usize, dt: f64) -> f64 {
+    let int = integrate_0_inf(|f| temporal_psd_per_hz(|om| sp.psd(c, om), V, f).powi(2));
+    (int / (n as f64 * dt)).sqrt()
+}
+
+/// Dryden and von Kármán models: variances of u, v, w, p, q, r against σ² and the closed
+/// forms of model-spec.md §2.3; Welch PSD within ±10 % per octave over the two decades
+/// 0.1 ≤ ΩL ≤ 10 of each component (where the von Kármán rational filters are documented
+/// to hold, model-spec.md §2.6); autocorrelation against f and g.
+#[test]
+fn mil_models_match_their_spectra() {
+    // Exact discretisation samples the continuous process, so a coarse step loses nothing
+    // at the samples; 2^21 steps of 0.2 s = 4.2e5 s resolve ΩL = 0.1 for L = 300 m.
+    let dt = 0.2;
+    let n = 1 << 21;
+    for von_karman in [false, true] {
+        let settings = TimeDomainSettings::default();
+        let mut m = MilTurbulence::new(von_karman, scales(), settings, V, 300.0, dt, 2024).unwrap();
+        let r = record(&mut m, n, dt);
+        let sp = if von_karman { Spectra1d::von_karman(scales(), B) } else { Spectra1d::dryden(scales(), B) };
+        for c in [Component::U, Component::V, Component::W, Component::P, Component::Q, Component::R] {
+            let x = series(&r, c);
+            let var = Moments::of(&x).unwrap().variance;
+            // The simulated variance must be the filter's (within 4 SE) …
+            let implemented = mil_filter_variance(von_karman, c, &scales(), V, B).unwrap();
+            let se = variance_se(&sp, c, n, dt);
+            let name = if von_karman { "vK" } else { "Dryden" };
+            assert!(
+                (var - implemented).abs() < 4.0 * se,
+                "{name} {c:?}: variance {var} vs filter {implemented} (SE {se})"
+            );
+            // … and the filter's the theory's: exactly for Dryden and for the normalised
+            // von Kármán u, v, w; the von Kármán q and r inherit the rational
+            // approximation's high-frequency deficit (−4.4 % for q, −7.4 % for r from the Lyapunov
+            // variances at these scales; bound 10 %).
+            let want = sp.variance(c);
+            let approx = if von_karman && matches!(c, Component::Q | Component::R) { 0.10 } else { 1e-6 };
+            assert!(
+                ((implemented - want) / want).abs() < approx,
+                "{name} {c:?}: filter {implemented} vs theory {want}"
+            );
+        }
+        // Welch PSD per octave over 0.1 ≤ ΩL ≤ 10, i.e. f from 0.1 V/(2πL) to 100× that.
+        for c in [Component::U, Component::V, Component::W] {
+            let x = series(&r, c);
+            let seg = 1 << 13;
+            let p = welch_psd(&x, 1.0 / dt, seg, seg / 2, Window::Hann).unwrap();
+            let l = scales().lengths_m()[c as usize];
+            let f0 = 0.1 * V / (2.0 * std::f64::consts::PI * l);
+            let mut f_lo = f0;
+            while f_lo < 100.0 * f0 * (1.0 - 1e-9) {
+                let f_hi = (2.0 * f_lo).min(100.0 * f0);
+                let (est, bins) = p.band_mean(f_lo, f_hi);
+                let th: f64 = p
+                    .frequencies_hz
+                    .iter()
+                    .filter(|f| **f >= f_lo && **f < f_hi)
+                    .map(|f| theory_psd(&sp, c, *f, dt))
+                    .sum::<f64>()
+                    / bins as f64;
+                let rel_se = 1.0 / (bins as f64 * p.segments as f64 * 0.5).sqrt();
+                let ratio = est / th;
+                // Required ±10 %; the statistical SE is ≤ 3.3 % (asserted below), and the
+                // von Kármán rational filters deviate by up to +5 % after variance
+                // normalisation (model-spec.md §2.6 ratios ÷ 0.9687 or 0.9623).
+                assert!((ratio - 1.0).abs() < 0.10, "{von_karman} {c:?} band {f_lo:.3}–{f_hi:.3} Hz: ratio {ratio:.4}");
+                assert!(3.0 * rel_se < 0.10, "band too narrow for a ±10 % test: SE {rel_se}");
+                f_lo = f_hi;
+            }
+        }
+        // Autocorrelation against the closed forms (Dryden exact; von Kármán's rational
+        // filters only approximately: a documented 0.03 absolute allowance).
+        for c in [Component::U, Component::W] {
+            let x = series(&r, c);
+            let l = if c == Component::U { 300.0 } else { 150.0 };
+            let max_lag = (3.0 * l / (V * dt)) as usize;
+            let ac = autocorrelation(&x, max_lag).unwrap();
+            let rho = |j: i64| sp.correlation(c, V * dt * j as f64).unwrap();
+            for frac in [0.5, 1.0, 2.0] {
+                let k = (frac * l / (V * dt)).round() as i64;
+                let se = squall::stats::series::bartlett_standard_error(rho, k, n, 4 * max_lag as i64);
+                let got = ac[k as usize] / ac[0];
+                let allow = if von_karman { 0.03 } else { 0.0 };
+                assert!(
+                    (got - rho(k)).abs() < 4.0 * se + allow,
+                    "{von_karman} {c:?} lag {k}: {got} vs {} (SE {se})",
+                    rho(k)
+                );
+            }
+        }
+    }
+}
+
+/// Patchy turbulence: kurtosis 5 ± 0.3 on a long record; the spectrum is kept (PSD of the
+/// modulated w over the unmodulated z from the same seed, normalised by the realised mean
+/// of σ², within ±5 % per octave over two decades); the variance stays σ².
+#[test]
+fn patchy_modulation_gives_kurtosis_5_and_keeps_the_spectrum() {
+    let dt = 0.1;
+    let n = 4_000_000; // 4e5 s
+    let mut s = TimeDomainSettings { kurtosis: 5.0, patch_time_constant_s: 20.0, ..TimeDomainSettings::default() };
+    let mut m = MilTurbulence::new(false, scales(), s, V, 300.0, dt, 77).unwrap();
+    s.kurtosis = 3.0;
+    let mut z = MilTurbulence::new(false, scales(), s, V, 300.0, dt, 77).unwrap();
+    let (mut w, mut wz) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    for _ in 0..n {
+        w.push(m.step(V, 300.0, dt).w_m_s);
+        wz.push(z.step(V, 300.0, dt).w_m_s);
+    }
+    let mw = Moments::of(&w).unwrap();
+    // SE of the kurtosis for this record: dominated by the slow σ²; with n_p ≈ T/(2.5 T_σ)
+    // = 8000 effective patches and var(s²)/E[s²]² = 3.2 for χ²₃/3, SE ≈ 5·√(3.2/8000)
+    // = 0.10, so ±0.3 is 3 SE.
+    assert!((mw.kurtosis - 5.0).abs() < 0.3, "kurtosis {}", mw.kurtosis);
+    let ratio_var = mw.variance / Moments::of(&wz).unwrap().variance;
+    // realised mean of σ²/σ0²: E = 1, SE ≈ √(2/3 / 8000) = 0.009 → 4 SE
+    assert!((ratio_var - 1.0).abs() < 0.04, "variance ratio {ratio_var}");
+    let seg = 4096;
+    let pw = welch_psd(&w, 1.0 / dt, seg, seg / 2, Window::Hann).unwrap();
+    let pz = welch_psd(&wz, 1.0 / dt, seg, seg / 2, Window::Hann).unwrap();
+    let mut f = 0.03;
+    while f < 3.0 - 1e-9 {
+        let (a, _) = pw.band_mean(f, 2.0 * f);
+        let (b, _) = pz.band_mean(f, 2.0 * f);
+        let r = a / b / ratio_var;
+        assert!((r - 1.0).abs() < 0.05, "PSD ratio in {f:.3}–{:.3} Hz: {r:.4}", 2.0 * f);
+        f *= 2.0;
+    }
+}
+
+/// The modulator's construction is exact: E m⁴/(E m²)² = K/3 for K = 4, 5, 7 (check 7:
+/// 5/3 for χ²₃/3), tested on independent samples (one draw every 10 T_σ).
+#[test]
+fn modulator_moments_are_exact() {
+    for k in [4.0, 5.0, 7.0] {
+        let (n, c) = PatchModulator::chi_parameters(k).unwrap();
+        assert!((3.0 * (1.0 + 2.0 * c * c / n as f64) - k).abs() < 1e-12);
+        let mut m = PatchModulator::new(k, 1.0, 1.0, squall::filters::Discretisation::Exact, 5, "t").unwrap();
+        let samples: Vec<f64> = (0..200_000).map(|_| m.step(10.0).powi(2)).collect();
+        let mean = samples.iter().sum::<f64>() / samples.len() as f64;
+        let m2 = samples.iter().map(|s| s * s).sum::<f64>() / samples.len() as f64;
+        let ratio = m2 / (mean * mean);
+        // SE of a ratio of moments from 2e5 independent draws: ≤ 0.02 for K ≤ 7.
+        assert!((ratio - k / 3.0).abs() < 0.08, "K = {k}: {ratio}");
+        assert!((mean - 1.0).abs() < 0.02);
+    }
+    assert_eq!(PatchModulator::chi_parameters(5.0).unwrap(), (3, 1.0));
+    assert!(PatchModulator::chi_parameters(2.9).is_err());
+    assert!(PatchModulator::chi_parameters(9.5).is_err());
+}
+
+/// M1's shared-noise structure: u with r (one source) and w with p (one source) are
+/// correlated as the shared filters predict; u, v and w groups are mutually uncorrelated.
+#[test]
+fn m1_shared_noise_structure() {
+    let dt = 0.05;
+    let n = 1 << 20;
+    let settings = TimeDomainSettings { pitch_gust: PitchGust::TailDelay, ..TimeDomainSettings::default() };
+    let mut m = M1::new(scales(), settings, V, 300.0, dt, 9).unwrap();
+    let r = record(&mut m, n, dt);
+    let get = |c| series(&r, c);
+    let (u, v, w, p, q, rr) = (
+        get(Component::U),
+        get(Component::V),
+        get(Component::W),
+        get(Component::P),
+        get(Component::Q),
+        get(Component::R),
+    );
+    let corr0 = |a: &[f64], b: &[f64]| {
+        let c = cross_correlation(a, b, 0).unwrap()[0];
+        c / (Moments::of(a).unwrap().variance * Moments::of(b).unwrap().variance).sqrt()
+    };
+    // SE of r_xy(0) for independent series: √((1/N) Σ_k ρ_xx(k) ρ_yy(k)), from the sample
+    // autocorrelations summed to 20 integral scales.
+    let se_indep = |a: &[f64], b: &[f64]| {
+        let k = 2000;
+        let ra = autocorrelation(a, k).unwrap();
+        let rb = autocorrelation(b, k).unwrap();
+        let s: f64 = (1..=k).map(|i| 2.0 * ra[i] / ra[0] * rb[i] / rb[0]).sum::<f64>() + 1.0;
+        (s.abs() / n as f64).sqrt()
+    };
+    // Expected correlations from the shared-noise systems' joint stationary covariance.
+    let expected = |a: (Vec<f64>, Vec<f64>), b: (Vec<f64>, Vec<f64>)| {
+        let sa = StateSpace::from_transfer_function(&a.0, &a.1).unwrap();
+        let sb = StateSpace::from_transfer_function(&b.0, &b.1).unwrap();
+        let c = StateSpace::sharing_noise(&[sa, sb]).output_covariance().unwrap();
+        c[(0, 1)] / (c[(0, 0)] * c[(1, 1)]).sqrt()
+    };
+    let s = scales();
+    let rho_ur = expected(tf::dryden_u(s.length_u_m / V), tf::roll(V, s.length_u_m, B));
+    let rho_wp = expected(tf::dryden_vw(s.length_w_m / V), tf::roll(V, s.length_w_m, B));
+    assert!(rho_ur > 0.3 && rho_wp > 0.2, "the shared sources must correlate: {rho_ur}, {rho_wp}");
+    for (a, b, want, name) in [(&u, &rr, rho_ur, "u-r"), (&w, &p, rho_wp, "w-p")] {
+        let got = corr0(a, b);
+        // Correlated pair: Bartlett adds ρ_xy terms; bound the SE by twice the
+        // independent-series value.
+        let se = 2.0 * se_indep(a, b);
+        assert!((got - want).abs() < 4.0 * se, "{name}: {got} vs {want} (SE {se})");
+    }
+    for (a, b, name) in [
+        (&u, &v, "u-v"),
+        (&u, &w, "u-w"),
+        (&v, &w, "v-w"),
+        (&u, &p, "u-p"),
+        (&rr, &w, "r-w"),
+        (&rr, &p, "r-p"),
+        (&v, &p, "v-p"),
+        (&v, &rr, "v-r"),
+        (&u, &q, "u-q"),
+        (&v, &q, "v-q"),
+    ] {
+        let got = corr0(a, b);
+        let se = se_indep(a, b);
+        assert!(got.abs() < 4.0 * se, "{name}: {got} should be 0 (SE {se})");
+    }
+    // q from the tail delay is w differenced over l_h/V: strongly tied to w's derivative.
+    assert!(Moments::of(&q).unwrap().variance > 0.0);
+}
+
+/// Eq. 17: M1's pitch gust equals −[w(t) − w(t − l_h/V)]/l_h sample by sample when the
+/// delay is a whole number of steps.
+#[test]
+fn m1_tail_delay_pitch_gust() {
+    let lh = 32.5;
+    let dt = lh / V / 10.0; // delay = 10 steps exactly
+    let settings = TimeDomainSettings { tail_arm_m: lh, ..TimeDomainSettings::default() };
+    let mut m = M1::new(scales(), settings, V, 300.0, dt, 3).unwrap();
+    let r: Vec<GustSample> = (0..500).map(|_| m.step(V, 300.0, dt)).collect();
+    for k in 10..500 {
+        let want = -(r[k].w_m_s - r[k - 10].w_m_s) / lh;
+        assert!((r[k].q_rad_s - want).abs() < 1e-9 * (1.0 + want.abs()), "step {k}");
+    }
+}
+
+/// M2 (statistical discrete gusts): Campbell's theorem gives variance σ² and kurtosis K
+/// exactly; 12 replicated records of 3e7 m each, t-test at 4 standard errors of the
+/// replicate mean.
+#[test]
+fn sdg_variance_and_kurtosis_follow_campbell() {
+    let k = SdgCalibration::kurtosis_from_intermittency(0.4).unwrap();
+    assert!((k - 5.0).abs() < 1e-12);
+    let cal = SdgCalibration::for_kurtosis(k).unwrap();
+    let (var1, kurt) = cal.moments();
+    assert!((var1 - 1.0).abs() < 1e-12 && (kurt - 5.0).abs() < 1e-12);
+    let settings = TimeDomainSettings { kurtosis: 5.0, ..TimeDomainSettings::default() };
+    let dt = 0.2;
+    let n = 2_000_000; // 4e5 s at 77 m/s ≈ 3e7 m
+    let (mut vars, mut kurts) = (Vec::new(), Vec::new());
+    for seed in 0..12 {
+        let mut m = StatisticalDiscreteGusts::new(scales(), settings, 300.0, seed).unwrap();
+        let w: Vec<f64> = (0..n).map(|_| m.step(V, 300.0, dt).w_m_s).collect();
+        assert_eq!(m.dropped_gusts(), 0);
+        let mo = Moments::of(&w).unwrap();
+        vars.push(mo.variance / 1.3f64.powi(2));
+        kurts.push(mo.kurtosis);
+    }
+    let t = |xs: &[f64], want: f64| {
+        let m = Moments::of(xs).unwrap();
+        let se = (m.sample_variance() / xs.len() as f64).sqrt();
+        (m.mean, se, (m.mean - want).abs() / se)
+    };
+    let (mv, sev, tv) = t(&vars, 1.0);
+    let (mk, sek, tk) = t(&kurts, 5.0);
+    assert!(tv < 4.0 && sev < 0.05, "variance/σ² {mv} ± {sev}");
+    assert!(tk < 4.0 && sek < 0.2, "kurtosis {mk} ± {sek}");
+}
+
+/// Inputs from a host that are degenerate never produce NaN: zero airspeed holds the
+/// gusts, NaN inputs are sanitised.
+#[test]
+fn degenerate_inputs_are_documented_not_nan() {
+    let settings = TimeDomainSettings { kurtosis: 5.0, ..TimeDomainSettings::default() };
+    let mut models: Vec<Box<dyn TurbulenceModel>> = vec![
+        Box::new(MilTurbulence::new(false, scales(), settings, 0.0, 300.0, 0.02, 1).unwrap()),
+        Box::new(M1::new(scales(), settings, 0.0, 300.0, 0.02, 1).unwrap()),
+        Box::new(StatisticalDiscreteGusts::new(scales(), settings, 300.0, 1).unwrap()),
+    ];
+    for m in models.iter_mut() {
+        let a = m.step(0.0, 300.0, 0.02);
+        let b = m.step(0.0, 300.0, 0.02);
+        assert_eq!((a.u_m_s, a.v_m_s, a.w_m_s, a.p_rad_s), (b.u_m_s, b.v_m_s, b.w_m_s, b.p_rad_s));
+        for (v, h, dt) in [
+            (f64::NAN, 300.0, 0.02),
+            (77.0, f64::NAN, 0.02),
+            (77.0, 300.0, f64::NAN),
+            (-5.0, 300.0, 0.02),
+            (77.0, 300.0, 0.0),
+        ] {
+            let g = m.step(v, h, dt);
+            for x in [g.u_m_s, g.v_m_s, g.w_m_s, g.p_rad_s, g.q_rad_s, g.r_rad_s] {
+                assert!(x.is_finite(), "{v} {h} {dt}: {g:?}");
+            }
+        }
+    }
+    assert!(MilTurbulence::new(false, scales(), settings, -1.0, 300.0, 0.02, 1).is_err());
+    assert!(MilTurbulence::new(false, scales(), settings, 77.0, 300.0, 0.0, 1).is_err());
+    let bad = TimeDomainSettings { kurtosis: 2.0, ..settings };
+    assert!(M1::new(scales(), bad, 77.0, 300.0, 0.02, 1).is_err());
+}
+
+/// Same seed, same bits; different seed, different numbers.
+#[test]
+fn reproducible() {
+    let s = TimeDomainSettings { kurtosis: 5.0, ..TimeDomainSettings::default() };
+    let run = |seed| {
+        let mut m = M1::new(scales(), s, V, 300.0, 0.02, seed).unwrap();
+        (0..1000).map(|_| m.step(V, 300.0, 0.02).u_m_s.to_bits()).collect::<Vec<u64>>()
+    };
+    assert_eq!(run(4), run(4));
+    assert_ne!(run(4), run(5));
+}
