@@ -954,3 +954,106 @@ impl TurbulenceProfile for Intensity {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------
+// Theoretical spectra of the models (verification oracles)
+// ---------------------------------------------------------------------------------------
+
+/// The four time-domain models.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TimeDomainKind {
+    /// MIL-F-8785C Dryden filters.
+    Dryden,
+    /// MIL-F-8785C von Kármán (rational filter approximations).
+    VonKarman,
+    /// Robinson & Reid's M1.
+    M1,
+    /// Statistical discrete gusts (M2).
+    Sdg,
+}
+
+/// Fourier transform of the unit SDG element of length H at wavenumber Ω (rad/m):
+/// `ĝ = [e^{−iΩH}(1 + iΩH) − 1]/(HΩ²) + H e^{−iΩH}/(1 + iΩH)` (ĝ(0) = 1.5 H).
+pub fn sdg_element_transform(omega_rad_m: f64, gust_length_m: f64) -> realfft::num_complex::Complex<f64> {
+    use realfft::num_complex::Complex;
+    let h = gust_length_m;
+    let k = omega_rad_m;
+    if (k * h).abs() < 1e-6 {
+        return Complex::new(1.5 * h, -k * h * h * (1.0 / 3.0 + 1.0));
+    }
+    let e = Complex::new(0.0, -k * h).exp();
+    let ikh = Complex::new(0.0, k * h);
+    (e * (Complex::new(1.0, 0.0) + ikh) - 1.0) / (h * k * k) + e * h / (Complex::new(1.0, 0.0) + ikh)
+}
+
+/// One-sided spatial PSD per rad/m of a unit-σ SDG train with length scale `l`
+/// (Campbell: `Φ(Ω) = Σ_j ν_j A_j² |ĝ_j(Ω)|²/π`).
+pub fn sdg_unit_psd(cal: &SdgCalibration, l: f64, omega_rad_m: f64) -> f64 {
+    SDG_BAND_LENGTHS_OVER_L
+        .iter()
+        .map(|hl| {
+            let h = hl * l;
+            let nu = cal.coverage / h;
+            let a2 = (cal.amplitude * hl.powf(1.0 / 3.0)).powi(2);
+            nu * a2 * sdg_element_transform(omega_rad_m, h).norm_sqr() / PI
+        })
+        .sum()
+}
+
+/// The theoretical one-sided temporal PSD per Hz of component `c` of a model at airspeed
+/// `airspeed_m_s` (continuous process, no aliasing): the target spectra (exact von Kármán
+/// for the von Kármán model, so plots show the rational filters' error), the [A] r1 filter
+/// and the Eq. 17 delay for M1 (`|1 − e^{−iωτ}|² Φ_w / l_h²`, τ = l_h/V), Campbell's PSD
+/// for the discrete gusts. σ(t) modulation leaves these unchanged (Eq. 15).
+pub fn model_psd_per_hz(
+    kind: TimeDomainKind,
+    c: crate::spectra::Component,
+    scales: &TurbulenceScales,
+    settings: &TimeDomainSettings,
+    airspeed_m_s: f64,
+    f_hz: f64,
+) -> Result<f64> {
+    use crate::spectra::{Component as C, Spectra1d, temporal_psd_per_hz};
+    let v = airspeed_m_s;
+    let b = settings.span_m;
+    let lh = settings.tail_arm_m;
+    let omega = 2.0 * PI * f_hz;
+    let delay_q = |phi_w: &dyn Fn(f64) -> f64| {
+        let tau = lh / v;
+        2.0 * (1.0 - (omega * tau).cos()) / (lh * lh) * temporal_psd_per_hz(phi_w, v, f_hz)
+    };
+    let yaw_from_u = |om: f64| {
+        let (su, lu) = (scales.sigma_u_m_s, scales.length_u_m);
+        (su * su / lu) * 0.8 * (PI * lu / (4.0 * b)).powf(1.0 / 3.0) / (1.0 + (4.0 * b * om / PI).powi(2))
+    };
+    Ok(match kind {
+        TimeDomainKind::Dryden => temporal_psd_per_hz(|om| Spectra1d::dryden(*scales, b).psd(c, om), v, f_hz),
+        TimeDomainKind::VonKarman => temporal_psd_per_hz(|om| Spectra1d::von_karman(*scales, b).psd(c, om), v, f_hz),
+        TimeDomainKind::M1 => {
+            let d = Spectra1d::dryden(*scales, b);
+            match (c, settings.pitch_gust) {
+                (C::R, _) => temporal_psd_per_hz(yaw_from_u, v, f_hz),
+                (C::Q, PitchGust::TailDelay) => delay_q(&|om| d.psd(C::W, om)),
+                _ => temporal_psd_per_hz(|om| d.psd(c, om), v, f_hz),
+            }
+        }
+        TimeDomainKind::Sdg => {
+            let cal = SdgCalibration::for_kurtosis(settings.kurtosis)?;
+            let unit = |l: f64, om: f64| sdg_unit_psd(&cal, l, om);
+            let s = scales;
+            match c {
+                C::U => temporal_psd_per_hz(|om| s.sigma_u_m_s.powi(2) * unit(s.length_u_m, om), v, f_hz),
+                C::V => temporal_psd_per_hz(|om| s.sigma_v_m_s.powi(2) * unit(s.length_v_m, om), v, f_hz),
+                C::W => temporal_psd_per_hz(|om| s.sigma_w_m_s.powi(2) * unit(s.length_w_m, om), v, f_hz),
+                C::P => {
+                    temporal_psd_per_hz(|om| 2.0 * s.sigma_w_m_s.powi(2) * unit(s.length_w_m, om) / (b * b), v, f_hz)
+                }
+                C::R => {
+                    temporal_psd_per_hz(|om| 2.0 * s.sigma_u_m_s.powi(2) * unit(s.length_u_m, om) / (b * b), v, f_hz)
+                }
+                C::Q => delay_q(&|om| s.sigma_w_m_s.powi(2) * unit(s.length_w_m, om)),
+            }
+        }
+    })
+}

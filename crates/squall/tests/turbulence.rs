@@ -370,3 +370,56 @@ fn reproducible() {
     assert_eq!(run(4), run(4));
     assert_ne!(run(4), run(5));
 }
+
+/// The SDG element transform integrates to the element's moments: ĝ(0) = ∫g = 1.5H and
+/// (Parseval) ∫₀^∞|ĝ|²dΩ = π∫g² = (5/6)πH; the Campbell PSD integrates to σ² = 1.
+#[test]
+fn sdg_spectrum_is_consistent_with_campbell() {
+    use squall::turbulence::{sdg_element_transform, sdg_unit_psd};
+    let h = 40.0;
+    assert!((sdg_element_transform(0.0, h).re - 60.0).abs() < 1e-9);
+    let parseval = integrate_0_inf(|om| sdg_element_transform(om, h).norm_sqr());
+    assert!((parseval / (5.0 / 6.0 * std::f64::consts::PI * h) - 1.0).abs() < 1e-5, "{parseval}");
+    let cal = SdgCalibration::for_kurtosis(5.0).unwrap();
+    let var = integrate_0_inf(|om| sdg_unit_psd(&cal, 300.0, om));
+    assert!((var - 1.0).abs() < 1e-5, "{var}");
+}
+
+/// M2's measured PSD follows Campbell's PSD per octave over 0.1 ≤ ΩL ≤ 10: the trains
+/// are strongly non-Gaussian, so the Welch scatter is not the Gaussian one; the band SE
+/// comes from 8 disjoint sub-record estimates (t-test at 4 SE).
+#[test]
+fn sdg_psd_follows_campbell() {
+    use squall::turbulence::{TimeDomainKind, model_psd_per_hz};
+    let settings = TimeDomainSettings { kurtosis: 5.0, ..TimeDomainSettings::default() };
+    let dt = 0.2;
+    let n = 1 << 21;
+    let mut m = StatisticalDiscreteGusts::new(scales(), settings, 300.0, 31).unwrap();
+    let w: Vec<f64> = (0..n).map(|_| m.step(V, 300.0, dt).w_m_s).collect();
+    let seg = 1 << 12;
+    let l = 150.0;
+    let f0 = 0.1 * V / (2.0 * std::f64::consts::PI * l);
+    // Replicates: 8 disjoint sub-records, each its own Welch estimate.
+    let chunk = n / 8;
+    let ests: Vec<_> = (0..8)
+        .map(|i| welch_psd(&w[i * chunk..(i + 1) * chunk], 1.0 / dt, seg, seg / 2, Window::Hann).unwrap())
+        .collect();
+    let mut f_lo = f0;
+    while f_lo < 100.0 * f0 * (1.0 - 1e-9) {
+        let f_hi = (2.0 * f_lo).min(100.0 * f0);
+        let vals: Vec<f64> = ests.iter().map(|p| p.band_mean(f_lo, f_hi).0).collect();
+        let mo = Moments::of(&vals).unwrap();
+        let freqs: Vec<f64> = ests[0].frequencies_hz.iter().copied().filter(|f| *f >= f_lo && *f < f_hi).collect();
+        // Theory with the aliasing of the sampled process folded in (the ramps' corners give
+        // an Ω⁻⁴ tail that folds back noticeably at f_s = 5 Hz).
+        let fs = 1.0 / dt;
+        let psd =
+            |f: f64| model_psd_per_hz(TimeDomainKind::Sdg, Component::W, &scales(), &settings, V, f.abs()).unwrap();
+        let aliased = |f: f64| psd(f) + (1..=40).map(|k| psd(f + k as f64 * fs) + psd(f - k as f64 * fs)).sum::<f64>();
+        let th = freqs.iter().map(|f| aliased(*f)).sum::<f64>() / freqs.len() as f64;
+        let se = (mo.sample_variance() / 8.0).sqrt();
+        assert!((mo.mean - th).abs() < 4.0 * se, "band {f_lo:.4}: {} vs {th} (SE {se})", mo.mean);
+        assert!(se < 0.1 * th, "band {f_lo:.4}: SE {se} too large for a meaningful test");
+        f_lo = f_hi;
+    }
+}
