@@ -20,8 +20,9 @@ pub struct Cli {
 pub enum Command {
     /// Print turbulence intensities, length scales and the mean wind at a height.
     Profile(ProfileArgs),
-    /// Generate a turbulence time history (Dryden, von Kármán, M1, SDG).
-    Turbulence(StubArgs),
+    /// Generate a turbulence time history (Dryden, von Kármán, M1, SDG) as CSV, with an
+    /// optional PSD-versus-theory plot.
+    Turbulence(TurbulenceArgs),
     /// Generate a 3-D spectral turbulence box (M3/M4).
     #[command(name = "box")]
     Box_(StubArgs),
@@ -78,6 +79,90 @@ pub struct LatinSquareArgs {
     /// first-order carry-over instead of a single square.
     #[arg(long)]
     pub balanced: bool,
+}
+
+/// Time-domain model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TurbulenceModelArg {
+    /// MIL-F-8785C Dryden filters.
+    Dryden,
+    /// MIL-F-8785C von Kármán (rational filter approximations).
+    VonKarman,
+    /// Robinson & Reid's modulated model M1.
+    M1,
+    /// Statistical discrete gusts (M2).
+    Sdg,
+}
+
+/// Pitch-gust method for M1 and SDG.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PitchGustArg {
+    /// Eq. 17 tail delay.
+    TailDelay,
+    /// MIL-F-8785C q filter (M1 only).
+    MilFilter,
+}
+
+/// `squall turbulence`.
+#[derive(Debug, Args)]
+pub struct TurbulenceArgs {
+    /// Model.
+    #[arg(long, value_enum)]
+    pub model: TurbulenceModelArg,
+    /// True airspeed, m/s (finite, ≥ 0; below 0.1 m/s the frozen field is not traversed).
+    #[arg(long, default_value_t = 77.0, allow_negative_numbers = true)]
+    pub airspeed_m_s: f64,
+    /// Record length, s (finite, > 0).
+    #[arg(long, default_value_t = 600.0, allow_negative_numbers = true)]
+    pub duration_s: f64,
+    /// Time step, s (finite, > 0, ≤ duration).
+    #[arg(long, default_value_t = 0.02, allow_negative_numbers = true)]
+    pub dt_s: f64,
+    /// Height above ground, m: σ and L from the height model (MIL-F-8785C moderate unless
+    /// --severity or --height-model say otherwise).
+    #[arg(long, allow_negative_numbers = true, conflicts_with_all = ["sigma_m_s", "length_scale_m"])]
+    pub height_m: Option<f64>,
+    /// Height model used with --height-m.
+    #[arg(long, value_enum, default_value_t = ProfileModel::MilF8785c)]
+    pub height_model: ProfileModel,
+    /// MIL-F-8785C severity used with --height-m.
+    #[arg(long, value_enum, default_value_t = SeverityArg::Moderate)]
+    pub severity: SeverityArg,
+    /// The same σ for u, v and w, m/s (finite, > 0); needs --length-scale-m.
+    #[arg(long, allow_negative_numbers = true, requires = "length_scale_m")]
+    pub sigma_m_s: Option<f64>,
+    /// The same length scale L for u, v and w, m (finite, > 0); needs --sigma-m-s.
+    #[arg(long, allow_negative_numbers = true, requires = "sigma_m_s")]
+    pub length_scale_m: Option<f64>,
+    /// Wing span b for the rotary gusts, m.
+    #[arg(long, default_value_t = 59.64, allow_negative_numbers = true)]
+    pub span_m: f64,
+    /// Tail arm l_h for the Eq. 17 pitch gust, m.
+    #[arg(long, default_value_t = 32.5, allow_negative_numbers = true)]
+    pub tail_arm_m: f64,
+    /// Kurtosis of the gusts, within [3, 9] (3 = Gaussian) [default: 3 for dryden and
+    /// von-karman, 5 for m1 and sdg, as in the paper]. For sdg it sets the intermittency.
+    #[arg(long, allow_negative_numbers = true, conflicts_with = "intermittency")]
+    pub kurtosis: Option<f64>,
+    /// SDG intermittency F, within (0, 2/3]; kurtosis = 3/(1 − F) (the paper: F = 0.4).
+    #[arg(long, allow_negative_numbers = true)]
+    pub intermittency: Option<f64>,
+    /// Time constant of the σ(t) patch generator, s.
+    #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
+    pub patch_time_constant_s: f64,
+    /// Pitch-gust method for m1 and sdg.
+    #[arg(long, value_enum, default_value_t = PitchGustArg::TailDelay)]
+    pub pitch_gust: PitchGustArg,
+    /// Discretise the filters with Tustin's method instead of exactly.
+    #[arg(long)]
+    pub tustin: bool,
+    /// Output CSV (header t_s,u_m_s,v_m_s,w_m_s,p_rad_s,q_rad_s,r_rad_s, body axes).
+    #[arg(long)]
+    pub out: std::path::PathBuf,
+    /// Also draw the estimated PSD of each component over its theoretical spectrum
+    /// (.png or .svg).
+    #[arg(long)]
+    pub plot: Option<std::path::PathBuf>,
 }
 
 /// Arguments of a command that is not implemented yet.

@@ -6,6 +6,7 @@
 mod args;
 mod commands;
 mod error;
+mod plot;
 
 use clap::Parser;
 use std::process::ExitCode;

@@ -1057,3 +1057,40 @@ pub fn model_psd_per_hz(
         }
     })
 }
+
+/// [`model_psd_per_hz`] for the process as sampled every `dt_s`: the continuous spectrum
+/// folded at `f_s = 1/dt` (Σ_k S(f + k f_s), |k| ≤ 40). For the Eq. 17 pitch gust the
+/// folding applies to w, which is what is sampled, and the delay filter
+/// `|1 − e^{−iωτ}|²/l_h²` multiplies the folded spectrum (linear interpolation of the delayed
+/// sample is neglected).
+pub fn sampled_model_psd_per_hz(
+    kind: TimeDomainKind,
+    c: crate::spectra::Component,
+    scales: &TurbulenceScales,
+    settings: &TimeDomainSettings,
+    airspeed_m_s: f64,
+    f_hz: f64,
+    dt_s: f64,
+) -> Result<f64> {
+    use crate::spectra::Component as C;
+    let fs = 1.0 / dt_s;
+    let fold = |c: C| -> Result<f64> {
+        let mut s = model_psd_per_hz(kind, c, scales, settings, airspeed_m_s, f_hz.abs())?;
+        for k in 1..=40 {
+            let k = k as f64 * fs;
+            s += model_psd_per_hz(kind, c, scales, settings, airspeed_m_s, (f_hz + k).abs())?;
+            s += model_psd_per_hz(kind, c, scales, settings, airspeed_m_s, (f_hz - k).abs())?;
+        }
+        Ok(s)
+    };
+    let delay_q = c == C::Q
+        && (kind == TimeDomainKind::Sdg || (kind == TimeDomainKind::M1 && settings.pitch_gust == PitchGust::TailDelay));
+    if delay_q {
+        let lh = settings.tail_arm_m;
+        let tau = lh / airspeed_m_s;
+        let omega = 2.0 * PI * f_hz;
+        Ok(2.0 * (1.0 - (omega * tau).cos()) / (lh * lh) * fold(C::W)?)
+    } else {
+        fold(c)
+    }
+}

@@ -15,8 +15,8 @@ use squall::profile::TurbulenceScales;
 use squall::spectra::{Component, Spectra1d, integrate_0_inf, temporal_psd_per_hz};
 use squall::stats::{Moments, Window, autocorrelation, cross_correlation, welch_psd};
 use squall::turbulence::{
-    GustSample, M1, MilTurbulence, PatchModulator, PitchGust, SdgCalibration, StatisticalDiscreteGusts,
-    TimeDomainSettings, TurbulenceModel, mil_filter_variance,
+    GustSample, M1, MilTurbulence, PatchModulator, PitchGust, SdgCalibration, StatisticalDiscreteGusts, TimeDomainKind,
+    TimeDomainSettings, TurbulenceModel, mil_filter_variance, sampled_model_psd_per_hz,
 };
 
 const V: f64 = 77.0;
@@ -50,12 +50,11 @@ fn series(r: &[GustSample], c: Component) -> Vec<f64> {
         .collect()
 }
 
-/// One-sided temporal PSD per Hz including aliasing of the sampled process (exact
-/// discretisation samples the continuous process, whose spectrum folds at f_s/2).
-fn theory_psd(sp: &Spectra1d, c: Component, f: f64, dt: f64) -> f64 {
-    let fs = 1.0 / dt;
-    let s = |f: f64| temporal_psd_per_hz(|om| sp.psd(c, om), V, f.abs());
-    (1..=20).map(|k| s(f + k as f64 * fs) + s(f - k as f64 * fs)).sum::<f64>() + s(f)
+/// One-sided temporal PSD per Hz of the sampled process (exact discretisation samples the
+/// continuous process, whose spectrum folds at f_s/2).
+fn theory_psd(von_karman: bool, c: Component, f: f64, dt: f64) -> f64 {
+    let kind = if von_karman { TimeDomainKind::VonKarman } else { TimeDomainKind::Dryden };
+    sampled_model_psd_per_hz(kind, c, &scales(), &TimeDomainSettings::default(), V, f, dt).unwrap()
 }
 
 fn variance_se(sp: &Spectra1d, c: Component, n: usize, dt: f64) -> f64 {
@@ -115,7 +114,7 @@ fn mil_models_match_their_spectra() {
                     .frequencies_hz
                     .iter()
                     .filter(|f| **f >= f_lo && **f < f_hi)
-                    .map(|f| theory_psd(&sp, c, *f, dt))
+                    .map(|f| theory_psd(von_karman, c, *f, dt))
                     .sum::<f64>()
                     / bins as f64;
                 let rel_se = 1.0 / (bins as f64 * p.segments as f64 * 0.5).sqrt();
@@ -390,7 +389,6 @@ fn sdg_spectrum_is_consistent_with_campbell() {
 /// comes from 8 disjoint sub-record estimates (t-test at 4 SE).
 #[test]
 fn sdg_psd_follows_campbell() {
-    use squall::turbulence::{TimeDomainKind, model_psd_per_hz};
     let settings = TimeDomainSettings { kurtosis: 5.0, ..TimeDomainSettings::default() };
     let dt = 0.2;
     let n = 1 << 21;
@@ -412,10 +410,9 @@ fn sdg_psd_follows_campbell() {
         let freqs: Vec<f64> = ests[0].frequencies_hz.iter().copied().filter(|f| *f >= f_lo && *f < f_hi).collect();
         // Theory with the aliasing of the sampled process folded in (the ramps' corners give
         // an Ω⁻⁴ tail that folds back noticeably at f_s = 5 Hz).
-        let fs = 1.0 / dt;
-        let psd =
-            |f: f64| model_psd_per_hz(TimeDomainKind::Sdg, Component::W, &scales(), &settings, V, f.abs()).unwrap();
-        let aliased = |f: f64| psd(f) + (1..=40).map(|k| psd(f + k as f64 * fs) + psd(f - k as f64 * fs)).sum::<f64>();
+        let aliased = |f: f64| {
+            sampled_model_psd_per_hz(TimeDomainKind::Sdg, Component::W, &scales(), &settings, V, f, dt).unwrap()
+        };
         let th = freqs.iter().map(|f| aliased(*f)).sum::<f64>() / freqs.len() as f64;
         let se = (mo.sample_variance() / 8.0).sqrt();
         assert!((mo.mean - th).abs() < 4.0 * se, "band {f_lo:.4}: {} vs {th} (SE {se})", mo.mean);

@@ -2,6 +2,7 @@
 
 mod profile;
 mod stats;
+mod turbulence;
 
 use crate::args::{Cli, Command};
 use crate::error::{CliResult, fail};
@@ -10,7 +11,7 @@ use crate::error::{CliResult, fail};
 pub fn run(cli: &Cli) -> CliResult {
     match &cli.command {
         Command::Profile(a) => profile::run(a),
-        Command::Turbulence(_) => not_yet("turbulence", 3),
+        Command::Turbulence(a) => turbulence::run(a, cli.seed.unwrap_or(1)),
         Command::Box_(_) => not_yet("box", 4),
         Command::Downburst(_) => not_yet("downburst", 5),
         Command::Run(_) => not_yet("run", 6),

@@ -1,0 +1,242 @@
+//! `squall turbulence`: a gust time history as CSV, and its PSD against theory.
+
+use crate::args::{PitchGustArg, ProfileModel, SeverityArg, TurbulenceArgs, TurbulenceModelArg};
+use crate::error::{CliError, CliResult, fail};
+use crate::plot::{self, Panel, Series, Style};
+use squall::filters::Discretisation;
+use squall::profile::{Esdu85020, MilF8785c, Severity, SpectrumForm, TurbulenceProfile, TurbulenceScales};
+use squall::spectra::Component;
+use squall::stats::{Window, welch_psd};
+use squall::turbulence::{
+    GustSample, Intensity, M1, MilTurbulence, PitchGust, SdgCalibration, StatisticalDiscreteGusts, TimeDomainKind,
+    TimeDomainSettings, TurbulenceModel, sampled_model_psd_per_hz,
+};
+use std::io::Write;
+
+/// Largest record kept in memory for `--plot` (6 × 8 bytes per sample).
+const MAX_PLOT_SAMPLES: f64 = 2e7;
+/// Largest record written at all.
+const MAX_SAMPLES: f64 = 1e9;
+
+fn finite_positive(name: &str, v: f64, unit: &str) -> CliResult {
+    if v.is_finite() && v > 0.0 { Ok(()) } else { fail(format!("{name} must be a finite number > 0 {unit}, got {v}")) }
+}
+
+pub fn run(a: &TurbulenceArgs, seed: u64) -> CliResult {
+    if !(a.airspeed_m_s.is_finite() && a.airspeed_m_s >= 0.0) {
+        return fail(format!("--airspeed-m-s must be a finite airspeed ≥ 0 m/s, got {}", a.airspeed_m_s));
+    }
+    finite_positive("--duration-s", a.duration_s, "s")?;
+    finite_positive("--dt-s", a.dt_s, "s")?;
+    if a.dt_s > a.duration_s {
+        return fail(format!("--dt-s ({} s) must not exceed --duration-s ({} s)", a.dt_s, a.duration_s));
+    }
+    finite_positive("--span-m", a.span_m, "m")?;
+    finite_positive("--tail-arm-m", a.tail_arm_m, "m")?;
+    finite_positive("--patch-time-constant-s", a.patch_time_constant_s, "s")?;
+    let steps = (a.duration_s / a.dt_s).round();
+    if steps > MAX_SAMPLES {
+        return fail(format!("--duration-s / --dt-s gives {steps:e} samples; at most {MAX_SAMPLES:e} are allowed"));
+    }
+    if a.plot.is_some() && steps > MAX_PLOT_SAMPLES {
+        return fail(format!(
+            "with --plot the record is kept in memory: at most {MAX_PLOT_SAMPLES:e} samples, got {steps:e}"
+        ));
+    }
+    let steps = steps as usize;
+    if let Some(p) = &a.plot {
+        plot::check_extension(p)?;
+    }
+
+    let (intensity, height) = intensity(a)?;
+    let kurtosis = match (a.kurtosis, a.intermittency) {
+        (Some(k), _) => {
+            if !(k.is_finite() && (3.0..=9.0).contains(&k)) {
+                return fail(format!("--kurtosis must be within [3, 9] (3 = Gaussian), got {k}"));
+            }
+            if a.model == TurbulenceModelArg::Sdg && k == 3.0 {
+                return fail("--kurtosis must be > 3 for sdg (discrete gusts are never Gaussian), got 3");
+            }
+            k
+        }
+        (None, Some(f)) => {
+            if a.model != TurbulenceModelArg::Sdg {
+                return fail("--intermittency applies to --model sdg only; use --kurtosis for the other models");
+            }
+            SdgCalibration::kurtosis_from_intermittency(f)
+                .map_err(|e| CliError(e.to_string().replace("intermittency", "--intermittency")))?
+        }
+        (None, None) => match a.model {
+            TurbulenceModelArg::Dryden | TurbulenceModelArg::VonKarman => 3.0,
+            TurbulenceModelArg::M1 | TurbulenceModelArg::Sdg => 5.0,
+        },
+    };
+    let pitch_gust = match a.pitch_gust {
+        PitchGustArg::TailDelay => PitchGust::TailDelay,
+        PitchGustArg::MilFilter => {
+            if a.model != TurbulenceModelArg::M1 {
+                return fail("--pitch-gust mil-filter applies to --model m1 only");
+            }
+            PitchGust::MilFilter
+        }
+    };
+    let settings = TimeDomainSettings {
+        span_m: a.span_m,
+        tail_arm_m: a.tail_arm_m,
+        kurtosis,
+        patch_time_constant_s: a.patch_time_constant_s,
+        discretisation: if a.tustin { Discretisation::Tustin } else { Discretisation::Exact },
+        pitch_gust,
+        ..TimeDomainSettings::default()
+    };
+    let v = a.airspeed_m_s;
+    let mut model: Box<dyn TurbulenceModel> = match a.model {
+        TurbulenceModelArg::Dryden => {
+            Box::new(MilTurbulence::new(false, intensity, settings, v, height, a.dt_s, seed)?)
+        }
+        TurbulenceModelArg::VonKarman => {
+            Box::new(MilTurbulence::new(true, intensity, settings, v, height, a.dt_s, seed)?)
+        }
+        TurbulenceModelArg::M1 => Box::new(M1::new(intensity, settings, v, height, a.dt_s, seed)?),
+        TurbulenceModelArg::Sdg => Box::new(StatisticalDiscreteGusts::new(intensity, settings, height, seed)?),
+    };
+
+    let file =
+        std::fs::File::create(&a.out).map_err(|e| CliError(format!("cannot create {}: {e}", a.out.display())))?;
+    let mut w = std::io::BufWriter::new(file);
+    let werr = |e: std::io::Error| CliError(format!("cannot write {}: {e}", a.out.display()));
+    writeln!(w, "t_s,u_m_s,v_m_s,w_m_s,p_rad_s,q_rad_s,r_rad_s").map_err(werr)?;
+    let mut kept: Vec<GustSample> = if a.plot.is_some() { Vec::with_capacity(steps) } else { Vec::new() };
+    for k in 0..steps {
+        let g = model.step(v, height, a.dt_s);
+        let t = (k + 1) as f64 * a.dt_s;
+        writeln!(w, "{t},{},{},{},{},{},{}", g.u_m_s, g.v_m_s, g.w_m_s, g.p_rad_s, g.q_rad_s, g.r_rad_s)
+            .map_err(werr)?;
+        if a.plot.is_some() {
+            kept.push(g);
+        }
+    }
+    w.flush().map_err(werr)?;
+    eprintln!("wrote {steps} samples to {}", a.out.display());
+
+    if let Some(p) = &a.plot {
+        let kind = match a.model {
+            TurbulenceModelArg::Dryden => TimeDomainKind::Dryden,
+            TurbulenceModelArg::VonKarman => TimeDomainKind::VonKarman,
+            TurbulenceModelArg::M1 => TimeDomainKind::M1,
+            TurbulenceModelArg::Sdg => TimeDomainKind::Sdg,
+        };
+        psd_plot(p, &kept, kind, &intensity.at_height(height), &settings, v, a.dt_s, a.model)?;
+        eprintln!("wrote {}", p.display());
+    }
+    Ok(())
+}
+
+fn intensity(a: &TurbulenceArgs) -> CliResult<(Intensity, f64)> {
+    match (a.height_m, a.sigma_m_s, a.length_scale_m) {
+        (Some(h), None, None) => {
+            if !(h.is_finite() && h >= 0.0) {
+                return fail(format!("--height-m must be a finite height above ground ≥ 0 m, got {h}"));
+            }
+            let i = match a.height_model {
+                ProfileModel::MilF8785c => {
+                    if h > MilF8785c::TABLE_TOP_M {
+                        return fail(format!(
+                            "--height-m must be within [0, {:.1}] m for MIL-F-8785C, got {h}",
+                            MilF8785c::TABLE_TOP_M
+                        ));
+                    }
+                    let sev = match a.severity {
+                        SeverityArg::Light => Severity::Light,
+                        SeverityArg::Moderate => Severity::Moderate,
+                        SeverityArg::Severe => Severity::Severe,
+                    };
+                    let form = if a.model == TurbulenceModelArg::VonKarman {
+                        SpectrumForm::VonKarman
+                    } else {
+                        SpectrumForm::Dryden
+                    };
+                    Intensity::Mil(MilF8785c::new(sev, form))
+                }
+                ProfileModel::Esdu85020 => {
+                    let e = Esdu85020::new(0.03, 8.0, 10.0, 43.7f64.to_radians())?;
+                    let (lo, hi) = e.valid_heights_m();
+                    if h < lo || h > hi {
+                        return fail(format!(
+                            "--height-m must be within [{lo:.2}, {hi:.1}] m for ESDU 85020 (z0 = 0.03 m, 8 m/s at 10 m), got {h}"
+                        ));
+                    }
+                    Intensity::Esdu(e)
+                }
+            };
+            Ok((i, h))
+        }
+        (None, Some(s), Some(l)) => {
+            finite_positive("--sigma-m-s", s, "m/s")?;
+            finite_positive("--length-scale-m", l, "m")?;
+            Ok((Intensity::Fixed(TurbulenceScales::isotropic(s, l)?), 300.0))
+        }
+        _ => fail("give either --height-m (σ and L from the height model) or both --sigma-m-s and --length-scale-m"),
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn psd_plot(
+    path: &std::path::Path,
+    r: &[GustSample],
+    kind: TimeDomainKind,
+    scales: &TurbulenceScales,
+    settings: &TimeDomainSettings,
+    v: f64,
+    dt: f64,
+    model: TurbulenceModelArg,
+) -> CliResult {
+    let comps: [(Component, &str, &str, fn(&GustSample) -> f64); 6] = [
+        (Component::U, "u_G", "m²/s²/Hz", |g| g.u_m_s),
+        (Component::V, "v_G", "m²/s²/Hz", |g| g.v_m_s),
+        (Component::W, "w_G", "m²/s²/Hz", |g| g.w_m_s),
+        (Component::P, "p_G", "rad²/s²/Hz", |g| g.p_rad_s),
+        (Component::Q, "q_G", "rad²/s²/Hz", |g| g.q_rad_s),
+        (Component::R, "r_G", "rad²/s²/Hz", |g| g.r_rad_s),
+    ];
+    let seg = (r.len() / 16).clamp(16, 1 << 14).next_power_of_two().min(r.len());
+    if r.len() < 32 {
+        return fail("--plot needs at least 32 samples (--duration-s / --dt-s)");
+    }
+    let fs = 1.0 / dt;
+    let mut panels = Vec::new();
+    for (c, name, unit, get) in comps {
+        let x: Vec<f64> = r.iter().map(get).collect();
+        let p = welch_psd(&x, fs, seg, seg / 2, Window::Hann)?;
+        let (f, est): (Vec<f64>, Vec<f64>) =
+            p.frequencies_hz.iter().zip(&p.density).skip(1).map(|(a, b)| (*a, *b)).unzip();
+        let th: Vec<f64> = f
+            .iter()
+            .map(|f| sampled_model_psd_per_hz(kind, c, scales, settings, v, *f, dt).unwrap_or(f64::NAN))
+            .collect();
+        panels.push(Panel {
+            title: name.to_string(),
+            x_label: "frequency, Hz".into(),
+            y_label: format!("PSD, {unit}"),
+            series: vec![
+                Series { label: "Welch estimate".into(), x: f.clone(), y: est, style: Style::Line(0) },
+                Series { label: "theory".into(), x: f, y: th, style: Style::Theory },
+            ],
+            log_x: true,
+            log_y: true,
+        });
+    }
+    let title = format!(
+        "squall turbulence --model {} : V = {v} m/s, σ_w = {:.2} m/s, L_w = {:.0} m, kurtosis {}",
+        match model {
+            TurbulenceModelArg::Dryden => "dryden",
+            TurbulenceModelArg::VonKarman => "von-karman",
+            TurbulenceModelArg::M1 => "m1",
+            TurbulenceModelArg::Sdg => "sdg",
+        },
+        scales.sigma_w_m_s,
+        scales.length_w_m,
+        settings.kurtosis
+    );
+    plot::draw(path, &title, &panels, 3)
+}
