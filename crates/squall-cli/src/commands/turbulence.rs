@@ -180,6 +180,9 @@ fn intensity(a: &TurbulenceArgs) -> CliResult<(Intensity, f64)> {
     }
 }
 
+/// Reads one component of a gust sample.
+type Getter = fn(&GustSample) -> f64;
+
 #[allow(clippy::too_many_arguments)]
 fn psd_plot(
     path: &std::path::Path,
@@ -191,7 +194,7 @@ fn psd_plot(
     dt: f64,
     model: TurbulenceModelArg,
 ) -> CliResult {
-    let comps: [(Component, &str, &str, fn(&GustSample) -> f64); 6] = [
+    let comps: [(Component, &str, &str, Getter); 6] = [
         (Component::U, "u_G", "m²/s²/Hz", |g| g.u_m_s),
         (Component::V, "v_G", "m²/s²/Hz", |g| g.v_m_s),
         (Component::W, "w_G", "m²/s²/Hz", |g| g.w_m_s),
