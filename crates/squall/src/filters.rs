@@ -146,18 +146,25 @@ pub enum Discretisation {
     Tustin,
 }
 
-/// A discretised shaping system with its state; stepping allocates nothing.
+/// Largest number of states of one discretised system (one noise source).
+pub const MAX_STATES: usize = 8;
+/// Largest number of outputs of one discretised system.
+pub const MAX_OUTPUTS: usize = 4;
+
+/// A discretised shaping system with its state; stepping allocates nothing (fixed-size
+/// storage, at most [`MAX_STATES`] states and [`MAX_OUTPUTS`] outputs).
 #[derive(Debug, Clone)]
 pub struct DiscreteShaping {
     n: usize,
     r: usize,
     m: usize,
-    phi: Vec<f64>,
-    g: Vec<f64>,
-    c: Vec<f64>,
-    x: Vec<f64>,
-    xn: Vec<f64>,
-    eta: Vec<f64>,
+    /// Φ, row-major with row stride MAX_STATES.
+    phi: [f64; MAX_STATES * MAX_STATES],
+    /// G, row-major with row stride MAX_STATES (n × r used).
+    g: [f64; MAX_STATES * MAX_STATES],
+    /// C, row-major with row stride MAX_STATES (m × n used).
+    c: [f64; MAX_OUTPUTS * MAX_STATES],
+    x: [f64; MAX_STATES],
     chol_p: DMatrix<f64>,
     p: DMatrix<f64>,
     phi_m: DMatrix<f64>,
@@ -241,16 +248,19 @@ impl DiscreteShaping {
         };
         let chol_p = cholesky_lower(&p)?;
         let (n, r, m) = (ss.states(), g.ncols(), ss.c.nrows());
+        if n > MAX_STATES || m > MAX_OUTPUTS {
+            return Err(Error::Invalid(format!(
+                "a shaping system may have at most {MAX_STATES} states and {MAX_OUTPUTS} outputs (got {n} and {m})"
+            )));
+        }
         Ok(Self {
             n,
             r,
             m,
-            phi: row_major(&phi),
-            g: row_major(&g),
-            c: row_major(&ss.c),
-            x: vec![0.0; n],
-            xn: vec![0.0; n],
-            eta: vec![0.0; r],
+            phi: strided(&phi),
+            g: strided(&g),
+            c: strided(&ss.c),
+            x: [0.0; MAX_STATES],
             chol_p,
             p,
             phi_m: phi,
@@ -261,7 +271,7 @@ impl DiscreteShaping {
     pub fn initialise_stationary(&mut self, rng: &mut NoiseRng) {
         let z = DVector::from_fn(self.n, |_, _| standard_normal(rng));
         let x = &self.chol_p * z;
-        self.x.copy_from_slice(x.as_slice());
+        self.x[..self.n].copy_from_slice(x.as_slice());
     }
 
     /// Re-discretise for a new system or step, mapping the state through normalised
@@ -269,10 +279,10 @@ impl DiscreteShaping {
     pub fn retune(&mut self, ss: &StateSpace, dt_s: f64, method: Discretisation) -> Result<()> {
         let mut next = Self::new(ss, dt_s, method)?;
         if next.n == self.n {
-            let x = DVector::from_column_slice(&self.x);
+            let x = DVector::from_column_slice(&self.x[..self.n]);
             let z = self.chol_p.solve_lower_triangular(&x).unwrap_or_else(|| DVector::zeros(self.n));
             let xn = &next.chol_p * z;
-            next.x.copy_from_slice(xn.as_slice());
+            next.x[..next.n].copy_from_slice(xn.as_slice());
         }
         *self = next;
         Ok(())
@@ -281,30 +291,34 @@ impl DiscreteShaping {
     /// Advance one step with fresh noise from `rng`. Allocates nothing.
     #[inline]
     pub fn step(&mut self, rng: &mut NoiseRng) {
-        for e in self.eta.iter_mut() {
+        const S: usize = MAX_STATES;
+        let (n, r) = (self.n, self.r);
+        let mut eta = [0.0; S];
+        for e in eta[..r].iter_mut() {
             *e = standard_normal(rng);
         }
-        let (n, r) = (self.n, self.r);
-        for i in 0..n {
+        let mut xn = [0.0; S];
+        for (i, out) in xn[..n].iter_mut().enumerate() {
+            let prow = &self.phi[i * S..i * S + n];
+            let grow = &self.g[i * S..i * S + r];
             let mut s = 0.0;
-            let prow = &self.phi[i * n..(i + 1) * n];
-            for j in 0..n {
-                s += prow[j] * self.x[j];
+            for (a, b) in prow.iter().zip(&self.x[..n]) {
+                s += a * b;
             }
-            let grow = &self.g[i * r..(i + 1) * r];
-            for j in 0..r {
-                s += grow[j] * self.eta[j];
+            for (a, b) in grow.iter().zip(&eta[..r]) {
+                s += a * b;
             }
-            self.xn[i] = s;
+            *out = s;
         }
-        std::mem::swap(&mut self.x, &mut self.xn);
+        self.x = xn;
     }
 
     /// Output `i` for the current state.
     #[inline]
     pub fn output(&self, i: usize) -> f64 {
-        let row = &self.c[i * self.n..(i + 1) * self.n];
-        row.iter().zip(&self.x).map(|(a, b)| a * b).sum()
+        let n = self.n;
+        let row = &self.c[i * MAX_STATES..i * MAX_STATES + n];
+        row.iter().zip(&self.x[..n]).map(|(a, b)| a * b).sum()
     }
 
     /// Number of outputs.
@@ -320,7 +334,7 @@ impl DiscreteShaping {
     /// Exact covariance between output `i` at step k and output `j` at step k + `lag` of the
     /// stationary recursion: `C_j Φ^lag P C_iᵀ`.
     pub fn autocovariance(&self, i: usize, j: usize, lag: usize) -> f64 {
-        let c = DMatrix::from_row_slice(self.m, self.n, &self.c);
+        let c = DMatrix::from_fn(self.m, self.n, |i, j| self.c[i * MAX_STATES + j]);
         let mut pk = self.p.clone();
         for _ in 0..lag {
             pk = &self.phi_m * pk;
@@ -329,11 +343,12 @@ impl DiscreteShaping {
     }
 }
 
-fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
-    let mut v = Vec::with_capacity(m.len());
+/// Copy a matrix into fixed storage, row-major with row stride MAX_STATES.
+fn strided<const N: usize>(m: &DMatrix<f64>) -> [f64; N] {
+    let mut v = [0.0; N];
     for i in 0..m.nrows() {
         for j in 0..m.ncols() {
-            v.push(m[(i, j)]);
+            v[i * MAX_STATES + j] = m[(i, j)];
         }
     }
     v
@@ -406,6 +421,7 @@ mod tests {
         }
         let d = DiscreteShaping::new(&ss(tf::dryden_u(t)), 0.02, Discretisation::Exact).unwrap();
         let c = d.c[0];
+        assert_eq!(d.noise_dimension(), 1);
         assert!((d.phi[0] - 0.99487982).abs() < 1e-8);
         // output gain per unit normal = c·g
         assert!(((c * d.g[0]).abs() - 0.10106505).abs() < 1e-8, "{}", c * d.g[0]);

@@ -7,24 +7,28 @@
 //! order in which sources are created or of the thread count.
 //!
 //! ## Generator and mixing function (fixed; changing them is a breaking change)
-//! * Generator: **ChaCha8** (`rand_chacha::ChaCha8Rng`), a portable generator whose output
-//!   is specified by its algorithm (never `StdRng`/`SmallRng`, which may change).
-//! * Key: the 32-byte ChaCha key is four successive outputs of **SplitMix64** (Steele,
-//!   Lea & Flood, OOPSLA 2014; increment `0x9E3779B97F4A7C15`, finaliser constants
-//!   `0xBF58476D1CE4E5B9`, `0x94D049BB133111EB`) started from the master seed, written
-//!   little-endian.
-//! * Stream: the ChaCha 64-bit stream (nonce) is the **FNV-1a 64** hash of the UTF-8 stream
-//!   name (offset basis `0xcbf29ce484222325`, prime `0x100000001b3`).
+//! * Generator: **Xoshiro256++** (Blackman & Vigna, "Scrambled linear pseudorandom number
+//!   generators", ACM TOMS 47(4), 2021; `rand_xoshiro::Xoshiro256PlusPlus`), a portable
+//!   generator whose output is specified by its algorithm (never `StdRng`/`SmallRng`,
+//!   which may change). Chosen over ChaCha8 for speed in the frame loop (0.9 ns against
+//!   2.2 ns per u64 here, BENCHMARKS.md); period 2²⁵⁶ − 1.
+//! * Stream seed: `z = splitmix64(master) ⊕ fnv1a64(name)` — one **SplitMix64** step
+//!   (Steele, Lea & Flood, OOPSLA 2014; increment `0x9E3779B97F4A7C15`, finaliser
+//!   constants `0xBF58476D1CE4E5B9`, `0x94D049BB133111EB`) of the master seed, XOR the
+//!   **FNV-1a 64** hash of the UTF-8 stream name (offset basis `0xcbf29ce484222325`, prime
+//!   `0x100000001b3`).
+//! * State: the four 64-bit words of the Xoshiro state are the next four SplitMix64
+//!   outputs from `z` (the seeding Vigna recommends), little-endian.
 //! * Child seeds (e.g. run *i* of a campaign) are `splitmix64(master ^ fnv1a64(name))`.
 //! * Gaussian draws use `rand_distr::StandardNormal` (Ziggurat); a value-stability test
 //!   pins the first draws so an upstream change is caught.
 
 use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
+use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// The generator every squall noise source uses.
-pub type NoiseRng = ChaCha8Rng;
+pub type NoiseRng = Xoshiro256PlusPlus;
 
 /// FNV-1a 64-bit hash of a stream name (the ChaCha stream number).
 pub const fn fnv1a64(name: &str) -> u64 {
@@ -48,21 +52,20 @@ pub fn splitmix64(state: &mut u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// The ChaCha key derived from a master seed (four SplitMix64 outputs, little-endian).
-pub fn key_from_master_seed(master_seed: u64) -> [u8; 32] {
-    let mut state = master_seed;
-    let mut key = [0u8; 32];
-    for chunk in key.chunks_exact_mut(8) {
+/// The 32-byte generator seed of stream `name` under `master_seed` (module docs).
+pub fn stream_seed(master_seed: u64, name: &str) -> [u8; 32] {
+    let mut m = master_seed;
+    let mut state = splitmix64(&mut m) ^ fnv1a64(name);
+    let mut seed = [0u8; 32];
+    for chunk in seed.chunks_exact_mut(8) {
         chunk.copy_from_slice(&splitmix64(&mut state).to_le_bytes());
     }
-    key
+    seed
 }
 
 /// The stream named `name` under `master_seed`.
 pub fn stream(master_seed: u64, name: &str) -> NoiseRng {
-    let mut rng = ChaCha8Rng::from_seed(key_from_master_seed(master_seed));
-    rng.set_stream(fnv1a64(name));
-    rng
+    Xoshiro256PlusPlus::from_seed(stream_seed(master_seed, name))
 }
 
 /// A child master seed, e.g. for run `name = "run/17"` of a campaign.
@@ -112,9 +115,21 @@ mod tests {
 
     // Recorded from this implementation when the contract was fixed (2026-12-12); the
     // independent checks of its parts are the FNV-1a and SplitMix64 vectors above and
-    // rand_chacha's own ChaCha test vectors.
-    const PINNED_U64: [u64; 3] = [0xece54715adcae4b4, 0xc8235f9e14605ff1, 0x7a9779550ae45a42];
-    const PINNED_NORMAL: [f64; 3] = [1.0064925231518502, 0.3476705056426105, -0.08481070589329141];
+    // the Xoshiro256++ reference vector below.
+    const PINNED_U64: [u64; 3] = [0x85ce2707e4648b96, 0x81a64078297bcac7, 0x0c35c82520580ced];
+    const PINNED_NORMAL: [f64; 3] = [0.06293851312256298, 0.013438199563800272, -0.6101584140924353];
+
+    /// Xoshiro256++ from the state (1, 2, 3, 4): first output rotl(1 + 4, 23) + 1 = 41943041
+    /// (Vigna's reference implementation, by hand).
+    #[test]
+    fn xoshiro_reference_value() {
+        let mut seed = [0u8; 32];
+        for (i, c) in seed.chunks_exact_mut(8).enumerate() {
+            c.copy_from_slice(&(i as u64 + 1).to_le_bytes());
+        }
+        let mut r = Xoshiro256PlusPlus::from_seed(seed);
+        assert_eq!(r.next_u64(), 41_943_041);
+    }
 
     #[test]
     fn streams_are_distinct_and_repeatable() {

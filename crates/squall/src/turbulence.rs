@@ -372,13 +372,18 @@ struct Tuning {
 }
 
 impl Tuning {
+    /// True when the step changed, or V, L/V or b/V moved by more than `tol` (relative).
+    /// Multiplications only: this runs every frame.
+    #[inline]
     fn needs_retune(&self, v: f64, l: [f64; 3], dt: f64, tol: f64) -> bool {
         if dt != self.dt {
             return true;
         }
-        let rel = |a: f64, b: f64| ((a - b) / b).abs() > tol;
-        // time constants L/V and b/V
-        rel(v, self.v) || (0..3).any(|i| rel(l[i] / v, self.l[i] / self.v))
+        if v == self.v && l == self.l {
+            return false;
+        }
+        // |v − v0| > tol v0  (b/V), and |l v0 − l0 v| > tol l0 v  (L/V)
+        (v - self.v).abs() > tol * self.v || (0..3).any(|i| (l[i] * self.v - self.l[i] * v).abs() > tol * self.l[i] * v)
     }
 }
 
@@ -562,45 +567,79 @@ struct DelayLine {
     head: usize,
     len: usize,
     now: f64,
+    last_dt: f64,
+    /// Age found by the last lookup: the next lookup starts there (constant delay and step
+    /// ⇒ two comparisons).
+    last_age: usize,
 }
 
 impl DelayLine {
     const CAPACITY: usize = 8192;
 
     fn new() -> Self {
-        Self { w: vec![0.0; Self::CAPACITY], t: vec![0.0; Self::CAPACITY], head: 0, len: 0, now: 0.0 }
+        Self {
+            w: vec![0.0; Self::CAPACITY],
+            t: vec![0.0; Self::CAPACITY],
+            head: 0,
+            len: 0,
+            now: 0.0,
+            last_dt: 0.0,
+            last_age: 0,
+        }
     }
 
     fn push(&mut self, dt: f64, w: f64) {
         self.now += dt;
+        self.last_dt = dt;
         self.head = (self.head + 1) % Self::CAPACITY;
         self.w[self.head] = w;
         self.t[self.head] = self.now;
         self.len = (self.len + 1).min(Self::CAPACITY);
     }
 
+    /// Index of the sample of age `a` (0 = newest).
+    #[inline]
+    fn idx(&self, a: usize) -> usize {
+        (self.head + Self::CAPACITY - a) % Self::CAPACITY
+    }
+
     /// w at `now − delay`, linearly interpolated; the oldest sample beyond the history.
-    fn at_delay(&self, delay: f64) -> f64 {
+    /// Constant time for a constant step (the age is estimated from the last step and
+    /// corrected by at most a few samples when the step varies).
+    fn at_delay(&mut self, delay: f64) -> f64 {
         if self.len == 0 {
             return 0.0;
         }
         let target = self.now - delay;
-        let mut i = self.head;
-        for _ in 0..self.len - 1 {
-            let j = (i + Self::CAPACITY - 1) % Self::CAPACITY;
-            if self.t[j] <= target {
-                let (t0, t1) = (self.t[j], self.t[i]);
-                let s = if t1 > t0 { (target - t0) / (t1 - t0) } else { 0.0 };
-                return self.w[j] + s * (self.w[i] - self.w[j]);
-            }
-            i = j;
+        let oldest = self.len - 1;
+        let mut a = self.last_age.min(oldest);
+        if a == 0 || self.t[self.idx(a)] > target || self.t[self.idx(a - 1)] <= target {
+            // the cached age is off (delay or step changed): estimate from the last step
+            let guess = if self.last_dt > 0.0 { (delay / self.last_dt).ceil() } else { 0.0 };
+            a = if guess.is_finite() { (guess as usize).min(oldest) } else { oldest };
         }
-        self.w[i]
+        // the sample of age a must be at or before the target …
+        while a < oldest && self.t[self.idx(a)] > target {
+            a += 1;
+        }
+        // … and the one after it (age a − 1) strictly after the target.
+        while a > 0 && self.t[self.idx(a - 1)] <= target {
+            a -= 1;
+        }
+        self.last_age = a;
+        let (i0, t0) = (self.idx(a), self.t[self.idx(a)]);
+        if a == 0 || t0 > target {
+            return self.w[i0];
+        }
+        let i1 = self.idx(a - 1);
+        let t1 = self.t[i1];
+        let s = if t1 > t0 { (target - t0) / (t1 - t0) } else { 0.0 };
+        self.w[i0] + s * (self.w[i1] - self.w[i0])
     }
 }
 
 /// Eq. 17 pitch gust from the delay line: `q_G = −[w(t) − w(t − l_h/V)]/l_h`.
-fn tail_delay_q(line: &DelayLine, w_now: f64, v: f64, l_h: f64) -> f64 {
+fn tail_delay_q(line: &mut DelayLine, w_now: f64, v: f64, l_h: f64) -> f64 {
     if v < HOLD_AIRSPEED_M_S {
         return 0.0;
     }
@@ -667,7 +706,7 @@ impl<P: TurbulenceProfile> TurbulenceModel for M1<P> {
             if dt > 0.0 {
                 self.delay.push(dt, g.w_m_s);
             }
-            g.q_rad_s = tail_delay_q(&self.delay, g.w_m_s, v, self.settings.tail_arm_m);
+            g.q_rad_s = tail_delay_q(&mut self.delay, g.w_m_s, v, self.settings.tail_arm_m);
         }
         g
     }
@@ -925,7 +964,7 @@ impl<P: TurbulenceProfile> TurbulenceModel for StatisticalDiscreteGusts<P> {
         }
         g.q_rad_s = match self.settings.pitch_gust {
             PitchGust::TailDelay | PitchGust::MilFilter => {
-                tail_delay_q(&self.delay, g.w_m_s, v, self.settings.tail_arm_m)
+                tail_delay_q(&mut self.delay, g.w_m_s, v, self.settings.tail_arm_m)
             }
         };
         g

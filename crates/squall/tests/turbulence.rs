@@ -420,3 +420,30 @@ fn sdg_psd_follows_campbell() {
         f_lo = f_hi;
     }
 }
+
+/// Intensities and scales follow the height while flying: after a climb from 20 m to
+/// 300 m (MIL-F-8785C moderate; σ and L change, so the filters retune with the variance-
+/// preserving state map), the ensemble variance of each velocity over 2000 seeds is the
+/// profile's σ²(300 m) at once. SE of a variance from 2000 Gaussian draws: √(2/2000) =
+/// 3.2 % → bound 4 SE = 12.6 %.
+#[test]
+fn intensities_follow_height_without_a_variance_jump() {
+    use squall::profile::{MilF8785c, Severity, SpectrumForm, TurbulenceProfile};
+    let mil = MilF8785c::new(Severity::Moderate, SpectrumForm::Dryden);
+    let runs = 2000;
+    let (mut su, mut sw) = (0.0, 0.0);
+    for seed in 0..runs {
+        let mut m = M1::new(mil, TimeDomainSettings::default(), V, 20.0, 0.02, seed).unwrap();
+        for k in 0..50 {
+            m.step(V, 20.0 + k as f64 * 5.6, 0.02);
+        }
+        let g = m.step(V, 300.0, 0.02);
+        su += g.u_m_s * g.u_m_s;
+        sw += g.w_m_s * g.w_m_s;
+    }
+    let want = mil.at_height(300.0);
+    let ru = su / runs as f64 / want.sigma_u_m_s.powi(2);
+    let rw = sw / runs as f64 / want.sigma_w_m_s.powi(2);
+    assert!((ru - 1.0).abs() < 0.126, "u variance ratio {ru}");
+    assert!((rw - 1.0).abs() < 0.126, "w variance ratio {rw}");
+}

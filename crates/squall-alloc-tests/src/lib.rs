@@ -1,0 +1,1 @@
+//! Empty: this crate only hosts the counting-allocator tests in `tests/`.

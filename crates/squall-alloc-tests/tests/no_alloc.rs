@@ -1,0 +1,76 @@
+//! The per-frame calls allocate nothing (DESIGN.md, "plan once, execute without
+//! allocating"): each loop runs under allocation-counter's counting global allocator.
+
+use squall::coupling::{AircraftKinematics, FourPointGeometry, FourPointModel, GustRateMethod};
+use squall::field::{SteadyWind, TestField, WindFieldExt};
+use squall::frames::EulerAngles;
+use squall::profile::{MeanWindProfile, MilF8785c, Severity, SpectrumForm, TurbulenceScales};
+use squall::turbulence::{Intensity, M1, MilTurbulence, StatisticalDiscreteGusts, TimeDomainSettings, TurbulenceModel};
+use squall::{Vec3, WindField};
+
+fn settings() -> TimeDomainSettings {
+    TimeDomainSettings { kurtosis: 5.0, ..TimeDomainSettings::default() }
+}
+
+fn assert_no_alloc(name: &str, f: impl FnOnce()) {
+    let info = allocation_counter::measure(f);
+    assert_eq!(info.count_total, 0, "{name} allocated {} times ({} bytes)", info.count_total, info.bytes_total);
+}
+
+/// The counter sees allocations (so the tests below can fail).
+#[test]
+fn the_counter_counts() {
+    let info = allocation_counter::measure(|| {
+        std::hint::black_box(vec![1u8; 16]);
+    });
+    assert!(info.count_total >= 1);
+}
+
+/// Steady frames and frames whose L/V moves by less than the retune tolerance allocate
+/// nothing. (A retune — at most once per 1 % change of L/V or b/V, or a change of step —
+/// re-discretises the filters and does allocate; its cost is in BENCHMARKS.md.)
+#[test]
+fn turbulence_steps_do_not_allocate() {
+    let fixed = Intensity::Fixed(TurbulenceScales::isotropic(1.5, 300.0).unwrap());
+    let mil = Intensity::Mil(MilF8785c::new(Severity::Moderate, SpectrumForm::Dryden));
+    let mut models: Vec<(&str, Box<dyn TurbulenceModel>)> = vec![
+        ("dryden", Box::new(MilTurbulence::new(false, fixed, settings(), 77.0, 300.0, 0.02, 1).unwrap())),
+        ("von karman", Box::new(MilTurbulence::new(true, mil, settings(), 77.0, 300.0, 0.02, 1).unwrap())),
+        ("m1", Box::new(M1::new(mil, settings(), 77.0, 300.0, 0.02, 1).unwrap())),
+        ("sdg", Box::new(StatisticalDiscreteGusts::new(mil, settings(), 300.0, 1).unwrap())),
+    ];
+    for (name, m) in models.iter_mut() {
+        // Steady flight, then a descent at constant airspeed (σ and L follow the height;
+        // retuning below the 1 % tolerance), then a slow speed change.
+        assert_no_alloc(name, || {
+            let mut acc = 0.0;
+            for k in 0..20_000 {
+                let h = 300.0 - 0.0001 * k as f64;
+                acc += m.step(77.0, h, 0.02).w_m_s;
+            }
+            std::hint::black_box(acc);
+        });
+    }
+}
+
+#[test]
+fn coupling_evaluation_does_not_allocate() {
+    let field = TestField.advected(Vec3::new(5.0, 1.0, 0.0)).plus(SteadyWind::new(Vec3::new(-8.0, 0.0, 0.0)));
+    let profile = MeanWindProfile::robinson_reid(0.3);
+    let model = FourPointModel::new(FourPointGeometry::boeing_747(), GustRateMethod::FourPoint);
+    assert_no_alloc("four-point coupling", || {
+        let mut acc = 0.0;
+        for k in 0..20_000 {
+            let t = k as f64 * 0.02;
+            let kin = AircraftKinematics {
+                position_ned_m: Vec3::new(77.0 * t, 0.0, -300.0 + 4.0 * t),
+                velocity_ned_m_s: Vec3::new(77.0, 0.0, 4.0),
+                dcm_ned_to_body: EulerAngles::new(0.0, 0.05, 0.0).dcm_ned_to_body(),
+                body_rates_rad_s: Vec3::zeros(),
+            };
+            let d = model.evaluate(&field, &kin, t);
+            acc += d.gust_rates.q_g_rad_s + profile.sample(kin.position_ned_m, t).wind_ned_m_s.x;
+        }
+        std::hint::black_box(acc);
+    });
+}
