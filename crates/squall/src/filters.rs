@@ -552,7 +552,7 @@ mod tests {
             let mut f = DiscreteShaping::new(&ss(tf::dryden_vw(t1)), dt, Discretisation::Exact).unwrap();
             f.initialise_stationary(&mut rng);
             f.step(&mut rng);
-            let x_old = f.x.clone();
+            let x_old = f.x;
             f.retune(&ss(tf::dryden_vw(t2)), dt, Discretisation::Exact).unwrap();
             mapped += f.output(0).powi(2);
             let g = DiscreteShaping::new(&ss(tf::dryden_vw(t2)), dt, Discretisation::Exact).unwrap();
