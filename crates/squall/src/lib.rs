@@ -30,7 +30,9 @@
 //! given squall version.
 #![forbid(unsafe_code)]
 
+pub mod autodiff;
 pub mod coupling;
+pub mod downburst;
 pub mod error;
 pub mod field;
 pub mod filters;

@@ -1,0 +1,301 @@
+//! Thunderstorm downbursts: ring-vortex systems with their ground image (Robinson & Reid
+//! 1990, "Thunderstorm Downburst Modeling", Eq. 18, after Zhu & Etkin UTIAS 271, Bray NASA
+//! TM-85969 and Ivan 1986), cells placed, moving, tilted, growing and decaying; analytic
+//! microbursts for comparison; tables at constant cost; gridded-data playback.
+//!
+//! Conventions at the API: positions in F_E (NED, m), ring heights above ground, and a
+//! **positive circulation is a downburst** (downflow on the axis: `W_z > 0` NED; outflow at
+//! the ground). Internally the ring formulas use the model-spec convention (z up, Γ > 0
+//! upward through the centre), so a downburst ring carries `Γ_spec = −circulation`.
+//!
+//! The ground image: each ring's field is mirrored through the ground plane,
+//! `u_img(p) = M u(M p)`, `M = diag(1, 1, −1)`, which makes `W_z = 0` on the ground
+//! exactly (model-spec.md §3.1).
+
+pub mod elliptic;
+pub mod ring;
+
+pub use ring::CoreModel;
+
+use crate::error::{Error, Result, require_positive, require_within};
+use crate::field::{Mat3, Vec3, WindField, WindSample};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// One vortex ring of a downburst cell, centred on the cell axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VortexRing {
+    /// Ring radius R, m (> 0).
+    pub radius_m: f64,
+    /// Height of the ring plane above ground h, m (> 0).
+    pub height_m: f64,
+    /// Circulation, m²/s: positive is a downburst (downflow through the ring).
+    pub circulation_m2_s: f64,
+    /// Core model.
+    pub core: CoreModel,
+    /// Core radius r_c, m (> 0 with a core model; ignored with none).
+    pub core_radius_m: f64,
+}
+
+impl VortexRing {
+    /// A validated ring.
+    pub fn new(
+        radius_m: f64,
+        height_m: f64,
+        circulation_m2_s: f64,
+        core: CoreModel,
+        core_radius_m: f64,
+    ) -> Result<Self> {
+        let r = Self { radius_m, height_m, circulation_m2_s, core, core_radius_m };
+        r.validate()?;
+        Ok(r)
+    }
+
+    /// Check the parameters, naming the first bad one.
+    pub fn validate(&self) -> Result<()> {
+        require_positive("radius_m", self.radius_m, "finite and > 0 m")?;
+        require_positive("height_m", self.height_m, "finite and > 0 m (the ring must be above ground)")?;
+        require_within("circulation_m2_s", self.circulation_m2_s, -1e9, 1e9, "finite (m²/s; positive is a downburst)")?;
+        match self.core {
+            CoreModel::None => {
+                crate::error::require_non_negative("core_radius_m", self.core_radius_m, "finite and ≥ 0 m")?;
+            }
+            _ => {
+                require_positive("core_radius_m", self.core_radius_m, "finite and > 0 m with a core model")?;
+            }
+        }
+        if self.core != CoreModel::None && self.core_radius_m >= self.radius_m.min(self.height_m) {
+            return Err(Error::Invalid(format!(
+                "core_radius_m ({} m) must be smaller than the ring radius and height ({} m, {} m)",
+                self.core_radius_m, self.radius_m, self.height_m
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// Eq. 18's strength distribution: `Γ_i/Γ_ref = 1 − sin(π r_i/(2 r0))` for
+/// `r_i = 0.75, 0.5, 0.25 r0` (0.0761205, 0.2928932, 0.6173166).
+pub fn triple_ring_strengths() -> [(f64, f64); 3] {
+    [0.75, 0.5, 0.25].map(|f| (f, 1.0 - (PI * f / 2.0).sin()))
+}
+
+/// Eq. 18: the triple ring of reference radius `r0` and circulation `gamma_ref`, all three
+/// in the plane at `height_m` [A: model-spec.md §3.1, the paper does not say], sharing the
+/// core model; core radii scale with the ring radius (`core_radius_m` is that of r0).
+pub fn triple_ring(
+    r0_m: f64,
+    height_m: f64,
+    gamma_ref_m2_s: f64,
+    core: CoreModel,
+    core_radius_m: f64,
+) -> Result<Vec<VortexRing>> {
+    triple_ring_strengths()
+        .iter()
+        .map(|(f, g)| VortexRing::new(f * r0_m, height_m, g * gamma_ref_m2_s, core, core_radius_m * f))
+        .collect()
+}
+
+/// Strength versus time: zero before `onset_s`, a raised-cosine rise over `rise_s`, full
+/// strength for `hold_s` (infinite by default), a raised-cosine decay over `decay_s`.
+/// Smooth (C¹), so `∂W/∂t` is continuous.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StrengthProfile {
+    /// Start of the rise, s.
+    pub onset_s: f64,
+    /// Rise duration, s (0 = instantaneous).
+    pub rise_s: f64,
+    /// Duration at full strength, s (infinite = never decays).
+    pub hold_s: f64,
+    /// Decay duration, s.
+    pub decay_s: f64,
+}
+
+impl Default for StrengthProfile {
+    fn default() -> Self {
+        Self { onset_s: f64::NEG_INFINITY, rise_s: 0.0, hold_s: f64::INFINITY, decay_s: 0.0 }
+    }
+}
+
+impl StrengthProfile {
+    /// `(s(t), ds/dt)`.
+    pub fn at(&self, t: f64) -> (f64, f64) {
+        let cosine = |tau: f64, len: f64| {
+            if len <= 0.0 {
+                (1.0, 0.0)
+            } else {
+                let x = (tau / len).clamp(0.0, 1.0);
+                let rate = if tau > 0.0 && tau < len { 0.5 * PI / len * (PI * x).sin() } else { 0.0 };
+                (0.5 * (1.0 - (PI * x).cos()), rate)
+            }
+        };
+        let t1 = self.onset_s + self.rise_s;
+        let t2 = t1 + self.hold_s;
+        if t < self.onset_s {
+            (0.0, 0.0)
+        } else if t < t1 {
+            cosine(t - self.onset_s, self.rise_s)
+        } else if t < t2 || !t2.is_finite() {
+            (1.0, 0.0)
+        } else {
+            let (s, r) = cosine(t - t2, self.decay_s);
+            (1.0 - s, -r)
+        }
+    }
+
+    fn validate(&self) -> Result<()> {
+        if self.onset_s.is_nan() || self.onset_s == f64::INFINITY {
+            return Err(Error::OutOfRange { name: "onset_s", value: self.onset_s, allowed: "a time in s (or −∞)" });
+        }
+        crate::error::require_non_negative("rise_s", self.rise_s, "finite and ≥ 0 s")?;
+        if !(self.hold_s >= 0.0) {
+            return Err(Error::OutOfRange { name: "hold_s", value: self.hold_s, allowed: "≥ 0 s (∞ allowed)" });
+        }
+        crate::error::require_non_negative("decay_s", self.decay_s, "finite and ≥ 0 s")?;
+        Ok(())
+    }
+}
+
+/// How a cell is tilted: the ring axis leans `angle_rad` from the vertical toward the
+/// horizontal direction `azimuth_rad` (clockwise from north).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tilt {
+    /// Tilt from the vertical, rad, within [0, 60°].
+    pub angle_rad: f64,
+    /// Direction the top of the axis leans toward, rad.
+    pub azimuth_rad: f64,
+}
+
+/// A downburst cell: rings on one axis over the ground point `centre_ned_m` (x, y), moving
+/// with `velocity_ned_m_s` (x, y) from time `reference_time_s`, tilted, with a strength
+/// profile, and its ground image. A [`WindField`] with analytic gradient.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DownburstCell {
+    rings: Vec<VortexRing>,
+    centre_ned_m: [f64; 2],
+    velocity_ned_m_s: [f64; 2],
+    reference_time_s: f64,
+    strength: StrengthProfile,
+    /// Rows e1, e2, a: local ring coordinates (z up the axis) = q (p − c).
+    q: Mat3,
+    image: bool,
+}
+
+impl DownburstCell {
+    /// A steady, untilted cell with its ground image.
+    pub fn new(rings: Vec<VortexRing>, centre_ned_m: [f64; 2]) -> Result<Self> {
+        if rings.is_empty() {
+            return Err(Error::Invalid("a downburst cell needs at least one ring".into()));
+        }
+        for r in &rings {
+            r.validate()?;
+        }
+        require_within("centre x_m", centre_ned_m[0], -1e8, 1e8, "finite (m)")?;
+        require_within("centre y_m", centre_ned_m[1], -1e8, 1e8, "finite (m)")?;
+        Ok(Self {
+            rings,
+            centre_ned_m,
+            velocity_ned_m_s: [0.0, 0.0],
+            reference_time_s: 0.0,
+            strength: StrengthProfile::default(),
+            q: Mat3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, -1.0),
+            image: true,
+        })
+    }
+
+    /// The cell moves with the horizontal velocity `velocity_ned_m_s` (m/s); the centre is
+    /// at `centre_ned_m` at `reference_time_s`.
+    pub fn moving(mut self, velocity_ned_m_s: [f64; 2], reference_time_s: f64) -> Result<Self> {
+        require_within("velocity x_m_s", velocity_ned_m_s[0], -200.0, 200.0, "finite, within ±200 m/s")?;
+        require_within("velocity y_m_s", velocity_ned_m_s[1], -200.0, 200.0, "finite, within ±200 m/s")?;
+        require_within("reference_time_s", reference_time_s, -1e9, 1e9, "finite (s)")?;
+        self.velocity_ned_m_s = velocity_ned_m_s;
+        self.reference_time_s = reference_time_s;
+        Ok(self)
+    }
+
+    /// Strength growing and decaying in time.
+    pub fn with_strength(mut self, strength: StrengthProfile) -> Result<Self> {
+        strength.validate()?;
+        self.strength = strength;
+        Ok(self)
+    }
+
+    /// Tilt the ring axis.
+    pub fn tilted(mut self, tilt: Tilt) -> Result<Self> {
+        require_within("tilt angle_rad", tilt.angle_rad, 0.0, 60f64.to_radians(), "within [0, 60°] (in rad)")?;
+        require_within("tilt azimuth_rad", tilt.azimuth_rad, -1e3, 1e3, "finite (rad)")?;
+        let (sa, ca) = tilt.angle_rad.sin_cos();
+        let (sb, cb) = tilt.azimuth_rad.sin_cos();
+        let a = Vec3::new(sa * cb, sa * sb, -ca);
+        let e1 = Vec3::new(ca * cb, ca * sb, sa);
+        let e2 = e1.cross(&a);
+        self.q = Mat3::from_rows(&[e1.transpose(), e2.transpose(), a.transpose()]);
+        Ok(self)
+    }
+
+    /// Without the ground image (a free ring system in the open atmosphere; `W_z` is then
+    /// not zero on the ground).
+    pub fn without_image(mut self) -> Self {
+        self.image = false;
+        self
+    }
+
+    /// The rings.
+    pub fn rings(&self) -> &[VortexRing] {
+        &self.rings
+    }
+
+    /// Ground point under the centre at time `t_s`.
+    pub fn centre_at(&self, t_s: f64) -> [f64; 2] {
+        let dt = t_s - self.reference_time_s;
+        [self.centre_ned_m[0] + self.velocity_ned_m_s[0] * dt, self.centre_ned_m[1] + self.velocity_ned_m_s[1] * dt]
+    }
+
+    /// Field of the rings (and image) at unit strength, relative to a centre `c`.
+    fn unit_field(&self, p: Vec3, c: [f64; 2]) -> (Vec3, Mat3) {
+        let mut v = Vec3::zeros();
+        let mut g = Mat3::zeros();
+        let mirror = Mat3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, -1.0);
+        for r in &self.rings {
+            let centre = Vec3::new(c[0], c[1], -r.height_m);
+            let mut add = |pp: Vec3, m: Option<&Mat3>| {
+                let local = self.q * (pp - centre);
+                let (vl, gl) = ring::ring_local(local, r.radius_m, -r.circulation_m2_s, r.core, r.core_radius_m);
+                let vn = self.q.transpose() * vl;
+                let gn = self.q.transpose() * gl * self.q;
+                match m {
+                    None => {
+                        v += vn;
+                        g += gn;
+                    }
+                    Some(m) => {
+                        v += m * vn;
+                        g += m * gn * m;
+                    }
+                }
+            };
+            add(p, None);
+            if self.image {
+                add(mirror * p, Some(&mirror));
+            }
+        }
+        (v, g)
+    }
+}
+
+impl WindField for DownburstCell {
+    fn sample(&self, p: Vec3, t: f64) -> WindSample {
+        let (s, ds) = self.strength.at(t);
+        if s == 0.0 && ds == 0.0 {
+            return WindSample::ZERO;
+        }
+        let c = self.centre_at(t);
+        let (v, g) = self.unit_field(p, c);
+        let vel = Vec3::new(self.velocity_ned_m_s[0], self.velocity_ned_m_s[1], 0.0);
+        WindSample { wind_ned_m_s: v * s, gradient_ned_per_s: g * s, time_rate_ned_m_s2: v * ds - g * vel * s }
+    }
+}

@@ -1,0 +1,184 @@
+//! One vortex ring: closed form with complete elliptic integrals, core models.
+//!
+//! Formulas (model-spec.md §3.1, verified there against direct Biot–Savart quadrature), in
+//! the ring's own cylindrical coordinates (r, z), **z up along the axis**, ring radius R in
+//! the plane z = 0, circulation Γ with **Γ > 0 ⇔ upward flow through the centre**:
+//! `A = (r+R)² + z²`, `B = (r−R)² + z²`, `m = 4rR/A`, `m1 = 1 − m = B/A`,
+//! `u_z = Γ/(2π√A) [K(m) + (R² − r² − z²)/B · E(m)]`,
+//! `u_r = Γ z/(2π r √A) [−K(m) + (R² + r² + z²)/B · E(m)]`.
+//! On the axis u_r = 0 and `u_z = ΓR²/(2(R² + z²)^{3/2})`; for r < 1e-5 R the series
+//! `u_r ≈ (3/4)ΓR² z r/(R² + z²)^{5/2}` replaces the cancelling closed form.
+//!
+//! The filament (B → 0) is singular (~Γ/(2πd)); a core model multiplies the ring's
+//! velocity by `f_c(d/r_c)`, `d² = (r − R)² + z²` [A]: Rankine `min(1, (d/r_c)²)`,
+//! Lamb–Oseen `1 − exp(−1.25643 (d/r_c)²)`, Scully `d²/(d² + r_c²)` (with the axis-smooth
+//! `d² → AB/(4R²)`, see `ring_velocity`); with no core model
+//! the velocity at d < 1e-9 R is returned as zero (documented, never NaN); with a core
+//! model the field there is evaluated 2e-9 R off the filament (finite value and gradient).
+
+use super::elliptic::complete_ke;
+use crate::autodiff::{Dual2, Real};
+use crate::field::{Mat3, Vec3};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// How the singular filament is regularised.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CoreModel {
+    /// No core: the potential flow up to the filament (zero on it).
+    None,
+    /// Rankine: solid-body rotation inside r_c, factor `min(1, (d/r_c)²)`.
+    #[default]
+    Rankine,
+    /// Lamb–Oseen: factor `1 − exp(−1.25643 (d/r_c)²)` (peak swirl at d = r_c).
+    LambOseen,
+    /// Scully: factor `d²/(d² + r_c²)` (algebraic tail: not negligible far out).
+    Scully,
+}
+
+impl CoreModel {
+    /// The factor `f_c` for `d² / r_c²`.
+    #[inline]
+    fn factor<T: Real>(self, q: T) -> T {
+        match self {
+            CoreModel::None => T::cst(1.0),
+            CoreModel::Rankine => {
+                if q.value() >= 1.0 {
+                    T::cst(1.0)
+                } else {
+                    q
+                }
+            }
+            // −expm1 keeps the factor accurate for tiny q (on the filament)
+            CoreModel::LambOseen => -(q * -1.25643).exp_m1(),
+            CoreModel::Scully => q / (q + 1.0),
+        }
+    }
+}
+
+/// Velocity `(u_r, u_z)` (m/s) of a ring of radius `radius` and circulation `gamma`
+/// (spec sign: > 0 upward through the centre) at `(r, z)` in the ring frame.
+#[inline]
+pub(crate) fn ring_velocity<T: Real>(r: T, z: T, radius: f64, gamma: f64, core: CoreModel, core_radius: f64) -> (T, T) {
+    let rr = radius;
+    let rm = r - rr;
+    let b = rm * rm + z * z;
+    let eps = 1e-9 * rr;
+    if b.value() < eps * eps {
+        if core == CoreModel::None {
+            return (T::cst(0.0), T::cst(0.0));
+        }
+        // On the filament a core model makes the field finite with a finite gradient
+        // (solid-body-like swirl): evaluate a nanometre-scale step away (error ~1e-9 R
+        // times the gradient).
+        return ring_velocity(r + 2.0 * eps, z, radius, gamma, core, core_radius);
+    }
+    let rp = r + rr;
+    let a = rp * rp + z * z;
+    let (k, e) = complete_ke(b / a);
+    let sqrt_a = a.sqrt();
+    let r2 = r * r;
+    let z2 = z * z;
+    let g2pi = gamma / (2.0 * PI);
+    let uz = (k + (r2 * -1.0 - z2 + rr * rr) / b * e) / sqrt_a * g2pi;
+    let ur = if r.value() < 1e-5 * rr {
+        let s = z2 + rr * rr;
+        z * r * (0.75 * gamma * rr * rr) / (s * s * s.sqrt())
+    } else {
+        z * (-k + (r2 + z2 + rr * rr) / b * e) / (r * sqrt_a) * g2pi
+    };
+    let rc2 = (core_radius * core_radius).max(f64::MIN_POSITIVE);
+    // Scully's algebraic tail reaches the axis, where d = √((r−R)² + z²) has a conical
+    // kink (it depends on |r|): use d_eff² = A B/(4R²), which equals d² to O(d/R) at the
+    // filament and depends on r² only (smooth on the axis). The other cores are exactly 1
+    // (Rankine) or 1 − e^{−1.26 d²/r_c²} (Lamb–Oseen) there.
+    let q = if core == CoreModel::Scully { a * b / (4.0 * rr * rr * rc2) } else { b / rc2 };
+    let f = core.factor(q);
+    (ur * f, uz * f)
+}
+
+/// Velocity and gradient in the ring's local Cartesian frame (x, y in the ring plane, z up
+/// the axis) at the local point `p`: returns `(v, ∂v_i/∂x_j)`.
+#[inline]
+pub(crate) fn ring_local(p: Vec3, radius: f64, gamma: f64, core: CoreModel, core_radius: f64) -> (Vec3, Mat3) {
+    let r = (p.x * p.x + p.y * p.y).sqrt();
+    let (ur, uz) = ring_velocity(Dual2::var0(r), Dual2::var1(p.z), radius, gamma, core, core_radius);
+    let (c, s) = if r > 1e-12 * radius { (p.x / r, p.y / r) } else { (1.0, 0.0) };
+    let ur_r = ur.d[0];
+    let ur_z = ur.d[1];
+    let uz_r = uz.d[0];
+    let uz_z = uz.d[1];
+    // u_r/r → ∂u_r/∂r on the axis (u_r is odd in r).
+    let ur_over_r = if r > 1e-12 * radius { ur.v / r } else { ur_r };
+    let v = Vec3::new(ur.v * c, ur.v * s, uz.v);
+    let g = Mat3::new(
+        ur_r * c * c + ur_over_r * s * s,
+        (ur_r - ur_over_r) * c * s,
+        ur_z * c,
+        (ur_r - ur_over_r) * c * s,
+        ur_r * s * s + ur_over_r * c * c,
+        ur_z * s,
+        uz_r * c,
+        uz_r * s,
+        uz_z,
+    );
+    (v, g)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn vel(r: f64, z: f64) -> (f64, f64) {
+        ring_velocity(r, z, 1.0, 1.0, CoreModel::None, 0.0)
+    }
+
+    /// Check 17: closed-form reference points (R = 1, Γ = 1, ring at z = 0).
+    #[test]
+    fn reference_points() {
+        let cases = [
+            (0.5, 0.3, 0.13040459, 0.48031888),
+            (1.5, 0.2, 0.07649014, -0.11123334),
+            (2.0, -1.0, -0.03216702, -0.00502157),
+            (0.9, 0.05, 0.65924945, 1.61770486),
+            (3.0, 3.0, 0.00481104, 0.00185214),
+        ];
+        for (r, z, ur, uz) in cases {
+            let (a, b) = vel(r, z);
+            assert!((a - ur).abs() < 1e-8, "u_r({r},{z}) = {a}");
+            assert!((b - uz).abs() < 1e-8, "u_z({r},{z}) = {b}");
+        }
+    }
+
+    /// The axis formula and the centre value Γ/(2R); the near-axis series joins the closed
+    /// form.
+    #[test]
+    fn axis_and_near_axis() {
+        for (dz, want) in [(0.0, 0.5), (0.5, 0.35777088), (1.0, 0.17677670)] {
+            let (ur, uz) = vel(0.0, dz);
+            assert_eq!(ur, 0.0);
+            assert!((uz - want).abs() < 1e-8);
+        }
+        let z = 0.4;
+        let (a, _) = vel(0.99e-5, z);
+        let (b, _) = vel(1.01e-5, z);
+        assert!(((a / 0.99e-5) - (b / 1.01e-5)).abs() < 1e-6 * (b / 1.01e-5).abs());
+    }
+
+    /// The filament and the core models: finite everywhere, zero on the filament, Rankine
+    /// exact outside the core, continuity at d = r_c.
+    #[test]
+    fn core_models() {
+        assert_eq!(ring_velocity(1.0, 0.0, 1.0, 1.0, CoreModel::None, 0.1), (0.0, 0.0));
+        for core in [CoreModel::Rankine, CoreModel::LambOseen, CoreModel::Scully] {
+            let (ur, uz) = ring_velocity(1.0, 0.0, 1.0, 1.0, core, 0.1);
+            assert!(ur.abs() < 1e-6 && uz.abs() < 1e-6, "{core:?} on the filament: {ur}, {uz}");
+        }
+        let outside = ring_velocity(1.2, 0.05, 1.0, 1.0, CoreModel::Rankine, 0.1);
+        assert_eq!(outside, vel(1.2, 0.05));
+        let just_in = ring_velocity(1.0 + 0.1 - 1e-9, 0.0, 1.0, 1.0, CoreModel::Rankine, 0.1);
+        let just_out = ring_velocity(1.0 + 0.1 + 1e-9, 0.0, 1.0, 1.0, CoreModel::Rankine, 0.1);
+        assert!((just_in.1 - just_out.1).abs() < 1e-6);
+    }
+}
