@@ -335,3 +335,62 @@ fn bad_parameters_are_errors() {
     assert!(c.clone().tilted(Tilt { angle_rad: 2.0, azimuth_rad: 0.0 }).is_err());
     assert!(c.with_strength(StrengthProfile { onset_s: 0.0, rise_s: -1.0, hold_s: 1.0, decay_s: 1.0 }).is_err());
 }
+
+/// Check 21: Oseguera–Bowles — r_max = 1.1209064 R, ζ* = 0.99942, u_max = 0.2618592 λR,
+/// w(0, ∞) = −6.355866 λ z_m, the example (R = 1000 m, z_m = 75 m, u_max = 11 m/s ⇒
+/// λ = 0.04200731) and continuity (div = 0 from the analytic gradient).
+#[test]
+fn oseguera_bowles_reference() {
+    use squall::downburst::OsegueraBowles as Ob;
+    assert!((Ob::radial_peak_x().sqrt() - 1.1209064).abs() < 1e-7);
+    assert!((Ob::peak_zeta() - 0.99942).abs() < 5e-6);
+    assert!((Ob::peak_factor() - 0.2618592).abs() < 1e-7);
+    let ob = Ob::new(1000.0, 75.0, 11.0, [0.0, 0.0]).unwrap();
+    assert!((ob.lambda_per_s - 0.04200731).abs() < 1e-8);
+    let w_inf = ob.velocity(0.0, 1e6).1 / (ob.lambda_per_s * 75.0);
+    assert!((w_inf + 6.355866).abs() < 1e-6);
+    assert!((ob.velocity(0.0, 75.0).1 / (ob.lambda_per_s * 75.0) + 0.630262).abs() < 1e-6);
+    for (r, z, u, w) in [(0.0, 300.0, 0.0, -8.49742), (500.0, 75.0, 7.62549, -1.54644), (2000.0, 75.0, 8.46051, -0.03637)] {
+        let (a, b) = ur_wup(&ob, r, z);
+        assert!((a - u).abs() < 5e-6 && (b - w).abs() < 5e-6, "OB at ({r},{z}): {a}, {b}");
+    }
+    // maximum outflow where it should be, and no updraft anywhere
+    let (umax, _) = maximise(|r| ur_wup(&ob, r, 0.99942 * 75.0).0, 10.0, 4000.0);
+    assert!((umax - 11.0).abs() < 1e-6);
+    for i in 0..2000 {
+        let p = Vec3::new(i as f64 * 3.1, (i % 7) as f64 * 100.0, -(i % 50) as f64 * 20.0);
+        let s = ob.sample(p, 0.0);
+        assert!(s.wind_ned_m_s.z >= -1e-12, "updraft at {p:?}");
+        assert!(s.gradient_ned_per_s.trace().abs() < 1e-12, "div at {p:?}");
+        let n = central_difference(&ob, p, 0.0, 1e-3, 1e-3);
+        if p.z < -0.01 {
+            assert!((s.gradient_ned_per_s - n.gradient_ned_per_s).abs().max() < 1e-7, "gradient at {p:?}");
+        }
+    }
+}
+
+/// Check 22: Vicroy — u(r_p, z_m) = u_m, the sign change of w at 2^{1/(2α)} r_p =
+/// 1.189207 r_p, 1/(e^{c1} − e^{c2}) = 1.3539294, the example (r_p = 1000 m, z_m = 75 m,
+/// u_m = 11 m/s ⇒ λ = 0.02319771), continuity.
+#[test]
+fn vicroy_reference() {
+    use squall::downburst::Vicroy;
+    assert!((1.0 / (Vicroy::C1.exp() - Vicroy::C2.exp()) - 1.3539294).abs() < 1e-7);
+    let v = Vicroy::new(1000.0, 75.0, 11.0, [0.0, 0.0]).unwrap();
+    assert!((v.lambda_per_s - 0.02319771).abs() < 1e-8);
+    assert!((ur_wup(&v, 1000.0, 75.0).0 - 11.0).abs() < 1e-9);
+    for (r, z, u, w) in [(0.0, 300.0, 0.0, -6.58734), (500.0, 75.0, 6.95265, -1.52451), (1500.0, 75.0, 5.97590, 0.69039)] {
+        let (a, b) = ur_wup(&v, r, z);
+        assert!((a - u).abs() < 5e-6 && (b - w).abs() < 5e-6, "Vicroy at ({r},{z}): {a}, {b}");
+    }
+    let r0 = 2f64.powf(0.25) * 1000.0;
+    assert!((r0 - 1189.207).abs() < 1e-3);
+    assert!(ur_wup(&v, r0 - 1.0, 200.0).1 < 0.0 && ur_wup(&v, r0 + 1.0, 200.0).1 > 0.0);
+    for i in 0..2000 {
+        let p = Vec3::new(i as f64 * 2.3 - 500.0, (i % 11) as f64 * 90.0, -1.0 - (i % 40) as f64 * 25.0);
+        let s = v.sample(p, 0.0);
+        assert!(s.gradient_ned_per_s.trace().abs() < 1e-12, "div at {p:?}");
+        let n = central_difference(&v, p, 0.0, 1e-3, 1e-3);
+        assert!((s.gradient_ned_per_s - n.gradient_ned_per_s).abs().max() < 1e-7, "gradient at {p:?}");
+    }
+}

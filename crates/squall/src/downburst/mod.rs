@@ -12,9 +12,11 @@
 //! `u_img(p) = M u(M p)`, `M = diag(1, 1, −1)`, which makes `W_z = 0` on the ground
 //! exactly (model-spec.md §3.1).
 
+pub mod analytic;
 pub mod elliptic;
 pub mod ring;
 
+pub use analytic::{OsegueraBowles, Vicroy};
 pub use ring::CoreModel;
 
 use crate::error::{Error, Result, require_positive, require_within};

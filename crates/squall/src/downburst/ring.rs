@@ -102,15 +102,22 @@ pub(crate) fn ring_velocity<T: Real>(r: T, z: T, radius: f64, gamma: f64, core: 
 /// the axis) at the local point `p`: returns `(v, ∂v_i/∂x_j)`.
 #[inline]
 pub(crate) fn ring_local(p: Vec3, radius: f64, gamma: f64, core: CoreModel, core_radius: f64) -> (Vec3, Mat3) {
+    axisymmetric_local(p, radius, |r, z| ring_velocity(r, z, radius, gamma, core, core_radius))
+}
+
+/// Cartesian velocity and gradient of an axisymmetric swirl-free field given as
+/// `(u_r, u_z)(r, z)` evaluated with duals seeded on (r, z); `length` sets the scale
+/// below which a point counts as on the axis (where `u_r/r → ∂u_r/∂r`).
+#[inline]
+pub(crate) fn axisymmetric_local(p: Vec3, length: f64, f: impl Fn(Dual2, Dual2) -> (Dual2, Dual2)) -> (Vec3, Mat3) {
     let r = (p.x * p.x + p.y * p.y).sqrt();
-    let (ur, uz) = ring_velocity(Dual2::var0(r), Dual2::var1(p.z), radius, gamma, core, core_radius);
-    let (c, s) = if r > 1e-12 * radius { (p.x / r, p.y / r) } else { (1.0, 0.0) };
-    let ur_r = ur.d[0];
-    let ur_z = ur.d[1];
-    let uz_r = uz.d[0];
-    let uz_z = uz.d[1];
-    // u_r/r → ∂u_r/∂r on the axis (u_r is odd in r).
-    let ur_over_r = if r > 1e-12 * radius { ur.v / r } else { ur_r };
+    let (ur, uz) = f(Dual2::var0(r), Dual2::var1(p.z));
+    let on_axis = r <= 1e-12 * length;
+    let (c, s) = if on_axis { (1.0, 0.0) } else { (p.x / r, p.y / r) };
+    let (ur_r, ur_z, uz_r, uz_z) = (ur.d[0], ur.d[1], uz.d[0], uz.d[1]);
+    // u_r/r → ∂u_r/∂r on the axis (u_r is odd in r); there ∂u_z/∂r = ∂u_r/∂z = 0.
+    let ur_over_r = if on_axis { ur_r } else { ur.v / r };
+    let (ur_z, uz_r) = if on_axis { (0.0, 0.0) } else { (ur_z, uz_r) };
     let v = Vec3::new(ur.v * c, ur.v * s, uz.v);
     let g = Mat3::new(
         ur_r * c * c + ur_over_r * s * s,
