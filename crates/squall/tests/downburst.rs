@@ -350,7 +350,9 @@ fn oseguera_bowles_reference() {
     let w_inf = ob.velocity(0.0, 1e6).1 / (ob.lambda_per_s * 75.0);
     assert!((w_inf + 6.355866).abs() < 1e-6);
     assert!((ob.velocity(0.0, 75.0).1 / (ob.lambda_per_s * 75.0) + 0.630262).abs() < 1e-6);
-    for (r, z, u, w) in [(0.0, 300.0, 0.0, -8.49742), (500.0, 75.0, 7.62549, -1.54644), (2000.0, 75.0, 8.46051, -0.03637)] {
+    for (r, z, u, w) in
+        [(0.0, 300.0, 0.0, -8.49742), (500.0, 75.0, 7.62549, -1.54644), (2000.0, 75.0, 8.46051, -0.03637)]
+    {
         let (a, b) = ur_wup(&ob, r, z);
         assert!((a - u).abs() < 5e-6 && (b - w).abs() < 5e-6, "OB at ({r},{z}): {a}, {b}");
     }
@@ -379,7 +381,9 @@ fn vicroy_reference() {
     let v = Vicroy::new(1000.0, 75.0, 11.0, [0.0, 0.0]).unwrap();
     assert!((v.lambda_per_s - 0.02319771).abs() < 1e-8);
     assert!((ur_wup(&v, 1000.0, 75.0).0 - 11.0).abs() < 1e-9);
-    for (r, z, u, w) in [(0.0, 300.0, 0.0, -6.58734), (500.0, 75.0, 6.95265, -1.52451), (1500.0, 75.0, 5.97590, 0.69039)] {
+    for (r, z, u, w) in
+        [(0.0, 300.0, 0.0, -6.58734), (500.0, 75.0, 6.95265, -1.52451), (1500.0, 75.0, 5.97590, 0.69039)]
+    {
         let (a, b) = ur_wup(&v, r, z);
         assert!((a - u).abs() < 5e-6 && (b - w).abs() < 5e-6, "Vicroy at ({r},{z}): {a}, {b}");
     }
@@ -393,4 +397,62 @@ fn vicroy_reference() {
         let n = central_difference(&v, p, 0.0, 1e-3, 1e-3);
         assert!((s.gradient_ned_per_s - n.gradient_ned_per_s).abs().max() < 1e-7, "gradient at {p:?}");
     }
+}
+
+/// Tables: the interpolated field stays within the error bound the table reports when it
+/// is built (checked at 20 000 random points, bound × 1.5 since the build-time check
+/// samples 9 points per cell, not the supremum), the bound is small against the peak
+/// speed, the gradient is continuous across cell edges, and outside the table the exact
+/// field is used.
+#[test]
+fn tables_match_the_exact_field_within_their_bound() {
+    use rand::RngExt;
+    use squall::downburst::CellTable;
+    for (name, rings) in [
+        ("single Lamb-Oseen", vec![VortexRing::new(1000.0, 500.0, 28_000.0, CoreModel::LambOseen, 100.0).unwrap()]),
+        ("triple Scully", triple_ring(1000.0, 500.0, 28_000.0, CoreModel::Scully, 100.0).unwrap()),
+        ("single Rankine", vec![VortexRing::new(1000.0, 500.0, 28_000.0, CoreModel::Rankine, 100.0).unwrap()]),
+    ] {
+        let cell = DownburstCell::new(rings, [200.0, -300.0]).unwrap();
+        let table = CellTable::build_default(&cell).unwrap();
+        let bound = table.error_bound_m_s();
+        let rel = bound / table.peak_speed_m_s();
+        eprintln!(
+            "{name}: {:?} nodes, bound {bound:.2e} m/s = {rel:.2e} of peak {:.2} m/s",
+            table.shape(),
+            table.peak_speed_m_s()
+        );
+        // Measured: single Lamb–Oseen 5.7e-4, triple Scully 1.2e-3 of the peak at the default
+        // spacing (r_c/3); Rankine 3.3e-2 at r_c/10: its velocity peaks with a kink at the
+        // core edge, which no C¹ interpolant follows (Lamb–Oseen is the core for tables).
+        let allowed = if name.contains("Rankine") { 0.05 } else { 2e-3 };
+        assert!(rel < allowed, "{name}: relative bound {rel}");
+        let mut rng = squall::rng::stream(2, "test/table");
+        let mut worst: f64 = 0.0;
+        for _ in 0..20_000 {
+            let (r, th, z) = (rng.random::<f64>() * 3900.0, rng.random::<f64>() * 6.3, rng.random::<f64>() * 1400.0);
+            let p = Vec3::new(200.0 + r * th.cos(), -300.0 + r * th.sin(), -z);
+            let d = (table.sample(p, 0.0).wind_ned_m_s - cell.sample(p, 0.0).wind_ned_m_s).norm();
+            worst = worst.max(d);
+        }
+        assert!(worst <= 1.5 * bound, "{name}: error {worst} beyond the reported bound {bound}");
+        // gradient continuity across a cell edge (C¹ Hermite), away from Rankine's kink
+        if !name.contains("Rankine") {
+            let (nr, _) = table.shape();
+            let edge = 4000.0 / (nr - 1) as f64 * 37.0;
+            let a = table.sample(Vec3::new(200.0 + edge - 1e-7, -300.0, -400.0), 0.0).gradient_ned_per_s;
+            let b = table.sample(Vec3::new(200.0 + edge + 1e-7, -300.0, -400.0), 0.0).gradient_ned_per_s;
+            assert!((a - b).abs().max() < 1e-7, "{name}: gradient jumps at a cell edge");
+        }
+        // outside: the exact field
+        let far = Vec3::new(9000.0, 0.0, -100.0);
+        assert_eq!(table.sample(far, 0.0).wind_ned_m_s, cell.sample(far, 0.0).wind_ned_m_s);
+    }
+    let tilted =
+        DownburstCell::new(vec![VortexRing::new(1000.0, 500.0, 1e4, CoreModel::Rankine, 100.0).unwrap()], [0.0, 0.0])
+            .unwrap()
+            .tilted(Tilt { angle_rad: 0.1, azimuth_rad: 0.0 })
+            .unwrap();
+    assert!(CellTable::build_default(&tilted).is_err());
+    assert!(CellTable::build_default(&single(1000.0, 500.0, 1e4, CoreModel::None, 0.0)).is_err());
 }

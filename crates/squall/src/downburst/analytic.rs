@@ -29,7 +29,12 @@ fn vertical<T: Real>(z: T, zm: f64, c1: f64, c2: f64) -> (T, T) {
     (a * (zm / c1) - b * (zm / c2), a - b)
 }
 
-fn sample_axisymmetric(centre: [f64; 2], p: Vec3, length: f64, f: impl Fn(crate::autodiff::Dual2, crate::autodiff::Dual2) -> (crate::autodiff::Dual2, crate::autodiff::Dual2)) -> WindSample {
+fn sample_axisymmetric(
+    centre: [f64; 2],
+    p: Vec3,
+    length: f64,
+    f: impl Fn(crate::autodiff::Dual2, crate::autodiff::Dual2) -> (crate::autodiff::Dual2, crate::autodiff::Dual2),
+) -> WindSample {
     // local (x, y, z up) = D (p − c), D = diag(1, 1, −1)
     let local = Vec3::new(p.x - centre[0], p.y - centre[1], (-p.z).max(0.0));
     let (v, g) = axisymmetric_local(local, length, f);
@@ -136,14 +141,20 @@ impl Vicroy {
     pub const ALPHA: f64 = 2.0;
 
     /// A microburst with outflow `max_outflow_m_s` at `(r_p, z_m)`.
-    pub fn new(peak_radius_m: f64, outflow_height_m: f64, max_outflow_m_s: f64, centre_ned_m: [f64; 2]) -> Result<Self> {
+    pub fn new(
+        peak_radius_m: f64,
+        outflow_height_m: f64,
+        max_outflow_m_s: f64,
+        centre_ned_m: [f64; 2],
+    ) -> Result<Self> {
         require_positive("peak_radius_m", peak_radius_m, "finite and > 0 m")?;
         require_positive("outflow_height_m", outflow_height_m, "finite and > 0 m")?;
         require_within("max_outflow_m_s", max_outflow_m_s, -200.0, 200.0, "finite, within ±200 m/s")?;
         require_within("centre x_m", centre_ned_m[0], -1e8, 1e8, "finite (m)")?;
         require_within("centre y_m", centre_ned_m[1], -1e8, 1e8, "finite (m)")?;
         let a = Self::ALPHA;
-        let lambda = 2.0 * max_outflow_m_s / (peak_radius_m * (Self::C1.exp() - Self::C2.exp()) * (1.0 / (2.0 * a)).exp());
+        let lambda =
+            2.0 * max_outflow_m_s / (peak_radius_m * (Self::C1.exp() - Self::C2.exp()) * (1.0 / (2.0 * a)).exp());
         Ok(Self { peak_radius_m, outflow_height_m, lambda_per_s: lambda, centre_ned_m })
     }
 

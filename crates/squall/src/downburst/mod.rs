@@ -15,9 +15,11 @@
 pub mod analytic;
 pub mod elliptic;
 pub mod ring;
+pub mod table;
 
 pub use analytic::{OsegueraBowles, Vicroy};
 pub use ring::CoreModel;
+pub use table::CellTable;
 
 use crate::error::{Error, Result, require_positive, require_within};
 use crate::field::{Mat3, Vec3, WindField, WindSample};
@@ -251,10 +253,45 @@ impl DownburstCell {
         &self.rings
     }
 
+    /// Horizontal velocity of the cell as an NED vector, m/s.
+    pub fn velocity_ned(&self) -> Vec3 {
+        Vec3::new(self.velocity_ned_m_s[0], self.velocity_ned_m_s[1], 0.0)
+    }
+
     /// Ground point under the centre at time `t_s`.
     pub fn centre_at(&self, t_s: f64) -> [f64; 2] {
         let dt = t_s - self.reference_time_s;
         [self.centre_ned_m[0] + self.velocity_ned_m_s[0] * dt, self.centre_ned_m[1] + self.velocity_ned_m_s[1] * dt]
+    }
+
+    /// True when the cell is tilted (its field is then not axisymmetric about the vertical).
+    pub fn is_tilted(&self) -> bool {
+        self.q != Mat3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, -1.0)
+    }
+
+    /// Strength profile.
+    pub fn strength(&self) -> &StrengthProfile {
+        &self.strength
+    }
+
+    /// `(u_r outward, w up)` of the untilted cell at unit strength, at radius `r` from its
+    /// axis and height `z` above ground, rings and images summed (generic for gradients).
+    pub(crate) fn cylindrical_unit<T: crate::autodiff::Real>(&self, r: T, z: T) -> (T, T) {
+        let mut ur = T::cst(0.0);
+        let mut uz = T::cst(0.0);
+        for ring in &self.rings {
+            let g = -ring.circulation_m2_s;
+            let (a, b) = ring::ring_velocity(r, z - ring.height_m, ring.radius_m, g, ring.core, ring.core_radius_m);
+            ur = ur + a;
+            uz = uz + b;
+            if self.image {
+                let (a, b) =
+                    ring::ring_velocity(r, -z - ring.height_m, ring.radius_m, g, ring.core, ring.core_radius_m);
+                ur = ur + a;
+                uz = uz - b;
+            }
+        }
+        (ur, uz)
     }
 
     /// Field of the rings (and image) at unit strength, relative to a centre `c`.

@@ -112,13 +112,20 @@ pub(crate) fn ring_local(p: Vec3, radius: f64, gamma: f64, core: CoreModel, core
 pub(crate) fn axisymmetric_local(p: Vec3, length: f64, f: impl Fn(Dual2, Dual2) -> (Dual2, Dual2)) -> (Vec3, Mat3) {
     let r = (p.x * p.x + p.y * p.y).sqrt();
     let (ur, uz) = f(Dual2::var0(r), Dual2::var1(p.z));
+    cylindrical_to_cartesian(p, r, length, [ur.v, uz.v], [ur.d[0], ur.d[1], uz.d[0], uz.d[1]])
+}
+
+/// Velocity and gradient in Cartesian (x, y, z up) from `(u_r, u_z)` and their partials
+/// `[∂u_r/∂r, ∂u_r/∂z, ∂u_z/∂r, ∂u_z/∂z]` at the point `p` with `r = √(x² + y²)`.
+#[inline]
+pub(crate) fn cylindrical_to_cartesian(p: Vec3, r: f64, length: f64, u: [f64; 2], d: [f64; 4]) -> (Vec3, Mat3) {
     let on_axis = r <= 1e-12 * length;
     let (c, s) = if on_axis { (1.0, 0.0) } else { (p.x / r, p.y / r) };
-    let (ur_r, ur_z, uz_r, uz_z) = (ur.d[0], ur.d[1], uz.d[0], uz.d[1]);
+    let [ur_r, ur_z, uz_r, uz_z] = d;
     // u_r/r → ∂u_r/∂r on the axis (u_r is odd in r); there ∂u_z/∂r = ∂u_r/∂z = 0.
-    let ur_over_r = if on_axis { ur_r } else { ur.v / r };
+    let ur_over_r = if on_axis { ur_r } else { u[0] / r };
     let (ur_z, uz_r) = if on_axis { (0.0, 0.0) } else { (ur_z, uz_r) };
-    let v = Vec3::new(ur.v * c, ur.v * s, uz.v);
+    let v = Vec3::new(u[0] * c, u[0] * s, u[1]);
     let g = Mat3::new(
         ur_r * c * c + ur_over_r * s * s,
         (ur_r - ur_over_r) * c * s,

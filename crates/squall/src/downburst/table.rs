@@ -1,0 +1,223 @@
+//! Look-up tables at constant cost per cell, as Robinson & Reid ran their single- and
+//! triple-ring models ("look-up tables of velocities generated offline" so that both cost
+//! the same in the simulation).
+//!
+//! An untilted cell's field (rings plus images) is axisymmetric about its vertical axis, so
+//! it is tabulated once on a regular (r, z) grid — r from the axis, z above ground — with
+//! the velocity `(u_r, w)` and its exact partial derivatives `∂/∂r`, `∂/∂z` (dual numbers)
+//! and cross derivative `∂²/∂r∂z` (central difference of the exact gradient) at every
+//! node. Sampling is bicubic Hermite interpolation, C¹ across cells, so the gradient (and
+//! the gust rates made from it) is continuous; its cost does not depend on the number of
+//! rings. Outside the table's extent the exact field is evaluated (documented: constant
+//! cost holds within `r ≤ r_max`, `z ≤ z_max`).
+//!
+//! When it is built, the table measures its own interpolation error against the exact
+//! field at the 3 × 3 interior points of every cell and reports the largest
+//! ([`CellTable::error_bound_m_s`]). Smooth cores (Lamb–Oseen, Scully) tabulate to ~1e-3 of
+//! the peak speed at a spacing of r_c/3; a Rankine core's velocity has a kink at the core
+//! edge, which a C¹ interpolant cannot follow (≈ 3 % of the peak at r_c/10), so Lamb–Oseen
+//! is the core to tabulate.
+
+use super::DownburstCell;
+use super::ring::cylindrical_to_cartesian;
+use crate::autodiff::Dual2;
+use crate::error::{Error, Result, require_positive};
+use crate::field::{Mat3, Vec3, WindField, WindSample};
+
+/// A tabulated downburst cell.
+#[derive(Debug, Clone)]
+pub struct CellTable {
+    cell: DownburstCell,
+    nr: usize,
+    nz: usize,
+    dr: f64,
+    dz: f64,
+    r_max: f64,
+    z_max: f64,
+    /// Per node: [u, u_r, u_z, u_rz, w, w_r, w_z, w_rz] (u radial, w up; unit strength).
+    nodes: Vec<[f64; 8]>,
+    error_bound_m_s: f64,
+    peak_speed_m_s: f64,
+}
+
+#[inline]
+fn hermite(t: f64) -> ([f64; 4], [f64; 4]) {
+    let t2 = t * t;
+    let t3 = t2 * t;
+    (
+        [2.0 * t3 - 3.0 * t2 + 1.0, t3 - 2.0 * t2 + t, -2.0 * t3 + 3.0 * t2, t3 - t2],
+        [6.0 * t2 - 6.0 * t, 3.0 * t2 - 4.0 * t + 1.0, -6.0 * t2 + 6.0 * t, 3.0 * t2 - 2.0 * t],
+    )
+}
+
+impl CellTable {
+    /// Tabulate `cell` (untilted, every ring with a core model) with node spacing
+    /// `spacing_m` out to `r_max_m` from the axis and `z_max_m` above ground. Memory:
+    /// 64 bytes per node.
+    pub fn build(cell: &DownburstCell, spacing_m: f64, r_max_m: f64, z_max_m: f64) -> Result<Self> {
+        if cell.is_tilted() {
+            return Err(Error::Invalid(
+                "a tilted cell is not axisymmetric and cannot be tabulated in (r, z); sample it exactly".into(),
+            ));
+        }
+        if cell.rings().iter().any(|r| r.core == super::CoreModel::None) {
+            return Err(Error::Invalid(
+                "tabulate only cells whose rings have a core model (the bare filament is singular)".into(),
+            ));
+        }
+        require_positive("spacing_m", spacing_m, "finite and > 0 m")?;
+        require_positive("r_max_m", r_max_m, "finite and > 0 m")?;
+        require_positive("z_max_m", z_max_m, "finite and > 0 m")?;
+        let nr = (r_max_m / spacing_m).ceil() as usize + 1;
+        let nz = (z_max_m / spacing_m).ceil() as usize + 1;
+        if nr * nz > 20_000_000 {
+            return Err(Error::Invalid(format!(
+                "a table of {nr} × {nz} nodes is too large (at most 2e7); use a coarser spacing_m"
+            )));
+        }
+        let (dr, dz) = (r_max_m / (nr - 1) as f64, z_max_m / (nz - 1) as f64);
+        let grad = |r: f64, z: f64| {
+            let (u, w) = cell.cylindrical_unit(Dual2::var0(r), Dual2::var1(z));
+            (u, w)
+        };
+        let mut nodes = Vec::with_capacity(nr * nz);
+        let h = 1e-4 * dr.min(dz);
+        let mut peak: f64 = 0.0;
+        for j in 0..nz {
+            for i in 0..nr {
+                let (r, z) = (i as f64 * dr, j as f64 * dz);
+                let (u, w) = grad(r, z);
+                // cross derivative: one-sided differences in z of the exact ∂/∂r, the
+                // smaller of the two (minmod) so a node on Rankine's kink at d = r_c, where
+                // ∂/∂r jumps, does not get a huge spurious value; one-sided at the ground.
+                let (up, wp) = grad(r, z + h);
+                let (urz, wrz) = if z < h {
+                    ((up.d[0] - u.d[0]) / h, (wp.d[0] - w.d[0]) / h)
+                } else {
+                    let (um, wm) = grad(r, z - h);
+                    let minmod = |a: f64, b: f64| {
+                        if a * b <= 0.0 {
+                            0.0
+                        } else if a.abs() < b.abs() {
+                            a
+                        } else {
+                            b
+                        }
+                    };
+                    (
+                        minmod((up.d[0] - u.d[0]) / h, (u.d[0] - um.d[0]) / h),
+                        minmod((wp.d[0] - w.d[0]) / h, (w.d[0] - wm.d[0]) / h),
+                    )
+                };
+                peak = peak.max(u.v.hypot(w.v));
+                nodes.push([u.v, u.d[0], u.d[1], urz, w.v, w.d[0], w.d[1], wrz]);
+            }
+        }
+        let mut t = Self {
+            cell: cell.clone(),
+            nr,
+            nz,
+            dr,
+            dz,
+            r_max: r_max_m,
+            z_max: z_max_m,
+            nodes,
+            error_bound_m_s: 0.0,
+            peak_speed_m_s: peak,
+        };
+        // Self-check at 3 × 3 interior points per cell (unit strength).
+        let mut err: f64 = 0.0;
+        for j in 0..nz - 1 {
+            for i in 0..nr - 1 {
+                for a in [0.25, 0.5, 0.75] {
+                    for b in [0.25, 0.5, 0.75] {
+                        let (r, z) = ((i as f64 + a) * dr, (j as f64 + b) * dz);
+                        let (u, w, _) = t.interpolate(r, z);
+                        let (ue, we): (f64, f64) = cell.cylindrical_unit(r, z);
+                        err = err.max((u - ue).hypot(w - we));
+                    }
+                }
+            }
+        }
+        t.error_bound_m_s = err;
+        Ok(t)
+    }
+
+    /// A table with spacing a third of the smallest core radius (a tenth with a Rankine
+    /// core, whose velocity has a kink at the core edge), out to 4× the largest ring radius
+    /// and 3× the highest ring.
+    pub fn build_default(cell: &DownburstCell) -> Result<Self> {
+        let rings = cell.rings();
+        let per_core = |r: &super::VortexRing| {
+            if r.core == super::CoreModel::Rankine { r.core_radius_m / 10.0 } else { r.core_radius_m / 3.0 }
+        };
+        let spacing = rings.iter().map(per_core).fold(f64::INFINITY, f64::min);
+        let rmax = rings.iter().map(|r| r.radius_m).fold(0.0, f64::max);
+        let hmax = rings.iter().map(|r| r.height_m).fold(0.0, f64::max);
+        Self::build(cell, spacing, 4.0 * rmax, 3.0 * hmax)
+    }
+
+    /// The largest interpolation error found at build time, m/s at full strength (the
+    /// velocity-vector magnitude of the difference).
+    pub fn error_bound_m_s(&self) -> f64 {
+        self.error_bound_m_s
+    }
+
+    /// The largest tabulated speed, m/s (for relative errors).
+    pub fn peak_speed_m_s(&self) -> f64 {
+        self.peak_speed_m_s
+    }
+
+    /// Nodes in r and z.
+    pub fn shape(&self) -> (usize, usize) {
+        (self.nr, self.nz)
+    }
+
+    /// `(u_r, w_up, [∂u/∂r, ∂u/∂z, ∂w/∂r, ∂w/∂z])` at unit strength inside the table.
+    #[inline]
+    fn interpolate(&self, r: f64, z: f64) -> (f64, f64, [f64; 4]) {
+        let fi = (r / self.dr).min((self.nr - 1) as f64 - 1e-12).max(0.0);
+        let fj = (z / self.dz).min((self.nz - 1) as f64 - 1e-12).max(0.0);
+        let (i, j) = (fi as usize, fj as usize);
+        let (t, s) = (fi - i as f64, fj - j as f64);
+        let (ht, dt) = hermite(t);
+        let (hs, ds) = hermite(s);
+        let (dr, dz) = (self.dr, self.dz);
+        let corners = [(0usize, 0usize), (1, 0), (0, 1), (1, 1)];
+        let mut out = [0.0; 6]; // u, u_r, u_z, w, w_r, w_z
+        for (ci, cj) in corners {
+            let n = &self.nodes[(j + cj) * self.nr + i + ci];
+            // basis in t: value weight for this corner and its slope weight
+            let (at, bt, dat, dbt) = (ht[2 * ci], ht[2 * ci + 1] * dr, dt[2 * ci], dt[2 * ci + 1] * dr);
+            let (as_, bs, das, dbs) = (hs[2 * cj], hs[2 * cj + 1] * dz, ds[2 * cj], ds[2 * cj + 1] * dz);
+            for (k, base) in [(0usize, 0usize), (3, 4)] {
+                let (f, fr, fz, frz) = (n[base], n[base + 1], n[base + 2], n[base + 3]);
+                out[k] += f * at * as_ + fr * bt * as_ + fz * at * bs + frz * bt * bs;
+                out[k + 1] += (f * dat * as_ + fr * dbt * as_ + fz * dat * bs + frz * dbt * bs) / dr;
+                out[k + 2] += (f * at * das + fr * bt * das + fz * at * dbs + frz * bt * dbs) / dz;
+            }
+        }
+        (out[0], out[3], [out[1], out[2], out[4], out[5]])
+    }
+}
+
+impl WindField for CellTable {
+    fn sample(&self, p: Vec3, t: f64) -> WindSample {
+        let (s, ds) = self.cell.strength().at(t);
+        if s == 0.0 && ds == 0.0 {
+            return WindSample::ZERO;
+        }
+        let c = self.cell.centre_at(t);
+        let local = Vec3::new(p.x - c[0], p.y - c[1], -p.z);
+        let r = (local.x * local.x + local.y * local.y).sqrt();
+        if r > self.r_max || local.z > self.z_max || local.z < 0.0 {
+            return self.cell.sample(p, t);
+        }
+        let (u, w, d) = self.interpolate(r, local.z);
+        let (v, g) = cylindrical_to_cartesian(local, r, self.dr, [u, w], d);
+        let m = Mat3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, -1.0);
+        let (vn, gn) = (m * v, m * g * m);
+        let vel = self.cell.velocity_ned();
+        WindSample { wind_ned_m_s: vn * s, gradient_ned_per_s: gn * s, time_rate_ned_m_s2: vn * ds - gn * vel * s }
+    }
+}
