@@ -27,7 +27,8 @@ pub enum Command {
     #[command(name = "box")]
     Box_(StubArgs),
     /// Sample, draw or fit downburst models.
-    Downburst(StubArgs),
+    #[command(subcommand)]
+    Downburst(DownburstCommand),
     /// Fly one scenario.
     Run(StubArgs),
     /// Fly many scenarios and seeds.
@@ -163,6 +164,144 @@ pub struct TurbulenceArgs {
     /// (.png or .svg).
     #[arg(long)]
     pub plot: Option<std::path::PathBuf>,
+}
+
+/// `squall downburst …`.
+#[derive(Debug, Subcommand)]
+pub enum DownburstCommand {
+    /// Evaluate a model at the points of a CSV (x_m,y_m,z_m,t_s; NED, z negative above
+    /// ground) and write the wind and its nine gradient components.
+    Sample(DownburstSampleArgs),
+    /// Draw a vertical cross-section through the cell centre with a glide slope.
+    Section(DownburstSectionArgs),
+    /// Fit single- or triple-ring parameters to a glide-path wind profile.
+    Fit(DownburstFitArgs),
+}
+
+/// Which downburst model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DownburstModelArg {
+    /// One vortex ring and its ground image.
+    Ring,
+    /// Eq. 18's triple ring and images.
+    TripleRing,
+    /// Oseguera & Bowles (NASA TM-100632).
+    OsegueraBowles,
+    /// Vicroy (NASA TM-104053).
+    Vicroy,
+}
+
+/// Core model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CoreArg {
+    /// Rankine (solid body inside r_c).
+    Rankine,
+    /// Lamb–Oseen.
+    LambOseen,
+    /// Scully.
+    Scully,
+    /// No core (singular on the filament; zero there).
+    None,
+}
+
+/// The parameters of a downburst model (SI, the library's names).
+#[derive(Debug, Args, Clone)]
+pub struct DownburstModelArgs {
+    /// Model.
+    #[arg(long, value_enum)]
+    pub model: DownburstModelArg,
+    /// Ring radius R (ring), reference radius r0 (triple ring), radius R (Oseguera–Bowles)
+    /// or peak-outflow radius r_p (Vicroy), m.
+    #[arg(long, default_value_t = 1000.0, allow_negative_numbers = true)]
+    pub radius_m: f64,
+    /// Ring height above ground, m (ring models).
+    #[arg(long, default_value_t = 500.0, allow_negative_numbers = true)]
+    pub height_m: f64,
+    /// Circulation, m²/s; positive is a downburst (ring models; Γ_ref for the triple ring).
+    #[arg(long, default_value_t = 28_000.0, allow_negative_numbers = true)]
+    pub circulation_m2_s: f64,
+    /// Core radius, m (ring models; of r0 for the triple ring, scaled with each ring).
+    #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
+    pub core_radius_m: f64,
+    /// Core model (ring models).
+    #[arg(long, value_enum, default_value_t = CoreArg::Rankine)]
+    pub core: CoreArg,
+    /// Height of the maximum outflow z_m, m (Oseguera–Bowles, Vicroy).
+    #[arg(long, default_value_t = 75.0, allow_negative_numbers = true)]
+    pub outflow_height_m: f64,
+    /// Maximum outflow, m/s (Oseguera–Bowles, Vicroy).
+    #[arg(long, default_value_t = 11.0, allow_negative_numbers = true)]
+    pub max_outflow_m_s: f64,
+    /// Cell centre, north, m.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub x_m: f64,
+    /// Cell centre, east, m.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub y_m: f64,
+    /// Sample through a look-up table (ring models with a smooth or Rankine core) instead
+    /// of the exact closed form.
+    #[arg(long)]
+    pub table: bool,
+}
+
+/// `squall downburst sample`.
+#[derive(Debug, Args)]
+pub struct DownburstSampleArgs {
+    /// Model parameters.
+    #[command(flatten)]
+    pub model: DownburstModelArgs,
+    /// Input CSV with columns x_m,y_m,z_m,t_s.
+    #[arg(long)]
+    pub points: std::path::PathBuf,
+    /// Output CSV.
+    #[arg(long)]
+    pub out: std::path::PathBuf,
+}
+
+/// `squall downburst section`.
+#[derive(Debug, Args)]
+pub struct DownburstSectionArgs {
+    /// Model parameters.
+    #[command(flatten)]
+    pub model: DownburstModelArgs,
+    /// Half-width of the section either side of the centre, m.
+    #[arg(long, default_value_t = 4000.0, allow_negative_numbers = true)]
+    pub half_width_m: f64,
+    /// Top of the section, m above ground.
+    #[arg(long, default_value_t = 1500.0, allow_negative_numbers = true)]
+    pub top_m: f64,
+    /// Glide-slope angle, degrees (0 to omit).
+    #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
+    pub glide_slope_deg: f64,
+    /// Where the glide slope meets the ground, m north of the centre (the aircraft flies
+    /// north toward it).
+    #[arg(long, default_value_t = 3000.0, allow_negative_numbers = true)]
+    pub touchdown_x_m: f64,
+    /// Plot file (.png or .svg).
+    #[arg(long)]
+    pub plot: std::path::PathBuf,
+    /// Also write the winds along the glide slope as CSV (distance, height, along-track
+    /// and vertical wind), the input format of `squall downburst fit`.
+    #[arg(long)]
+    pub profile_out: Option<std::path::PathBuf>,
+}
+
+/// `squall downburst fit`.
+#[derive(Debug, Args)]
+pub struct DownburstFitArgs {
+    /// Profile CSV: x_m (along track, north), z_m (height above ground, positive up),
+    /// wx_m_s (along-track wind), wz_up_m_s (vertical wind, positive up).
+    #[arg(long)]
+    pub profile: std::path::PathBuf,
+    /// Ring model to fit.
+    #[arg(long, value_enum)]
+    pub model: DownburstModelArg,
+    /// Core model of the fitted rings.
+    #[arg(long, value_enum, default_value_t = CoreArg::LambOseen)]
+    pub core: CoreArg,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Arguments of a command that is not implemented yet.

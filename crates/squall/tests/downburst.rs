@@ -456,3 +456,28 @@ fn tables_match_the_exact_field_within_their_bound() {
     assert!(CellTable::build_default(&tilted).is_err());
     assert!(CellTable::build_default(&single(1000.0, 500.0, 1e4, CoreModel::None, 0.0)).is_err());
 }
+
+/// A fit recovers known ring parameters from their own glide-path profile (single and
+/// triple ring), starting from the profile-based guess.
+#[test]
+fn fit_recovers_known_rings() {
+    use squall::downburst::fit::{FIT_CORE_FRACTION, RingFitModel, fit_rings, glide_path_profile};
+    let cases: [(RingFitModel, [f64; 4]); 2] =
+        [(RingFitModel::Single, [28_000.0, 1000.0, 500.0, 1500.0]), (RingFitModel::Triple, [40_000.0, 1200.0, 600.0, 1200.0])];
+    for (model, truth) in cases {
+        let rc = FIT_CORE_FRACTION * truth[1].min(truth[2]);
+        let rings = match model {
+            RingFitModel::Single => vec![VortexRing::new(truth[1], truth[2], truth[0], CoreModel::LambOseen, rc).unwrap()],
+            RingFitModel::Triple => triple_ring(truth[1], truth[2], truth[0], CoreModel::LambOseen, rc).unwrap(),
+        };
+        let cell = DownburstCell::new(rings, [truth[3], 0.0]).unwrap();
+        let profile = glide_path_profile(&cell, 3f64.to_radians(), 5000.0, -6000.0, 50.0);
+        let fit = fit_rings(&profile, model, CoreModel::LambOseen, None).unwrap();
+        let got = [fit.circulation_m2_s, fit.radius_m, fit.height_m, fit.centre_x_m];
+        for k in 0..4 {
+            assert!((got[k] - truth[k]).abs() < 1e-4 * truth[k].abs(), "{model:?} parameter {k}: {} vs {} ({fit:?})", got[k], truth[k]);
+        }
+        assert!(fit.rms_residual_m_s < 1e-6, "{fit:?}");
+    }
+    assert!(fit_rings(&[], RingFitModel::Single, CoreModel::LambOseen, None).is_err());
+}

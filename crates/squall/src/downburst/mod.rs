@@ -14,6 +14,7 @@
 
 pub mod analytic;
 pub mod elliptic;
+pub mod fit;
 pub mod ring;
 pub mod table;
 
