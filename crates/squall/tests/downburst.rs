@@ -462,12 +462,16 @@ fn tables_match_the_exact_field_within_their_bound() {
 #[test]
 fn fit_recovers_known_rings() {
     use squall::downburst::fit::{FIT_CORE_FRACTION, RingFitModel, fit_rings, glide_path_profile};
-    let cases: [(RingFitModel, [f64; 4]); 2] =
-        [(RingFitModel::Single, [28_000.0, 1000.0, 500.0, 1500.0]), (RingFitModel::Triple, [40_000.0, 1200.0, 600.0, 1200.0])];
+    let cases: [(RingFitModel, [f64; 4]); 2] = [
+        (RingFitModel::Single, [28_000.0, 1000.0, 500.0, 1500.0]),
+        (RingFitModel::Triple, [40_000.0, 1200.0, 600.0, 1200.0]),
+    ];
     for (model, truth) in cases {
         let rc = FIT_CORE_FRACTION * truth[1].min(truth[2]);
         let rings = match model {
-            RingFitModel::Single => vec![VortexRing::new(truth[1], truth[2], truth[0], CoreModel::LambOseen, rc).unwrap()],
+            RingFitModel::Single => {
+                vec![VortexRing::new(truth[1], truth[2], truth[0], CoreModel::LambOseen, rc).unwrap()]
+            }
             RingFitModel::Triple => triple_ring(truth[1], truth[2], truth[0], CoreModel::LambOseen, rc).unwrap(),
         };
         let cell = DownburstCell::new(rings, [truth[3], 0.0]).unwrap();
@@ -475,9 +479,102 @@ fn fit_recovers_known_rings() {
         let fit = fit_rings(&profile, model, CoreModel::LambOseen, None).unwrap();
         let got = [fit.circulation_m2_s, fit.radius_m, fit.height_m, fit.centre_x_m];
         for k in 0..4 {
-            assert!((got[k] - truth[k]).abs() < 1e-4 * truth[k].abs(), "{model:?} parameter {k}: {} vs {} ({fit:?})", got[k], truth[k]);
+            assert!(
+                (got[k] - truth[k]).abs() < 1e-4 * truth[k].abs(),
+                "{model:?} parameter {k}: {} vs {} ({fit:?})",
+                got[k],
+                truth[k]
+            );
         }
         assert!(fit.rms_residual_m_s < 1e-6, "{fit:?}");
     }
     assert!(fit_rings(&[], RingFitModel::Single, CoreModel::LambOseen, None).is_err());
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("squall-grid-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+/// Gridded playback round trip: a ring field written by the library as a vertical section
+/// and as a 3-D grid, in CSV and NetCDF, reads back identically and reproduces the field at
+/// the nodes; between nodes the interpolant's gradient equals central differences.
+#[test]
+fn gridded_round_trip() {
+    use squall::downburst::grid::{Grid3d, VerticalSection};
+    let cell = single(1000.0, 500.0, 28_000.0, CoreModel::LambOseen, 100.0);
+    let s: Vec<f64> = (0..=40).map(|i| -4000.0 + 200.0 * i as f64).collect();
+    let h: Vec<f64> = (0..=10).map(|j| 150.0 * j as f64).collect();
+    let track = 0.3;
+    let sec = VerticalSection::from_field(&cell, s.clone(), h.clone(), [-100.0, 50.0], track).unwrap();
+    let (c, n) = (tmp("sec.csv"), tmp("sec.nc"));
+    sec.write_csv(&c).unwrap();
+    sec.write_netcdf(&n).unwrap();
+    assert_eq!(VerticalSection::read_csv(&c, [-100.0, 50.0], track).unwrap(), sec);
+    assert_eq!(VerticalSection::read_netcdf(&n, [-100.0, 50.0], track).unwrap(), sec);
+    // at a node: along-track and vertical components equal the field's
+    let (sn, cs) = track.sin_cos();
+    let p = Vec3::new(-100.0 + 600.0 * cs, 50.0 + 600.0 * sn, -300.0);
+    let a = sec.sample(p, 0.0).wind_ned_m_s;
+    let e = cell.sample(p, 0.0).wind_ned_m_s;
+    assert!((a.z - e.z).abs() < 1e-9 && ((a.x * cs + a.y * sn) - (e.x * cs + e.y * sn)).abs() < 1e-9);
+    let q = p + Vec3::new(37.0, -11.0, -41.0);
+    let (ga, gn) =
+        (sec.sample(q, 0.0).gradient_ned_per_s, central_difference(&sec, q, 0.0, 1e-3, 1e-3).gradient_ned_per_s);
+    assert!((ga - gn).abs().max() < 1e-8);
+
+    let x: Vec<f64> = (0..=12).map(|i| -3000.0 + 500.0 * i as f64).collect();
+    let y: Vec<f64> = (0..=8).map(|i| -2000.0 + 500.0 * i as f64).collect();
+    let hz: Vec<f64> = (0..=6).map(|j| 200.0 * j as f64).collect();
+    let g = Grid3d::from_field(&cell, x, y, hz).unwrap();
+    let (c3, n3) = (tmp("g.csv"), tmp("g.nc"));
+    g.write_csv(&c3).unwrap();
+    g.write_netcdf(&n3).unwrap();
+    assert_eq!(Grid3d::read_csv(&c3).unwrap(), g);
+    assert_eq!(Grid3d::read_netcdf(&n3).unwrap(), g);
+    let node = Vec3::new(500.0, -1000.0, -400.0);
+    assert!((g.sample(node, 0.0).wind_ned_m_s - cell.sample(node, 0.0).wind_ned_m_s).norm() < 1e-9);
+    let q = Vec3::new(611.0, -873.0, -455.0);
+    let (ga, gn) = (g.sample(q, 0.0).gradient_ned_per_s, central_difference(&g, q, 0.0, 1e-3, 1e-3).gradient_ned_per_s);
+    assert!((ga - gn).abs().max() < 1e-8, "{ga} vs {gn}");
+    // outside: edge values held
+    assert_eq!(g.sample(Vec3::new(1e5, 0.0, -100.0), 0.0).gradient_ned_per_s.column(0).norm(), 0.0);
+}
+
+#[test]
+fn gridded_input_errors() {
+    use squall::downburst::grid::{Grid3d, VerticalSection};
+    let write = |name: &str, text: &str| {
+        let p = tmp(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let hdr = "s_m,height_m,w_along_m_s,w_up_m_s\n";
+    let e = VerticalSection::read_csv(&write("r.csv", &format!("{hdr}0,0,1,2\n0,10,1\n")), [0.0, 0.0], 0.0)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("row 3") && e.contains("ragged"), "{e}");
+    let e = VerticalSection::read_csv(&write("n.csv", &format!("{hdr}0,0,1,nan\n")), [0.0, 0.0], 0.0)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("row 2") && e.contains("w_up_m_s"), "{e}");
+    let e = VerticalSection::read_csv(&write("m.csv", &format!("{hdr}0,0,1,2\n1,0,1,2\n0,10,1,2\n")), [0.0, 0.0], 0.0)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("incomplete"), "{e}");
+    let e = VerticalSection::read_csv(&write("d.csv", &format!("{hdr}0,0,1,2\n0,0,1,2\n")), [0.0, 0.0], 0.0)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("row 3") && e.contains("row 2"), "{e}");
+    let e = VerticalSection::read_csv(&write("h.csv", "s,height_m,w_along_m_s,w_up_m_s\n"), [0.0, 0.0], 0.0)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("header"), "{e}");
+    let e = VerticalSection::new(vec![0.0, 0.0], vec![0.0, 1.0], vec![0.0; 4], vec![0.0; 4], [0.0, 0.0], 0.0)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("strictly increasing"), "{e}");
+    assert!(Grid3d::new(vec![0.0, 1.0], vec![0.0, 1.0], vec![0.0, 1.0], vec![[0.0, 0.0, f64::INFINITY]; 8]).is_err());
+    assert!(Grid3d::read_netcdf(&write("bad.nc", "not netcdf")).is_err());
 }

@@ -145,7 +145,12 @@ pub fn initial_guess(data: &[ProfilePoint]) -> [f64; 4] {
 
 /// Fit `model` with `core` to `data` (at least 4 points), from `start` (or
 /// [`initial_guess`]).
-pub fn fit_rings(data: &[ProfilePoint], model: RingFitModel, core: CoreModel, start: Option<[f64; 4]>) -> Result<RingFit> {
+pub fn fit_rings(
+    data: &[ProfilePoint],
+    model: RingFitModel,
+    core: CoreModel,
+    start: Option<[f64; 4]>,
+) -> Result<RingFit> {
     if data.len() < 4 {
         return Err(Error::Invalid(format!("a ring fit needs at least 4 profile points, got {}", data.len())));
     }
@@ -160,9 +165,9 @@ pub fn fit_rings(data: &[ProfilePoint], model: RingFitModel, core: CoreModel, st
     let problem = Problem { model, core, data, x: x0 };
     let (problem, report) = LevenbergMarquardt::new().with_patience(200).minimize(problem);
     let p = Problem::physical(&problem.x);
-    let r = problem
-        .residuals()
-        .ok_or_else(|| Error::Invalid("the ring fit left the valid parameter range (a ring below its core radius)".into()))?;
+    let r = problem.residuals().ok_or_else(|| {
+        Error::Invalid("the ring fit left the valid parameter range (a ring below its core radius)".into())
+    })?;
     let rms = (r.norm_squared() / r.len() as f64).sqrt();
     let max = r.amax();
     Ok(RingFit {
@@ -180,7 +185,13 @@ pub fn fit_rings(data: &[ProfilePoint], model: RingFitModel, core: CoreModel, st
 /// The profile along a straight glide path of angle `glide_slope_rad` that meets the
 /// ground at `touchdown_x_m`, approached from the south (x increasing), sampled every
 /// `step_m` from `x_start_m` up to the touchdown point, from any field.
-pub fn glide_path_profile(field: &dyn WindField, glide_slope_rad: f64, touchdown_x_m: f64, x_start_m: f64, step_m: f64) -> Vec<ProfilePoint> {
+pub fn glide_path_profile(
+    field: &dyn WindField,
+    glide_slope_rad: f64,
+    touchdown_x_m: f64,
+    x_start_m: f64,
+    step_m: f64,
+) -> Vec<ProfilePoint> {
     let mut out = Vec::new();
     let mut x = x_start_m;
     while x <= touchdown_x_m {

@@ -15,6 +15,8 @@
 pub mod analytic;
 pub mod elliptic;
 pub mod fit;
+pub mod grid;
+pub mod hazard;
 pub mod ring;
 pub mod table;
 
