@@ -213,3 +213,112 @@ fn draw_panel<DB: DrawingBackend>(
     }
     Ok(())
 }
+
+/// A vertical cross-section: cells `(x, z, u, w)` on an `nx × nz` grid coloured by the
+/// vertical wind w (blue down, red up), arrows `(x, z, u, w)`, and a glide-slope polyline.
+pub fn section(
+    path: &Path,
+    title: &str,
+    cells: &[(f64, f64, f64, f64)],
+    nx: usize,
+    nz: usize,
+    arrows: &[(f64, f64, f64, f64)],
+    glide: &[(f64, f64)],
+) -> CliResult {
+    register_font();
+    let size = (1400u32, 620u32);
+    let res = match path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase().as_str() {
+        "svg" => section_on(SVGBackend::new(path, size).into_drawing_area(), title, cells, nx, nz, arrows, glide),
+        _ => section_on(BitMapBackend::new(path, size).into_drawing_area(), title, cells, nx, nz, arrows, glide),
+    };
+    res.map_err(|e| CliError(format!("cannot write plot {}: {e}", path.display())))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn section_on<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    title: &str,
+    cells: &[(f64, f64, f64, f64)],
+    nx: usize,
+    nz: usize,
+    arrows: &[(f64, f64, f64, f64)],
+    glide: &[(f64, f64)],
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(err)?;
+    let (x0, x1) = cells.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), c| (a.min(c.0), b.max(c.0)));
+    let z1 = cells.iter().fold(0.0f64, |a, c| a.max(c.1));
+    let dx = (x1 - x0) / (nx - 1).max(1) as f64;
+    let dz = z1 / (nz as f64 - 0.5).max(1.0);
+    // Colour and arrow scales from the 95th percentile, so that a small intense core does
+    // not wash out the broad flow (values beyond are clamped).
+    let p95 = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v.get(((v.len() as f64) * 0.95) as usize).copied().unwrap_or(1.0).max(1e-9)
+    };
+    let wmax = p95(cells.iter().map(|c| c.3.abs()).collect());
+    let umax = p95(arrows.iter().map(|c| c.2.hypot(c.3)).collect());
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 20))
+        .margin(10)
+        .margin_bottom(30)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d((x0 - dx / 2.0)..(x1 + dx / 2.0), 0.0..(z1 + dz / 2.0))
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("north, m")
+        .y_desc("height above ground, m")
+        .label_style(("sans-serif", 13))
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
+        .draw()
+        .map_err(err)?;
+    chart
+        .draw_series(cells.iter().map(|&(x, z, _, w)| {
+            let s = (w / wmax).clamp(-1.0, 1.0);
+            let c = if s < 0.0 {
+                RGBColor((255.0 * (1.0 + s)) as u8, (255.0 * (1.0 + s)) as u8, 255)
+            } else {
+                RGBColor(255, (255.0 * (1.0 - s)) as u8, (255.0 * (1.0 - s)) as u8)
+            };
+            Rectangle::new([(x - dx / 2.0, z - dz / 2.0), (x + dx / 2.0, z + dz / 2.0)], c.filled())
+        }))
+        .map_err(err)?;
+    let scale_x = 6.0 * dx / umax;
+    let scale_z = scale_x * (z1 / (x1 - x0)) * (1400.0 / 620.0);
+    chart
+        .draw_series(arrows.iter().map(|&(x, z, u, w)| {
+            let k = (umax / u.hypot(w).max(1e-12)).min(1.0);
+            PathElement::new(vec![(x, z), (x + u * k * scale_x, z + w * k * scale_z)], BLACK.stroke_width(1))
+        }))
+        .map_err(err)?;
+    chart
+        .draw_series(arrows.iter().map(|&(x, z, u, w)| {
+            let k = (umax / u.hypot(w).max(1e-12)).min(1.0);
+            Circle::new((x + u * k * scale_x, z + w * k * scale_z), 2, BLACK.filled())
+        }))
+        .map_err(err)?;
+    if glide.len() == 2 {
+        chart
+            .draw_series(LineSeries::new(glide.to_vec(), RGBColor(0, 140, 0).stroke_width(3)))
+            .map_err(err)?
+            .label("3° glide slope")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], RGBColor(0, 140, 0).stroke_width(3)));
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 13))
+            .draw()
+            .map_err(err)?;
+    }
+    root.draw(&Text::new(format!("vertical wind: blue down, red up, full colour at |w| ≥ {wmax:.1} m/s (95th percentile); arrow heads are dots, full length at {umax:.1} m/s"), (80, 600), ("sans-serif", 14)))
+        .map_err(err)?;
+    root.present().map_err(err)?;
+    Ok(())
+}

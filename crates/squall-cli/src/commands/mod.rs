@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+mod downburst;
 mod profile;
 mod stats;
 mod turbulence;
@@ -13,7 +14,7 @@ pub fn run(cli: &Cli) -> CliResult {
         Command::Profile(a) => profile::run(a),
         Command::Turbulence(a) => turbulence::run(a, cli.seed.unwrap_or(1)),
         Command::Box_(_) => not_yet("box", 4),
-        Command::Downburst(_) => not_yet("downburst", 5),
+        Command::Downburst(c) => downburst::run(c),
         Command::Run(_) => not_yet("run", 6),
         Command::Campaign(_) => not_yet("campaign", 6),
         Command::Demo(_) => not_yet("demo", 6),

@@ -1,0 +1,279 @@
+//! `squall downburst sample|section|fit`.
+
+use crate::args::{
+    CoreArg, DownburstCommand, DownburstFitArgs, DownburstModelArg, DownburstModelArgs, DownburstSampleArgs,
+    DownburstSectionArgs,
+};
+use crate::error::{CliError, CliResult, fail};
+use crate::plot;
+use squall::downburst::fit::{ProfilePoint, RingFitModel, fit_rings, glide_path_profile};
+use squall::downburst::{CellTable, CoreModel, DownburstCell, OsegueraBowles, Vicroy, VortexRing, triple_ring};
+use squall::{Vec3, WindField};
+use std::io::Write;
+
+pub fn run(c: &DownburstCommand) -> CliResult {
+    match c {
+        DownburstCommand::Sample(a) => sample(a),
+        DownburstCommand::Section(a) => section(a),
+        DownburstCommand::Fit(a) => fit(a),
+    }
+}
+
+fn core(c: CoreArg) -> CoreModel {
+    match c {
+        CoreArg::Rankine => CoreModel::Rankine,
+        CoreArg::LambOseen => CoreModel::LambOseen,
+        CoreArg::Scully => CoreModel::Scully,
+        CoreArg::None => CoreModel::None,
+    }
+}
+
+/// Library parameter names → CLI option names in error messages.
+fn named(e: squall::Error) -> CliError {
+    let mut m = e.to_string();
+    // Longer names first, so that "radius_m" does not match inside "core_radius_m".
+    for (lib, opt) in [
+        ("core_radius_m", "--core-radius-m"),
+        ("peak_radius_m", "--radius-m"),
+        ("outflow_height_m", "--outflow-height-m"),
+        ("max_outflow_m_s", "--max-outflow-m-s"),
+        ("circulation_m2_s", "--circulation-m2-s"),
+        ("radius_m", "--radius-m"),
+        ("height_m", "--height-m"),
+        ("centre x_m", "--x-m"),
+        ("centre y_m", "--y-m"),
+    ] {
+        if let Some(i) = m.find(lib) {
+            // replace only a whole word (not preceded by a letter, '_' or '-')
+            let before = m[..i].chars().last();
+            if !matches!(before, Some(c) if c.is_alphanumeric() || c == '_' || c == '-') {
+                m = format!("{}{}{}", &m[..i], opt, &m[i + lib.len()..]);
+            }
+        }
+    }
+    CliError(m)
+}
+
+fn build(a: &DownburstModelArgs) -> CliResult<Box<dyn WindField>> {
+    let centre = [a.x_m, a.y_m];
+    let ring_cell = |rings: Vec<VortexRing>| -> CliResult<Box<dyn WindField>> {
+        let cell = DownburstCell::new(rings, centre).map_err(named)?;
+        if a.table {
+            let t = CellTable::build_default(&cell).map_err(named)?;
+            eprintln!(
+                "look-up table {:?} nodes, interpolation error ≤ {:.3e} m/s (peak {:.2} m/s)",
+                t.shape(),
+                t.error_bound_m_s(),
+                t.peak_speed_m_s()
+            );
+            Ok(Box::new(t))
+        } else {
+            Ok(Box::new(cell))
+        }
+    };
+    match a.model {
+        DownburstModelArg::Ring => {
+            let r = VortexRing::new(a.radius_m, a.height_m, a.circulation_m2_s, core(a.core), a.core_radius_m)
+                .map_err(named)?;
+            ring_cell(vec![r])
+        }
+        DownburstModelArg::TripleRing => ring_cell(
+            triple_ring(a.radius_m, a.height_m, a.circulation_m2_s, core(a.core), a.core_radius_m).map_err(named)?,
+        ),
+        DownburstModelArg::OsegueraBowles => {
+            if a.table {
+                return fail("--table applies to the ring models only");
+            }
+            Ok(Box::new(OsegueraBowles::new(a.radius_m, a.outflow_height_m, a.max_outflow_m_s, centre).map_err(named)?))
+        }
+        DownburstModelArg::Vicroy => {
+            if a.table {
+                return fail("--table applies to the ring models only");
+            }
+            Ok(Box::new(Vicroy::new(a.radius_m, a.outflow_height_m, a.max_outflow_m_s, centre).map_err(named)?))
+        }
+    }
+}
+
+const GRAD: [&str; 9] = [
+    "dwx_dx_per_s",
+    "dwx_dy_per_s",
+    "dwx_dz_per_s",
+    "dwy_dx_per_s",
+    "dwy_dy_per_s",
+    "dwy_dz_per_s",
+    "dwz_dx_per_s",
+    "dwz_dy_per_s",
+    "dwz_dz_per_s",
+];
+
+fn sample(a: &DownburstSampleArgs) -> CliResult {
+    let field = build(&a.model)?;
+    let shown = a.points.display();
+    let mut r = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_path(&a.points)
+        .map_err(|e| CliError(format!("cannot read {shown}: {e}")))?;
+    let headers: Vec<String> =
+        r.headers().map_err(|e| CliError(format!("{shown}: {e}")))?.iter().map(str::to_string).collect();
+    if headers != ["x_m", "y_m", "z_m", "t_s"] {
+        return fail(format!("{shown}: the header must be x_m,y_m,z_m,t_s (found {})", headers.join(",")));
+    }
+    let out = std::fs::File::create(&a.out).map_err(|e| CliError(format!("cannot create {}: {e}", a.out.display())))?;
+    let mut w = std::io::BufWriter::new(out);
+    let werr = |e: std::io::Error| CliError(format!("cannot write {}: {e}", a.out.display()));
+    writeln!(w, "x_m,y_m,z_m,t_s,wx_m_s,wy_m_s,wz_m_s,{}", GRAD.join(",")).map_err(werr)?;
+    let mut n = 0;
+    for rec in r.records() {
+        let rec = rec.map_err(|e| match e.kind() {
+            csv::ErrorKind::UnequalLengths { pos, len, .. } => CliError(format!(
+                "{shown} row {}: has {len} fields, expected 4 (ragged row)",
+                pos.as_ref().map_or(0, |p| p.line())
+            )),
+            _ => CliError(format!("{shown}: {e}")),
+        })?;
+        let line = rec.position().map_or(0, |p| p.line());
+        let mut v = [0.0; 4];
+        for (k, f) in rec.iter().enumerate() {
+            v[k] = f.parse().ok().filter(|x: &f64| x.is_finite()).ok_or_else(|| {
+                CliError(format!(
+                    "{shown} row {line}: {} = {f:?} is not a finite number",
+                    ["x_m", "y_m", "z_m", "t_s"][k]
+                ))
+            })?;
+        }
+        let s = field.sample(Vec3::new(v[0], v[1], v[2]), v[3]);
+        let g = &s.gradient_ned_per_s;
+        let grads: Vec<String> =
+            (0..3).flat_map(|i| (0..3).map(move |j| (i, j))).map(|(i, j)| g[(i, j)].to_string()).collect();
+        writeln!(
+            w,
+            "{},{},{},{},{},{},{},{}",
+            v[0],
+            v[1],
+            v[2],
+            v[3],
+            s.wind_ned_m_s.x,
+            s.wind_ned_m_s.y,
+            s.wind_ned_m_s.z,
+            grads.join(",")
+        )
+        .map_err(werr)?;
+        n += 1;
+    }
+    w.flush().map_err(werr)?;
+    eprintln!("wrote {n} samples to {}", a.out.display());
+    Ok(())
+}
+
+fn section(a: &DownburstSectionArgs) -> CliResult {
+    for (name, v) in [("--half-width-m", a.half_width_m), ("--top-m", a.top_m)] {
+        if !(v.is_finite() && v > 0.0) {
+            return fail(format!("{name} must be a finite number > 0 m, got {v}"));
+        }
+    }
+    if !(a.glide_slope_deg.is_finite() && (0.0..=20.0).contains(&a.glide_slope_deg)) {
+        return fail(format!("--glide-slope-deg must be within [0, 20] degrees, got {}", a.glide_slope_deg));
+    }
+    if !a.touchdown_x_m.is_finite() {
+        return fail("--touchdown-x-m must be finite");
+    }
+    plot::check_extension(&a.plot)?;
+    let field = build(&a.model)?;
+    let (xc, yc) = (a.model.x_m, a.model.y_m);
+    let nx = 200;
+    let nz = 80;
+    let mut cells = Vec::with_capacity(nx * nz);
+    for j in 0..nz {
+        for i in 0..nx {
+            let x = xc - a.half_width_m + 2.0 * a.half_width_m * (i as f64 + 0.5) / nx as f64;
+            let z = a.top_m * (j as f64 + 0.5) / nz as f64;
+            let w = field.sample(Vec3::new(x, yc, -z), 0.0).wind_ned_m_s;
+            cells.push((x, z, w.x, -w.z));
+        }
+    }
+    let arrows: Vec<(f64, f64, f64, f64)> =
+        cells.iter().enumerate().filter(|(k, _)| (k % nx) % 8 == 4 && (k / nx) % 6 == 3).map(|(_, c)| *c).collect();
+    let gs = a.glide_slope_deg.to_radians();
+    let glide: Vec<(f64, f64)> = if gs > 0.0 {
+        let x0 = (xc - a.half_width_m).max(a.touchdown_x_m - a.top_m / gs.tan());
+        vec![(x0, (a.touchdown_x_m - x0) * gs.tan()), (a.touchdown_x_m, 0.0)]
+    } else {
+        vec![]
+    };
+    let name = match a.model.model {
+        DownburstModelArg::Ring => "ring",
+        DownburstModelArg::TripleRing => "triple-ring",
+        DownburstModelArg::OsegueraBowles => "oseguera-bowles",
+        DownburstModelArg::Vicroy => "vicroy",
+    };
+    let title = format!("squall downburst section --model {name}: vertical wind (colour), wind (arrows), glide slope");
+    plot::section(&a.plot, &title, &cells, nx, nz, &arrows, &glide)?;
+    eprintln!("wrote {}", a.plot.display());
+    if let Some(p) = &a.profile_out {
+        if gs <= 0.0 {
+            return fail("--profile-out needs a glide slope (--glide-slope-deg > 0)");
+        }
+        let start = a.touchdown_x_m - a.top_m / gs.tan();
+        let prof = glide_path_profile(field.as_ref(), gs, a.touchdown_x_m, start.max(xc - a.half_width_m), 25.0);
+        let mut w = csv::Writer::from_path(p).map_err(|e| CliError(format!("cannot create {}: {e}", p.display())))?;
+        let werr = |e: csv::Error| CliError(format!("cannot write {}: {e}", p.display()));
+        w.write_record(["x_m", "z_m", "wx_m_s", "wz_up_m_s"]).map_err(werr)?;
+        for q in prof {
+            w.write_record([q.x_m.to_string(), q.z_m.to_string(), q.wx_m_s.to_string(), q.w_up_m_s.to_string()])
+                .map_err(werr)?;
+        }
+        w.flush().map_err(|e| CliError(format!("cannot write {}: {e}", p.display())))?;
+        eprintln!("wrote {}", p.display());
+    }
+    Ok(())
+}
+
+fn fit(a: &DownburstFitArgs) -> CliResult {
+    let shown = a.profile.display();
+    let model = match a.model {
+        DownburstModelArg::Ring => RingFitModel::Single,
+        DownburstModelArg::TripleRing => RingFitModel::Triple,
+        _ => return fail("--model must be ring or triple-ring for a fit"),
+    };
+    let mut r = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_path(&a.profile)
+        .map_err(|e| CliError(format!("cannot read {shown}: {e}")))?;
+    let cols = ["x_m", "z_m", "wx_m_s", "wz_up_m_s"];
+    let headers: Vec<String> =
+        r.headers().map_err(|e| CliError(format!("{shown}: {e}")))?.iter().map(str::to_string).collect();
+    if headers != cols {
+        return fail(format!("{shown}: the header must be {} (found {})", cols.join(","), headers.join(",")));
+    }
+    let mut data = Vec::new();
+    for rec in r.records() {
+        let rec = rec.map_err(|e| CliError(format!("{shown}: {e}")))?;
+        let line = rec.position().map_or(0, |p| p.line());
+        let mut v = [0.0; 4];
+        for (k, f) in rec.iter().enumerate() {
+            v[k] =
+                f.parse().ok().filter(|x: &f64| x.is_finite()).ok_or_else(|| {
+                    CliError(format!("{shown} row {line}: {} = {f:?} is not a finite number", cols[k]))
+                })?;
+        }
+        if v[1] < 0.0 {
+            return fail(format!("{shown} row {line}: z_m = {} is below ground (heights are positive up)", v[1]));
+        }
+        data.push(ProfilePoint { x_m: v[0], z_m: v[1], wx_m_s: v[2], w_up_m_s: v[3] });
+    }
+    let f = fit_rings(&data, model, core(a.core), None).map_err(|e| CliError(format!("{shown}: {e}")))?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&f).expect("serialisable"));
+    } else {
+        println!("fitted {:?} ring model ({} profile points, {} evaluations)", f.model, data.len(), f.evaluations);
+        println!("  circulation_m2_s  {:.1}", f.circulation_m2_s);
+        println!("  radius_m          {:.2}", f.radius_m);
+        println!("  height_m          {:.2}", f.height_m);
+        println!("  centre x_m        {:.2}", f.centre_x_m);
+        println!("  residual rms {:.4} m/s, max {:.4} m/s", f.rms_residual_m_s, f.max_residual_m_s);
+    }
+    Ok(())
+}

@@ -1,0 +1,153 @@
+//! `squall downburst sample|section|fit`: the CSV contract, the sign convention, plots and
+//! errors.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn squall(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_squall")).args(args).output().expect("the squall binary runs")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("squall-cli-db-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+fn ok(o: &Output) -> String {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn err(o: &Output, mention: &str) {
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains(mention), "expected {mention:?} in: {e}");
+    assert!(!e.contains("panicked"));
+}
+
+/// A positive circulation is a downburst: downflow on the axis (wz > 0, NED) and outflow
+/// at the ground; the values are the model-spec reference field; 16 columns.
+#[test]
+fn sample_writes_wind_and_gradient() {
+    let pts = tmp("pts.csv");
+    std::fs::write(&pts, "x_m,y_m,z_m,t_s\n0,0,-300,0\n961.5,0,0,0\n961.5,0,-30,0\n0,-961.5,-30,5\n").unwrap();
+    for model in ["ring", "triple-ring", "oseguera-bowles", "vicroy"] {
+        let out = tmp(&format!("{model}.csv"));
+        ok(&squall(&[
+            "downburst",
+            "sample",
+            "--model",
+            model,
+            "--core",
+            "none",
+            "--points",
+            pts.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]));
+        let text = std::fs::read_to_string(&out).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        assert_eq!(header.len(), 16);
+        assert_eq!(&header[4..8], &["wx_m_s", "wy_m_s", "wz_m_s", "dwx_dx_per_s"]);
+        let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+        assert!(rows[0][6] > 0.0, "{model}: downflow on the axis");
+        // outflow near the ground (30 m up: Oseguera–Bowles and Vicroy vanish at z = 0)
+        assert!(rows[2][4] > 0.0 && rows[3][5] < 0.0, "{model}: outflow near the ground");
+        if model == "ring" {
+            assert!((rows[0][6] - 6.53417).abs() < 1e-5);
+            assert!((rows[1][4] - 14.77503).abs() < 1e-5);
+        }
+    }
+    // through the table: close to the exact value
+    let out = tmp("table.csv");
+    ok(&squall(&[
+        "downburst",
+        "sample",
+        "--model",
+        "ring",
+        "--core",
+        "lamb-oseen",
+        "--table",
+        "--points",
+        pts.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let v: f64 = text.lines().nth(1).unwrap().split(',').nth(6).unwrap().parse().unwrap();
+    assert!((v - 6.53417).abs() < 0.05, "{v}");
+}
+
+#[test]
+fn section_plot_profile_and_fit() {
+    let png = tmp("sec.png");
+    let prof = tmp("prof.csv");
+    ok(&squall(&[
+        "downburst",
+        "section",
+        "--model",
+        "ring",
+        "--core",
+        "lamb-oseen",
+        "--plot",
+        png.to_str().unwrap(),
+        "--profile-out",
+        prof.to_str().unwrap(),
+    ]));
+    assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
+    let s = ok(&squall(&["downburst", "fit", "--profile", prof.to_str().unwrap(), "--model", "ring", "--json"]));
+    let v: serde_json::Value = serde_json::from_str(&s).unwrap();
+    assert!((v["circulation_m2_s"].as_f64().unwrap() - 28_000.0).abs() < 1.0, "{s}");
+    assert!((v["radius_m"].as_f64().unwrap() - 1000.0).abs() < 0.1, "{s}");
+    assert!(v["rms_residual_m_s"].as_f64().unwrap() < 1e-4);
+}
+
+#[test]
+fn bad_parameters_and_files() {
+    let pts = tmp("p2.csv");
+    std::fs::write(&pts, "x_m,y_m,z_m,t_s\n0,0,-300,0\n").unwrap();
+    let o = tmp("o.csv");
+    let base = |extra: &[&str]| {
+        let mut v = vec!["downburst", "sample", "--points", pts.to_str().unwrap(), "--out", o.to_str().unwrap()];
+        v.extend_from_slice(extra);
+        squall(&v)
+    };
+    err(&base(&["--model", "ring", "--radius-m", "-1"]), "--radius-m");
+    err(&base(&["--model", "ring", "--core-radius-m", "0"]), "--core-radius-m");
+    err(&base(&["--model", "ring", "--height-m", "nan"]), "--height-m");
+    err(&base(&["--model", "vicroy", "--outflow-height-m", "-2"]), "--outflow-height-m");
+    err(&base(&["--model", "vicroy", "--table"]), "--table");
+    let bad = tmp("bad.csv");
+    std::fs::write(&bad, "x_m,y_m,z_m,t_s\n0,0,abc,0\n").unwrap();
+    err(
+        &squall(&[
+            "downburst",
+            "sample",
+            "--model",
+            "ring",
+            "--points",
+            bad.to_str().unwrap(),
+            "--out",
+            o.to_str().unwrap(),
+        ]),
+        "row 2",
+    );
+    std::fs::write(&bad, "x,y,z\n").unwrap();
+    err(
+        &squall(&[
+            "downburst",
+            "sample",
+            "--model",
+            "ring",
+            "--points",
+            bad.to_str().unwrap(),
+            "--out",
+            o.to_str().unwrap(),
+        ]),
+        "header",
+    );
+    err(&squall(&["downburst", "fit", "--profile", "/nonexistent.csv", "--model", "ring"]), "/nonexistent.csv");
+    err(&squall(&["downburst", "fit", "--profile", pts.to_str().unwrap(), "--model", "vicroy"]), "ring or triple-ring");
+}
