@@ -62,6 +62,31 @@ fn coupling(c: &mut Criterion) {
     g.finish();
 }
 
+fn downburst(c: &mut Criterion) {
+    use squall::downburst::{CellTable, CoreModel, DownburstCell, OsegueraBowles, Vicroy, VortexRing, triple_ring};
+    let p = Vec3::new(700.0, 300.0, -150.0);
+    let single = DownburstCell::new(
+        vec![VortexRing::new(1000.0, 500.0, 28_000.0, CoreModel::LambOseen, 100.0).unwrap()],
+        [0.0, 0.0],
+    )
+    .unwrap();
+    let triple =
+        DownburstCell::new(triple_ring(1000.0, 500.0, 28_000.0, CoreModel::LambOseen, 100.0).unwrap(), [0.0, 0.0])
+            .unwrap();
+    let mut g = c.benchmark_group("downburst sample with gradient");
+    g.bench_function("exact single ring + image", |b| b.iter(|| black_box(single.sample(black_box(p), 0.0))));
+    g.bench_function("exact triple ring + images", |b| b.iter(|| black_box(triple.sample(black_box(p), 0.0))));
+    let ts = CellTable::build_default(&single).unwrap();
+    let tt = CellTable::build_default(&triple).unwrap();
+    g.bench_function("table, single-ring cell", |b| b.iter(|| black_box(ts.sample(black_box(p), 0.0))));
+    g.bench_function("table, triple-ring cell", |b| b.iter(|| black_box(tt.sample(black_box(p), 0.0))));
+    let ob = OsegueraBowles::new(1000.0, 75.0, 11.0, [0.0, 0.0]).unwrap();
+    let vi = Vicroy::new(1000.0, 75.0, 11.0, [0.0, 0.0]).unwrap();
+    g.bench_function("Oseguera-Bowles", |b| b.iter(|| black_box(ob.sample(black_box(p), 0.0))));
+    g.bench_function("Vicroy", |b| b.iter(|| black_box(vi.sample(black_box(p), 0.0))));
+    g.finish();
+}
+
 fn rng(c: &mut Criterion) {
     use rand::Rng;
     let mut g = c.benchmark_group("rng");
@@ -72,5 +97,5 @@ fn rng(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, turbulence, coupling, rng);
+criterion_group!(benches, turbulence, coupling, downburst, rng);
 criterion_main!(benches);

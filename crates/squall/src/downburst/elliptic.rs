@@ -16,7 +16,6 @@ pub fn complete_ke<T: Real>(m1: T) -> (T, T) {
     let mut b = m1.sqrt();
     let mut sum = (T::cst(1.0) - m1) * 0.5;
     let mut weight = 0.5;
-    let mut converged = false;
     for _ in 0..32 {
         let c = (a - b) * 0.5;
         let an = (a + b) * 0.5;
@@ -24,11 +23,12 @@ pub fn complete_ke<T: Real>(m1: T) -> (T, T) {
         a = an;
         weight *= 2.0;
         sum = sum + c * c * weight;
-        // One more pass after the values converge so the derivative parts have too.
-        if converged {
+        // Quadratic convergence: once |c| ≤ 1e-9 a, the next c is ≈ c²/(4a) ≤ 1e-18 a, so
+        // a has converged to double precision and the remaining terms of the sum
+        // (∝ c⁴) vanish; the derivative parts converge at the same rate.
+        if c.value().abs() <= 1e-9 * a.value() {
             break;
         }
-        converged = c.value().abs() <= 1e-16 * a.value();
     }
     let k = T::cst(PI / 2.0) / a;
     (k, k * (T::cst(1.0) - sum))

@@ -301,28 +301,43 @@ impl DownburstCell {
     fn unit_field(&self, p: Vec3, c: [f64; 2]) -> (Vec3, Mat3) {
         let mut v = Vec3::zeros();
         let mut g = Mat3::zeros();
-        let mirror = Mat3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, -1.0);
+        // Mirror images: u_img(p) = M u(M p), ∇u_img = M ∇u M, M = diag(1, 1, −1): flip the
+        // sign of the z row and column (the (2, 2) entry flips twice).
+        let mirror = |v: Vec3, g: Mat3| {
+            let mut g = g;
+            for k in 0..2 {
+                g[(2, k)] = -g[(2, k)];
+                g[(k, 2)] = -g[(k, 2)];
+            }
+            (Vec3::new(v.x, v.y, -v.z), g)
+        };
+        let untilted = !self.is_tilted();
         for r in &self.rings {
             let centre = Vec3::new(c[0], c[1], -r.height_m);
-            let mut add = |pp: Vec3, m: Option<&Mat3>| {
-                let local = self.q * (pp - centre);
-                let (vl, gl) = ring::ring_local(local, r.radius_m, -r.circulation_m2_s, r.core, r.core_radius_m);
-                let vn = self.q.transpose() * vl;
-                let gn = self.q.transpose() * gl * self.q;
-                match m {
-                    None => {
-                        v += vn;
-                        g += gn;
-                    }
-                    Some(m) => {
-                        v += m * vn;
-                        g += m * gn * m;
-                    }
-                }
+            let mut add = |pp: Vec3, image: bool| {
+                // local ring frame (z up the axis); untilted: local = D (p − c), D = diag(1, 1, −1)
+                let (vn, gn) = if untilted {
+                    let d = pp - centre;
+                    let (vl, gl) = ring::ring_local(
+                        Vec3::new(d.x, d.y, -d.z),
+                        r.radius_m,
+                        -r.circulation_m2_s,
+                        r.core,
+                        r.core_radius_m,
+                    );
+                    mirror(vl, gl)
+                } else {
+                    let local = self.q * (pp - centre);
+                    let (vl, gl) = ring::ring_local(local, r.radius_m, -r.circulation_m2_s, r.core, r.core_radius_m);
+                    (self.q.transpose() * vl, self.q.transpose() * gl * self.q)
+                };
+                let (vn, gn) = if image { mirror(vn, gn) } else { (vn, gn) };
+                v += vn;
+                g += gn;
             };
-            add(p, None);
+            add(p, false);
             if self.image {
-                add(mirror * p, Some(&mirror));
+                add(Vec3::new(p.x, p.y, -p.z), true);
             }
         }
         (v, g)

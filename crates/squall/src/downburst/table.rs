@@ -22,7 +22,7 @@ use super::DownburstCell;
 use super::ring::cylindrical_to_cartesian;
 use crate::autodiff::Dual2;
 use crate::error::{Error, Result, require_positive};
-use crate::field::{Mat3, Vec3, WindField, WindSample};
+use crate::field::{Vec3, WindField, WindSample};
 
 /// A tabulated downburst cell.
 #[derive(Debug, Clone)]
@@ -214,9 +214,13 @@ impl WindField for CellTable {
             return self.cell.sample(p, t);
         }
         let (u, w, d) = self.interpolate(r, local.z);
-        let (v, g) = cylindrical_to_cartesian(local, r, self.dr, [u, w], d);
-        let m = Mat3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, -1.0);
-        let (vn, gn) = (m * v, m * g * m);
+        let (v, mut gn) = cylindrical_to_cartesian(local, r, self.dr, [u, w], d);
+        // back to NED: M v and M g M with M = diag(1, 1, −1) (sign flips of row and column z)
+        let vn = Vec3::new(v.x, v.y, -v.z);
+        for k in 0..2 {
+            gn[(2, k)] = -gn[(2, k)];
+            gn[(k, 2)] = -gn[(k, 2)];
+        }
         let vel = self.cell.velocity_ned();
         WindSample { wind_ned_m_s: vn * s, gradient_ned_per_s: gn * s, time_rate_ned_m_s2: vn * ds - gn * vel * s }
     }
