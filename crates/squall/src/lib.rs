@@ -35,6 +35,7 @@ pub mod coupling;
 pub mod downburst;
 pub mod error;
 pub mod field;
+pub mod field3d;
 pub mod filters;
 pub mod frames;
 pub mod profile;

@@ -1,0 +1,484 @@
+//! 3-D spectral turbulence boxes, M3 and M4 (Robinson & Reid 1990, Eqs. 8–14): a frozen
+//! field of homogeneous isotropic von Kármán turbulence synthesised by FFT.
+//!
+//! `U(k) = G(k) N(k)` (Eq. 11) with `G Gᵀ = Φ` (Eq. 12), Φ the isotropic tensor of Eq. 9:
+//! * **M3, uncorrelated** (Eq. 14, as Campbell NASA TP-2313): `G = diag(√Φ11, √Φ22, √Φ33)` —
+//!   each component has its isotropic auto-spectrum, no cross-spectra;
+//! * **M4, correlated** (Eq. 13): the lower-triangular Cholesky factor in closed form
+//!   (model-spec.md §2.1), so the components carry the cross-correlations of Eq. 8 and
+//!   `k·U = 0` (divergence-free).
+//!
+//! ## Discrete synthesis (model-spec.md §2.1)
+//! Grid N1 × N2 × N3 with spacings Δ_j, wavenumbers `k_j = fftfreq(N_j, Δ_j)` (cycles/m),
+//! `Δk_j = 1/(N_j Δ_j)`. Each mode gets `Û(k) = G(k) ẑ(k) √(Δk1 Δk2 Δk3)` with ẑ a complex
+//! standard normal (E|ẑ|² = 1), and `u(x) = Σ_k Û(k) e^{2πi k·x}`. Then
+//! `E[u_i(x) u_j(x + r)] = Σ_k Φ_ij(k) cos(2πk·r) Δk³` exactly — the captured variance
+//! fraction is `Σ_k Φ_ii Δk³/σ²` ([`BoxPlan::expected_covariance`]).
+//! The box is periodic; it is real because Û is Hermitian: only k3 ≥ 0 is stored (real-to-
+//! complex layout) and on the k3 = 0 and k3 = Nyquist planes each mode and its partner
+//! (−k1, −k2) are made exact conjugates (self-conjugate modes real). Skipping this step is
+//! what makes a peer generator's variances drift with N3.
+//!
+//! ## Noise, determinism and parallelism
+//! ẑ is counter-based: a SplitMix64 hash of (seed, noise index, mode index) feeds a
+//! Box–Muller pair, so every mode's noise is known independently of evaluation order, and
+//! the box is bit-identical for any thread count (rayon over k3 planes and x1 slabs).
+//!
+//! ## Memory
+//! Components are synthesised one at a time: the f32 output (12 bytes per point) plus one
+//! complex f32 half-spectrum (8 · (N3/2 + 1)/N3 ≈ 4.1 bytes per point) — about 16.1 bytes
+//! per grid point at peak ([`BoxPlan::peak_bytes`]); the FFTs are single precision, the
+//! spectral factor and the bookkeeping double.
+
+use crate::error::{Error, Result, require_positive};
+use crate::field::{Mat3, Vec3, WindField, WindSample};
+use crate::spectra::von_karman_energy;
+use rayon::prelude::*;
+use realfft::RealFftPlanner;
+use realfft::num_complex::Complex;
+use rustfft::FftPlanner;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+/// Which factorisation of Φ.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BoxComponents {
+    /// M4: lower-triangular Cholesky factor (Eq. 13).
+    Correlated,
+    /// M3: diagonal factor (Eq. 14).
+    Uncorrelated,
+}
+
+/// What to synthesise.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoxSpec {
+    /// Points N1, N2, N3 (x north, y east, z down), each ≥ 2.
+    pub n: [usize; 3],
+    /// Spacings Δ1, Δ2, Δ3, m.
+    pub spacing_m: [f64; 3],
+    /// σ of the von Kármán spectrum (of the continuum; the box captures a fraction), m/s.
+    pub sigma_m_s: f64,
+    /// Length scale L, m.
+    pub length_scale_m: f64,
+    /// M3 or M4.
+    pub components: BoxComponents,
+}
+
+impl BoxSpec {
+    /// Check every field.
+    pub fn validate(&self) -> Result<()> {
+        for (j, n) in self.n.iter().enumerate() {
+            if *n < 2 || *n > 1 << 20 {
+                return Err(Error::OutOfRange {
+                    name: ["n1", "n2", "n3"][j],
+                    value: *n as f64,
+                    allowed: "an integer within [2, 1048576]",
+                });
+            }
+        }
+        for (j, d) in self.spacing_m.iter().enumerate() {
+            require_positive(["spacing_1_m", "spacing_2_m", "spacing_3_m"][j], *d, "finite and > 0 m")?;
+        }
+        require_positive("sigma_m_s", self.sigma_m_s, "finite and > 0 m/s")?;
+        require_positive("length_scale_m", self.length_scale_m, "finite and > 0 m")?;
+        Ok(())
+    }
+
+    /// Total points.
+    pub fn points(&self) -> u64 {
+        self.n.iter().map(|&n| n as u64).product()
+    }
+}
+
+/// `fftfreq` in cycles/m.
+fn freq(i: usize, n: usize, d: f64) -> f64 {
+    let m = if i <= (n - 1) / 2 { i as f64 } else { i as f64 - n as f64 };
+    m / (n as f64 * d)
+}
+
+/// The spectral factor G(k) (k in cycles/m) with `G Gᵀ = Φ(k)`.
+pub fn spectral_factor(k: [f64; 3], sigma_m_s: f64, length_scale_m: f64, components: BoxComponents) -> [[f64; 3]; 3] {
+    let (k1, k2, k3) = (k[0], k[1], k[2]);
+    let kk2 = k1 * k1 + k2 * k2 + k3 * k3;
+    let mut g = [[0.0; 3]; 3];
+    if kk2 == 0.0 {
+        return g;
+    }
+    let f = von_karman_energy(kk2.sqrt(), sigma_m_s, length_scale_m) / (4.0 * PI * kk2 * kk2);
+    match components {
+        BoxComponents::Uncorrelated => {
+            for i in 0..3 {
+                g[i][i] = (f * (kk2 - k[i] * k[i])).max(0.0).sqrt();
+            }
+        }
+        BoxComponents::Correlated => {
+            // model-spec.md §2.1 closed form
+            let s = f.sqrt();
+            let kk = kk2.sqrt();
+            let q = (k2 * k2 + k3 * k3).sqrt();
+            if q == 0.0 {
+                g[1][1] = s * k1.abs();
+                g[2][2] = s * k1.abs();
+            } else if k3 == 0.0 {
+                g[0][0] = s * q;
+                g[1][0] = -s * k1 * k2 / q;
+                g[2][1] = -s * kk;
+            } else {
+                g[0][0] = s * q;
+                g[1][0] = -s * k1 * k2 / q;
+                g[1][1] = s * k3.abs() * kk / q;
+                g[2][0] = -s * k1 * k3 / q;
+                g[2][1] = -s * k2 * k3.signum() * kk / q;
+            }
+        }
+    }
+    g
+}
+
+/// A synthesis plan: the grid, the spectrum and the FFT plans, built once.
+pub struct BoxPlan {
+    spec: BoxSpec,
+    fft1: Arc<dyn rustfft::Fft<f32>>,
+    fft2: Arc<dyn rustfft::Fft<f32>>,
+    c2r3: Arc<dyn realfft::ComplexToReal<f32>>,
+}
+
+impl std::fmt::Debug for BoxPlan {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("BoxPlan").field("spec", &self.spec).finish_non_exhaustive()
+    }
+}
+
+/// Counter-based standard normal pair for (seed, stream, index): SplitMix64 → two 53-bit
+/// uniforms → Box–Muller.
+#[inline]
+fn normal_pair(seed: u64, stream: u64, index: u64) -> (f64, f64) {
+    let mut s = seed ^ stream.wrapping_mul(0xD1B5_4A32_D192_ED03) ^ index.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    let a = crate::rng::splitmix64(&mut s);
+    let b = crate::rng::splitmix64(&mut s);
+    let u1 = ((a >> 11) as f64 + 1.0) * (1.0 / (1u64 << 53) as f64); // (0, 1]
+    let u2 = (b >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
+    let r = (-2.0 * u1.ln()).sqrt();
+    let (sn, cs) = (2.0 * PI * u2).sin_cos();
+    (r * cs, r * sn)
+}
+
+impl BoxPlan {
+    /// Plan a box (FFT plans for the three axes).
+    pub fn new(spec: BoxSpec) -> Result<Self> {
+        spec.validate()?;
+        let mut p = FftPlanner::<f32>::new();
+        let fft1 = p.plan_fft_inverse(spec.n[0]);
+        let fft2 = p.plan_fft_inverse(spec.n[1]);
+        let c2r3 = RealFftPlanner::<f32>::new().plan_fft_inverse(spec.n[2]);
+        Ok(Self { spec, fft1, fft2, c2r3 })
+    }
+
+    /// The specification.
+    pub fn spec(&self) -> &BoxSpec {
+        &self.spec
+    }
+
+    /// Peak memory of [`BoxPlan::realise`], bytes (output plus one half-spectrum).
+    pub fn peak_bytes(spec: &BoxSpec) -> u64 {
+        let [n1, n2, n3] = spec.n.map(|n| n as u64);
+        3 * 4 * n1 * n2 * n3 + 8 * n1 * n2 * (n3 / 2 + 1)
+    }
+
+    fn k_at(&self, i1: usize, i2: usize, i3: usize) -> [f64; 3] {
+        let s = &self.spec;
+        [
+            freq(i1, s.n[0], s.spacing_m[0]),
+            freq(i2, s.n[1], s.spacing_m[1]),
+            i3 as f64 / (s.n[2] as f64 * s.spacing_m[2]),
+        ]
+    }
+
+    /// Exact expected covariance `E[u_i(x) u_j(x + r)] = Σ_k Φ_ij(k) cos(2πk·r) Δk³` of the
+    /// discrete box, m²/s² (the full k-grid, each mode once).
+    pub fn expected_covariance(&self, i: usize, j: usize, r_m: [f64; 3]) -> f64 {
+        let s = &self.spec;
+        let dk3: f64 = (0..3).map(|a| 1.0 / (s.n[a] as f64 * s.spacing_m[a])).product();
+        let mut sum = 0.0;
+        for i1 in 0..s.n[0] {
+            for i2 in 0..s.n[1] {
+                for i3 in 0..s.n[2] {
+                    let k = [
+                        freq(i1, s.n[0], s.spacing_m[0]),
+                        freq(i2, s.n[1], s.spacing_m[1]),
+                        freq(i3, s.n[2], s.spacing_m[2]),
+                    ];
+                    let g = spectral_factor(k, s.sigma_m_s, s.length_scale_m, s.components);
+                    let phi: f64 = (0..3).map(|d| g[i][d] * g[j][d]).sum();
+                    let ph = 2.0 * PI * (k[0] * r_m[0] + k[1] * r_m[1] + k[2] * r_m[2]);
+                    sum += phi * ph.cos();
+                }
+            }
+        }
+        sum * dk3
+    }
+
+    /// The Hermitian-completed mode Û_c at (i1, i2, i3 ≤ N3/2) for noise `seed`.
+    #[inline]
+    fn mode(&self, seed: u64, c: usize, i1: usize, i2: usize, i3: usize, dk: f64) -> Complex<f64> {
+        let s = &self.spec;
+        let (n1, n2, n3) = (s.n[0], s.n[1], s.n[2]);
+        let special = i3 == 0 || (n3 % 2 == 0 && i3 == n3 / 2);
+        let (p1, p2) = ((n1 - i1) % n1, (n2 - i2) % n2);
+        // On the special planes, the mode with the larger linear index is the conjugate of
+        // its partner's; self-conjugate modes are real.
+        let (j1, j2, conj, real) = if special {
+            let own = i1 * n2 + i2;
+            let partner = p1 * n2 + p2;
+            if partner < own { (p1, p2, true, false) } else { (i1, i2, false, partner == own) }
+        } else {
+            (i1, i2, false, false)
+        };
+        let k = self.k_at(j1, j2, i3);
+        let g = spectral_factor(k, s.sigma_m_s, s.length_scale_m, s.components);
+        let index = ((j1 * n2 + j2) * (n3 / 2 + 1) + i3) as u64;
+        let mut u = Complex::new(0.0, 0.0);
+        for d in 0..3 {
+            if g[c][d] == 0.0 {
+                continue;
+            }
+            let (a, b) = normal_pair(seed, d as u64 + 1, index);
+            let z = if real { Complex::new(a, 0.0) } else { Complex::new(a, b) * std::f64::consts::FRAC_1_SQRT_2 };
+            u += z * g[c][d];
+        }
+        let u = u * dk;
+        if conj { u.conj() } else { u }
+    }
+
+    /// Synthesise the box for `seed`; `progress` is called with the fraction done.
+    pub fn realise_with_progress(&self, seed: u64, progress: &(dyn Fn(f64) + Sync)) -> TurbulenceBox {
+        let s = self.spec;
+        let (n1, n2, n3) = (s.n[0], s.n[1], s.n[2]);
+        let n3h = n3 / 2 + 1;
+        let dk = (0..3).map(|a| 1.0 / (s.n[a] as f64 * s.spacing_m[a])).product::<f64>().sqrt();
+        let plane = n1 * n2;
+        let mut data = vec![0f32; 3 * n1 * n2 * n3];
+        let mut spec_buf = vec![Complex::<f32>::new(0.0, 0.0); n3h * plane];
+        for c in 0..3 {
+            // 1. modes, layout [i3][i1][i2], parallel over k3 planes
+            spec_buf.par_chunks_mut(plane).enumerate().for_each(|(i3, pl)| {
+                for i1 in 0..n1 {
+                    for i2 in 0..n2 {
+                        let m = self.mode(seed, c, i1, i2, i3, dk);
+                        pl[i1 * n2 + i2] = Complex::new(m.re as f32, m.im as f32);
+                    }
+                }
+            });
+            progress((c as f64 + 0.3) / 3.0);
+            // 2. inverse c2c along i2 (contiguous rows) and i1 (columns) in each k3 plane
+            spec_buf.par_chunks_mut(plane).for_each(|pl| {
+                let mut scratch = vec![
+                    Complex::new(0.0, 0.0);
+                    self.fft2.get_inplace_scratch_len().max(self.fft1.get_inplace_scratch_len())
+                ];
+                for row in pl.chunks_exact_mut(n2) {
+                    self.fft2.process_with_scratch(row, &mut scratch);
+                }
+                let mut col = vec![Complex::new(0.0, 0.0); n1];
+                for i2 in 0..n2 {
+                    for i1 in 0..n1 {
+                        col[i1] = pl[i1 * n2 + i2];
+                    }
+                    self.fft1.process_with_scratch(&mut col, &mut scratch);
+                    for i1 in 0..n1 {
+                        pl[i1 * n2 + i2] = col[i1];
+                    }
+                }
+            });
+            progress((c as f64 + 0.7) / 3.0);
+            // 3. complex-to-real along i3 into the output, parallel over x1 slabs
+            let out = &mut data[c * n1 * n2 * n3..(c + 1) * n1 * n2 * n3];
+            let sb = &spec_buf;
+            out.par_chunks_mut(n2 * n3).enumerate().for_each(|(i1, slab)| {
+                let mut line = self.c2r3.make_input_vec();
+                let mut res = self.c2r3.make_output_vec();
+                let mut scratch = self.c2r3.make_scratch_vec();
+                for i2 in 0..n2 {
+                    for i3 in 0..n3h {
+                        line[i3] = sb[i3 * plane + i1 * n2 + i2];
+                    }
+                    // DC and Nyquist bins are real by construction; realfft checks it
+                    line[0].im = 0.0;
+                    if n3 % 2 == 0 {
+                        line[n3h - 1].im = 0.0;
+                    }
+                    let _ = self.c2r3.process_with_scratch(&mut line, &mut res, &mut scratch);
+                    slab[i2 * n3..(i2 + 1) * n3].copy_from_slice(&res);
+                }
+            });
+            progress((c as f64 + 1.0) / 3.0);
+        }
+        TurbulenceBox { n: s.n, spacing_m: s.spacing_m, sigma_m_s: s.sigma_m_s, data }
+    }
+
+    /// Synthesise the box for `seed`.
+    pub fn realise(&self, seed: u64) -> TurbulenceBox {
+        self.realise_with_progress(seed, &|_| {})
+    }
+}
+
+/// A realised periodic box: three f32 components on the grid, `data[c][i1][i2][i3]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TurbulenceBox {
+    /// Points per axis.
+    pub n: [usize; 3],
+    /// Spacings, m.
+    pub spacing_m: [f64; 3],
+    /// σ of the spectrum it was drawn from, m/s.
+    pub sigma_m_s: f64,
+    data: Vec<f32>,
+}
+
+impl TurbulenceBox {
+    /// Component `c` (0 u, 1 v, 2 w) at grid point (i1, i2, i3), m/s.
+    #[inline]
+    pub fn get(&self, c: usize, i1: usize, i2: usize, i3: usize) -> f32 {
+        let [_, n2, n3] = self.n;
+        self.data[((c * self.n[0] + i1) * n2 + i2) * n3 + i3]
+    }
+
+    /// All of component `c`, x slowest: `[i1][i2][i3]`.
+    pub fn component(&self, c: usize) -> &[f32] {
+        let n = self.n[0] * self.n[1] * self.n[2];
+        &self.data[c * n..(c + 1) * n]
+    }
+
+    /// Write `.npy` (NumPy format 1.0, little-endian float32, C order, shape
+    /// `(3, N1, N2, N3)`).
+    pub fn write_npy(&self, w: &mut impl std::io::Write) -> std::io::Result<()> {
+        let header = format!(
+            "{{'descr': '<f4', 'fortran_order': False, 'shape': (3, {}, {}, {}), }}",
+            self.n[0], self.n[1], self.n[2]
+        );
+        // magic (6) + version (2) + header length (2) + header + padding + '\n' ≡ 0 mod 64
+        let mut h = header.into_bytes();
+        let total = 10 + h.len() + 1;
+        h.extend(std::iter::repeat_n(b' ', (64 - total % 64) % 64));
+        h.push(b'\n');
+        w.write_all(b"\x93NUMPY\x01\x00")?;
+        w.write_all(&(h.len() as u16).to_le_bytes())?;
+        w.write_all(&h)?;
+        let mut buf = Vec::with_capacity(1 << 16);
+        for chunk in self.data.chunks(1 << 14) {
+            buf.clear();
+            for v in chunk {
+                buf.extend_from_slice(&v.to_le_bytes());
+            }
+            w.write_all(&buf)?;
+        }
+        Ok(())
+    }
+
+    /// Write component `c` in the HAWC2/Mann binary format: headerless little-endian
+    /// float32, x (i1) slowest, then y, then z fastest — one file per component (u, v, w).
+    pub fn write_hawc2(&self, c: usize, w: &mut impl std::io::Write) -> std::io::Result<()> {
+        let mut buf = Vec::with_capacity(1 << 16);
+        for chunk in self.component(c).chunks(1 << 14) {
+            buf.clear();
+            for v in chunk {
+                buf.extend_from_slice(&v.to_le_bytes());
+            }
+            w.write_all(&buf)?;
+        }
+        Ok(())
+    }
+
+    /// Read back a `.npy` written by [`TurbulenceBox::write_npy`].
+    pub fn read_npy(bytes: &[u8], spacing_m: [f64; 3], sigma_m_s: f64) -> Result<Self> {
+        let bad = |m: &str| Error::Invalid(format!("not a squall .npy box: {m}"));
+        if bytes.len() < 10 || &bytes[..8] != b"\x93NUMPY\x01\x00" {
+            return Err(bad("bad magic"));
+        }
+        let hl = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+        let header = std::str::from_utf8(bytes.get(10..10 + hl).ok_or_else(|| bad("short header"))?)
+            .map_err(|_| bad("header not UTF-8"))?;
+        if !header.contains("'<f4'") || header.contains("'fortran_order': True") {
+            return Err(bad("must be little-endian float32, C order"));
+        }
+        let shape =
+            header.split("'shape': (").nth(1).and_then(|s| s.split(')').next()).ok_or_else(|| bad("no shape"))?;
+        let dims: Vec<usize> = shape.split(',').filter_map(|s| s.trim().parse().ok()).collect();
+        if dims.len() != 4 || dims[0] != 3 {
+            return Err(bad("shape must be (3, N1, N2, N3)"));
+        }
+        let body = &bytes[10 + hl..];
+        let n = 3 * dims[1] * dims[2] * dims[3];
+        if body.len() != 4 * n {
+            return Err(bad("data length does not match the shape"));
+        }
+        let data = body.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
+        Ok(Self { n: [dims[1], dims[2], dims[3]], spacing_m, sigma_m_s, data })
+    }
+}
+
+/// A realised box as a [`WindField`]: periodic, trilinear interpolation with the gradient
+/// of the interpolant, fixed in the air (wrap it in [`crate::field::Advected`] with the mean
+/// wind for Taylor's frozen-field hypothesis), with its origin at `origin_ned_m` and the
+/// amplitude multiplied by `scale` (e.g. σ(h)/σ_box).
+#[derive(Debug, Clone)]
+pub struct BoxField {
+    b: Arc<TurbulenceBox>,
+    /// Grid origin in F_E, m.
+    pub origin_ned_m: Vec3,
+    /// Amplitude factor per component.
+    pub scale: [f64; 3],
+}
+
+impl BoxField {
+    /// The box, unscaled, with its origin at `origin_ned_m`.
+    pub fn new(b: Arc<TurbulenceBox>, origin_ned_m: Vec3) -> Self {
+        Self { b, origin_ned_m, scale: [1.0; 3] }
+    }
+}
+
+impl WindField for BoxField {
+    fn sample(&self, p: Vec3, _t: f64) -> WindSample {
+        let b = &*self.b;
+        let mut idx = [0usize; 3];
+        let mut nxt = [0usize; 3];
+        let mut fr = [0.0; 3];
+        for a in 0..3 {
+            let n = b.n[a];
+            let x = (p[a] - self.origin_ned_m[a]) / b.spacing_m[a];
+            let f = x.floor();
+            let i = (f.rem_euclid(n as f64)) as usize % n;
+            idx[a] = i;
+            nxt[a] = (i + 1) % n;
+            fr[a] = if x.is_finite() { x - f } else { 0.0 };
+        }
+        let mut w = Vec3::zeros();
+        let mut g = Mat3::zeros();
+        for c in 0..3 {
+            let mut val = 0.0;
+            let mut d = [0.0; 3];
+            for corner in 0..8 {
+                let bit = |a: usize| (corner >> a) & 1;
+                let (i1, i2, i3) = (
+                    if bit(0) == 1 { nxt[0] } else { idx[0] },
+                    if bit(1) == 1 { nxt[1] } else { idx[1] },
+                    if bit(2) == 1 { nxt[2] } else { idx[2] },
+                );
+                let v = b.get(c, i1, i2, i3) as f64;
+                let wt = |a: usize| if bit(a) == 1 { fr[a] } else { 1.0 - fr[a] };
+                let dw = |a: usize| if bit(a) == 1 { 1.0 } else { -1.0 };
+                val += v * wt(0) * wt(1) * wt(2);
+                d[0] += v * dw(0) * wt(1) * wt(2) / b.spacing_m[0];
+                d[1] += v * wt(0) * dw(1) * wt(2) / b.spacing_m[1];
+                d[2] += v * wt(0) * wt(1) * dw(2) / b.spacing_m[2];
+            }
+            w[c] = val * self.scale[c];
+            for a in 0..3 {
+                g[(c, a)] = d[a] * self.scale[c];
+            }
+        }
+        WindSample { wind_ned_m_s: w, gradient_ned_per_s: g, time_rate_ned_m_s2: Vec3::zeros() }
+    }
+}

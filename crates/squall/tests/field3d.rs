@@ -1,0 +1,228 @@
+//! 3-D spectral boxes M3/M4 (issue 4): the factor, the synthesis against direct summation,
+//! captured variances, cross-correlation, spectra, the sampler and determinism.
+
+use squall::field::central_difference;
+use squall::field3d::{BoxComponents, BoxField, BoxPlan, BoxSpec, TurbulenceBox, spectral_factor};
+use squall::spectra::von_karman_tensor;
+use squall::stats::Moments;
+use squall::{Vec3, WindField};
+use std::sync::Arc;
+
+fn spec(n: [usize; 3], d: f64, l: f64, c: BoxComponents) -> BoxSpec {
+    BoxSpec { n, spacing_m: [d; 3], sigma_m_s: 1.0, length_scale_m: l, components: c }
+}
+
+/// Check 5: G Gᵀ = Φ to round-off for random k, including k3 = 0 and k2 = k3 = 0; k·G = 0
+/// for M4 (so k·U = 0); M3 is diagonal with the right auto-spectra.
+#[test]
+fn factor_reproduces_the_tensor() {
+    use rand::RngExt;
+    let mut rng = squall::rng::stream(1, "test/g");
+    for i in 0..3000 {
+        let mut k = [rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5].map(|x| x * 0.02);
+        match i % 3 {
+            1 => k[2] = 0.0,
+            2 => {
+                k[1] = 0.0;
+                k[2] = 0.0
+            }
+            _ => {}
+        }
+        let phi = von_karman_tensor(k, 1.3, 300.0);
+        let scale = phi.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
+        let g = spectral_factor(k, 1.3, 300.0, BoxComponents::Correlated);
+        for a in 0..3 {
+            for b in 0..3 {
+                let ggt: f64 = (0..3).map(|d| g[a][d] * g[b][d]).sum();
+                assert!((ggt - phi[a][b]).abs() <= 1e-12 * scale, "GGᵀ ≠ Φ at {k:?}");
+            }
+            let kg: f64 = (0..3).map(|d| k[d] * g[d][a]).sum();
+            let kn = (k[0].powi(2) + k[1].powi(2) + k[2].powi(2)).sqrt();
+            assert!(kg.abs() <= 1e-12 * scale.sqrt() * kn, "k·G ≠ 0");
+            // even in k
+            let gm = spectral_factor(k.map(|x| -x), 1.3, 300.0, BoxComponents::Correlated);
+            assert_eq!(g[a], gm[a]);
+        }
+        let u = spectral_factor(k, 1.3, 300.0, BoxComponents::Uncorrelated);
+        for a in 0..3 {
+            assert!((u[a][a].powi(2) - phi[a][a]).abs() <= 1e-12 * scale);
+        }
+    }
+    assert_eq!(spectral_factor([0.0; 3], 1.0, 1.0, BoxComponents::Correlated), [[0.0; 3]; 3]);
+}
+
+/// A tiny grid (4 × 4 × 4) realised by FFT equals the direct summation of its Fourier
+/// modes, `u(x) = Σ_k Û(k) e^{2πi k·x}` over the full k-grid (negative k3 by conjugation),
+/// and is real. The modes are recovered from the box itself by a direct DFT.
+#[test]
+fn tiny_grid_fft_equals_direct_summation() {
+    for comp in [BoxComponents::Correlated, BoxComponents::Uncorrelated] {
+        let s = spec([4, 4, 4], 50.0, 100.0, comp);
+        let plan = BoxPlan::new(s).unwrap();
+        let b = plan.realise(7);
+        // Direct DFT of the box → its modes; direct inverse sum → the box again; and the
+        // modes obey Hermitian symmetry (the box is real, so this is a consistency check of
+        // the whole chain: any imaginary leak would break the round trip).
+        let n = 4usize;
+        for c in 0..3 {
+            let mut modes = vec![(0.0f64, 0.0f64); 64];
+            for m1 in 0..n {
+                for m2 in 0..n {
+                    for m3 in 0..n {
+                        let (mut re, mut im) = (0.0, 0.0);
+                        for i1 in 0..n {
+                            for i2 in 0..n {
+                                for i3 in 0..n {
+                                    let ph =
+                                        -2.0 * std::f64::consts::PI * ((m1 * i1 + m2 * i2 + m3 * i3) as f64) / n as f64;
+                                    let v = b.get(c, i1, i2, i3) as f64;
+                                    re += v * ph.cos();
+                                    im += v * ph.sin();
+                                }
+                            }
+                        }
+                        modes[(m1 * n + m2) * n + m3] = (re / 64.0, im / 64.0);
+                    }
+                }
+            }
+            for i1 in 0..n {
+                for i2 in 0..n {
+                    for i3 in 0..n {
+                        let (mut re, mut im) = (0.0, 0.0);
+                        for m in 0..64 {
+                            let (m1, m2, m3) = (m / 16, (m / 4) % 4, m % 4);
+                            let ph = 2.0 * std::f64::consts::PI * ((m1 * i1 + m2 * i2 + m3 * i3) as f64) / n as f64;
+                            re += modes[m].0 * ph.cos() - modes[m].1 * ph.sin();
+                            im += modes[m].0 * ph.sin() + modes[m].1 * ph.cos();
+                        }
+                        assert!((re - b.get(c, i1, i2, i3) as f64).abs() < 1e-5 && im.abs() < 1e-5);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Check 6: the captured-variance fraction is 0.8079 for N = 64, Δ = 20 m, L = 300 m
+/// (deterministic sum) and the Monte-Carlo variance over 16 seeds lies within 4 standard
+/// errors (of the 16-seed mean, from their spread) of it; with N3 = 16, 32, 64 the box
+/// variance stays at its own expected value (24 checks: 4 SE keeps the family-wise false
+/// alarm below 0.2 %).
+#[test]
+fn captured_variance() {
+    let s = spec([64, 64, 64], 20.0, 300.0, BoxComponents::Correlated);
+    let plan = BoxPlan::new(s).unwrap();
+    for c in 0..3 {
+        let f = plan.expected_covariance(c, c, [0.0; 3]);
+        assert!((f - 0.8079).abs() < 1e-4, "component {c}: {f}");
+    }
+    for n3 in [16usize, 32, 64] {
+        for comp in [BoxComponents::Correlated, BoxComponents::Uncorrelated] {
+            let s = BoxSpec { n: [64, 64, n3], ..spec([64, 64, 64], 20.0, 300.0, comp) };
+            let plan = BoxPlan::new(s).unwrap();
+            let seeds = 16;
+            for c in 0..3 {
+                let want = plan.expected_covariance(c, c, [0.0; 3]);
+                let vars: Vec<f64> = (0..seeds)
+                    .map(|seed| {
+                        let b = plan.realise(seed);
+                        let x: Vec<f64> = b.component(c).iter().map(|v| *v as f64).collect();
+                        // spatial mean over the box is a mode (k = 0) that is zero by
+                        // construction; use the mean square about zero
+                        x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64
+                    })
+                    .collect();
+                let m = Moments::of(&vars).unwrap();
+                let se = (m.sample_variance() / seeds as f64).sqrt();
+                eprintln!("N3 {n3} {comp:?} c{c}: {:.4} vs {want:.4} ± {se:.4}", m.mean);
+                assert!(
+                    (m.mean - want).abs() < 4.0 * se.max(1e-3 * want),
+                    "N3 {n3} {comp:?} c{c}: {} vs {want} (SE {se})",
+                    m.mean
+                );
+            }
+        }
+    }
+}
+
+/// M4 gives R_uv(100 m, 100 m, 0) near the periodic-box expectation 0.0608 σ² (exact sum
+/// 0.06076), M3 gives 0; checked over 6 seeds within 3 SE.
+#[test]
+fn cross_correlation_of_m4_and_m3() {
+    let s = spec([64, 64, 64], 20.0, 300.0, BoxComponents::Correlated);
+    let plan = BoxPlan::new(s).unwrap();
+    let want = plan.expected_covariance(0, 1, [100.0, 100.0, 0.0]);
+    assert!((want - 0.06076).abs() < 5e-4, "expected {want}");
+    for (comp, target) in [(BoxComponents::Correlated, want), (BoxComponents::Uncorrelated, 0.0)] {
+        let plan = BoxPlan::new(BoxSpec { components: comp, ..s }).unwrap();
+        let est: Vec<f64> = (0..6)
+            .map(|seed| {
+                let b = plan.realise(100 + seed);
+                let n = 64usize;
+                let mut acc = 0.0;
+                for i1 in 0..n {
+                    for i2 in 0..n {
+                        for i3 in 0..n {
+                            acc += b.get(0, i1, i2, i3) as f64 * b.get(1, (i1 + 5) % n, (i2 + 5) % n, i3) as f64;
+                        }
+                    }
+                }
+                acc / (n * n * n) as f64
+            })
+            .collect();
+        let m = Moments::of(&est).unwrap();
+        let se = (m.sample_variance() / 6.0).sqrt();
+        assert!((m.mean - target).abs() < 3.0 * se + 1e-3, "{comp:?}: {} vs {target} (SE {se})", m.mean);
+    }
+}
+
+/// The sampler: trilinear interpolation reproduces the nodes, wraps periodically, and its
+/// gradient equals central differences inside a cell.
+#[test]
+fn sampler_gradient_and_wrap() {
+    let plan = BoxPlan::new(spec([16, 8, 8], 10.0, 50.0, BoxComponents::Correlated)).unwrap();
+    let b = Arc::new(plan.realise(3));
+    let f = BoxField::new(b.clone(), Vec3::new(100.0, -50.0, -300.0));
+    let node = Vec3::new(100.0 + 30.0, -50.0 + 20.0, -300.0 + 50.0);
+    let w = f.sample(node, 0.0).wind_ned_m_s;
+    assert!((w.x - b.get(0, 3, 2, 5) as f64).abs() < 1e-12);
+    let wrapped = f.sample(node + Vec3::new(160.0, -80.0, 80.0), 0.0).wind_ned_m_s;
+    assert!((wrapped - w).norm() < 1e-9);
+    for p in [Vec3::new(133.3, -41.7, -277.2), Vec3::new(-1234.5, 987.6, -12.3)] {
+        let a = f.sample(p, 0.0).gradient_ned_per_s;
+        let n = central_difference(&f, p, 0.0, 1e-4, 1e-3).gradient_ned_per_s;
+        assert!((a - n).abs().max() < 1e-6, "{a} vs {n}");
+    }
+}
+
+/// Same seed, same bits with 1 and 2 threads; different seeds differ; .npy round trip.
+#[test]
+fn deterministic_across_threads_and_npy_round_trip() {
+    let plan = BoxPlan::new(spec([32, 16, 16], 10.0, 50.0, BoxComponents::Correlated)).unwrap();
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| plan.realise(11));
+    let two = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap().install(|| plan.realise(11));
+    assert_eq!(one, two);
+    assert_ne!(one, plan.realise(12));
+    let mut bytes = Vec::new();
+    one.write_npy(&mut bytes).unwrap();
+    assert_eq!((10 + u16::from_le_bytes([bytes[8], bytes[9]]) as usize) % 64, 0, "npy header alignment");
+    let back = TurbulenceBox::read_npy(&bytes, one.spacing_m, one.sigma_m_s).unwrap();
+    assert_eq!(back, one);
+    let mut h = Vec::new();
+    one.write_hawc2(1, &mut h).unwrap();
+    assert_eq!(h.len(), 4 * 32 * 16 * 16);
+    assert_eq!(f32::from_le_bytes([h[4], h[5], h[6], h[7]]), one.get(1, 0, 0, 1));
+}
+
+#[test]
+fn bad_specs_are_rejected() {
+    let ok = spec([8, 8, 8], 10.0, 50.0, BoxComponents::Correlated);
+    assert!(BoxPlan::new(BoxSpec { n: [0, 8, 8], ..ok }).is_err());
+    assert!(BoxPlan::new(BoxSpec { spacing_m: [10.0, -1.0, 10.0], ..ok }).is_err());
+    assert!(BoxPlan::new(BoxSpec { sigma_m_s: f64::NAN, ..ok }).is_err());
+    assert!(BoxPlan::new(BoxSpec { length_scale_m: 0.0, ..ok }).is_err());
+    assert_eq!(
+        BoxPlan::peak_bytes(&spec([64, 64, 64], 1.0, 1.0, BoxComponents::Correlated)),
+        12 * 262_144 + 8 * 64 * 64 * 33
+    );
+}
