@@ -23,9 +23,9 @@ pub enum Command {
     /// Generate a turbulence time history (Dryden, von Kármán, M1, SDG) as CSV, with an
     /// optional PSD-versus-theory plot.
     Turbulence(TurbulenceArgs),
-    /// Generate a 3-D spectral turbulence box (M3/M4).
+    /// Generate a 3-D spectral turbulence box (M3/M4) as .npy or HAWC2 binary files.
     #[command(name = "box")]
-    Box_(StubArgs),
+    Box_(BoxArgs),
     /// Sample, draw or fit downburst models.
     #[command(subcommand)]
     Downburst(DownburstCommand),
@@ -302,6 +302,54 @@ pub struct DownburstFitArgs {
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
+}
+
+/// Box component model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BoxComponentsArg {
+    /// M4: lower-triangular factor, the cross-correlations of isotropic turbulence.
+    Correlated,
+    /// M3: diagonal factor, independent components.
+    Uncorrelated,
+}
+
+/// Box file format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BoxFormatArg {
+    /// NumPy .npy, float32, shape (3, N1, N2, N3).
+    Npy,
+    /// HAWC2/Mann: three headerless little-endian float32 files (OUT_u.bin, OUT_v.bin,
+    /// OUT_w.bin), x slowest.
+    Hawc2,
+}
+
+/// `squall box`.
+#[derive(Debug, Args)]
+pub struct BoxArgs {
+    /// Points N1 N2 N3 (x north, y east, z down).
+    #[arg(long, num_args = 3, value_names = ["N1", "N2", "N3"])]
+    pub n: Vec<i64>,
+    /// Spacings D1 D2 D3, m.
+    #[arg(long, num_args = 3, value_names = ["D1", "D2", "D3"], allow_negative_numbers = true)]
+    pub spacing_m: Vec<f64>,
+    /// σ of the von Kármán spectrum, m/s.
+    #[arg(long, allow_negative_numbers = true)]
+    pub sigma_m_s: f64,
+    /// Length scale L, m.
+    #[arg(long, allow_negative_numbers = true)]
+    pub length_scale_m: f64,
+    /// Correlated (M4) or uncorrelated (M3) components.
+    #[arg(long, value_enum, default_value_t = BoxComponentsArg::Correlated)]
+    pub components: BoxComponentsArg,
+    /// Output file (.npy), or the prefix of the HAWC2 files.
+    #[arg(long)]
+    pub out: std::path::PathBuf,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = BoxFormatArg::Npy)]
+    pub format: BoxFormatArg,
+    /// Also draw the 1-D spectra along x over F11 and F22 (.png or .svg).
+    #[arg(long)]
+    pub plot: Option<std::path::PathBuf>,
 }
 
 /// Arguments of a command that is not implemented yet.

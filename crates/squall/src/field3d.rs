@@ -351,6 +351,35 @@ impl TurbulenceBox {
         &self.data[c * n..(c + 1) * n]
     }
 
+    /// The **two-sided** 1-D spectra along x per cycle/m, averaged over every
+    /// (y, z) line: `S_c(k1_m) = ⟨|Σ_i u_c(i) e^{−2πi m i/N1}|²⟩ Δ1/N1` for `m = 0..=N1/2`.
+    /// Returns `(k1 in cycles/m, [S_u, S_v, S_w])`; compare with F11 and F22 of
+    /// [`crate::spectra`] (model-spec.md §2.1).
+    pub fn spectra_along_x(&self) -> (Vec<f64>, [Vec<f64>; 3]) {
+        let [n1, n2, n3] = self.n;
+        let fft = RealFftPlanner::<f64>::new().plan_fft_forward(n1);
+        let mut out: [Vec<f64>; 3] = std::array::from_fn(|_| vec![0.0; n1 / 2 + 1]);
+        let mut line = fft.make_input_vec();
+        let mut spec = fft.make_output_vec();
+        for (c, acc) in out.iter_mut().enumerate() {
+            for i2 in 0..n2 {
+                for i3 in 0..n3 {
+                    for (i1, x) in line.iter_mut().enumerate() {
+                        *x = self.get(c, i1, i2, i3) as f64;
+                    }
+                    let _ = fft.process(&mut line, &mut spec);
+                    for (a, z) in acc.iter_mut().zip(&spec) {
+                        *a += z.norm_sqr();
+                    }
+                }
+            }
+            let norm = self.spacing_m[0] / n1 as f64 / (n2 * n3) as f64;
+            acc.iter_mut().for_each(|a| *a *= norm);
+        }
+        let k = (0..=n1 / 2).map(|m| m as f64 / (n1 as f64 * self.spacing_m[0])).collect();
+        (k, out)
+    }
+
     /// Write `.npy` (NumPy format 1.0, little-endian float32, C order, shape
     /// `(3, N1, N2, N3)`).
     pub fn write_npy(&self, w: &mut impl std::io::Write) -> std::io::Result<()> {

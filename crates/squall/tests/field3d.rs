@@ -226,3 +226,81 @@ fn bad_specs_are_rejected() {
         12 * 262_144 + 8 * 64 * 64 * 33
     );
 }
+
+/// The 1-D spectra along x of an M4 box match F11 (u) and F22 (v, w) within ±10 % per
+/// octave in the resolved band: the octaves where the box's exact discrete expectation
+/// `Σ_{k2,k3} Φ_ii Δk2 Δk3` is within 3 % of the continuum spectrum (at least two per
+/// component must qualify). The estimate is the x-periodogram averaged over every (y, z) line of 4 seeds.
+#[test]
+fn one_dimensional_spectra_along_x() {
+    let (n1, n2, n3, d, l): (usize, usize, usize, f64, f64) = (256, 64, 64, 20.0, 100.0);
+    let s = BoxSpec {
+        n: [n1, n2, n3],
+        spacing_m: [d; 3],
+        sigma_m_s: 1.0,
+        length_scale_m: l,
+        components: BoxComponents::Correlated,
+    };
+    let plan = BoxPlan::new(s).unwrap();
+    let mut est = vec![[0.0f64; 3]; n1 / 2 + 1];
+    let seeds: u64 = 4;
+    for seed in 0..seeds {
+        let (_, sp) = plan.realise(seed).spectra_along_x();
+        for (m, e) in est.iter_mut().enumerate() {
+            for c in 0..3 {
+                e[c] += sp[c][m] / seeds as f64;
+            }
+        }
+    }
+    let lines = 1.0;
+    let dk = 1.0 / (n1 as f64 * d);
+    let a = squall::spectra::VON_KARMAN_A;
+    let f11 = |k: f64| 2.0 * l / (1.0 + (2.0 * std::f64::consts::PI * a * l * k).powi(2)).powf(5.0 / 6.0);
+    let f22 = |k: f64| {
+        let x2 = (2.0 * std::f64::consts::PI * a * l * k).powi(2);
+        l * (1.0 + 8.0 / 3.0 * x2) / (1.0 + x2).powf(11.0 / 6.0)
+    };
+    // exact discrete 1-D expectation at k1: Σ_{k2,k3} Φ_ii Δk2 Δk3
+    let discrete = |k1: f64, c: usize| {
+        let mut sum = 0.0;
+        for m2 in 0..n2 {
+            for m3 in 0..n3 {
+                let f =
+                    |m: usize, n: usize| if m <= (n - 1) / 2 { m as f64 } else { m as f64 - n as f64 } / (n as f64 * d);
+                let k = [k1, f(m2, n2), f(m3, n3)];
+                let g = spectral_factor(k, 1.0, l, BoxComponents::Correlated);
+                sum += (0..3).map(|q| g[c][q] * g[c][q]).sum::<f64>();
+            }
+        }
+        sum / (n2 as f64 * d) / (n3 as f64 * d)
+    };
+    let mut checked = [0usize; 3];
+    let mut m_lo = 2usize;
+    while 2 * m_lo <= n1 / 4 {
+        let band: Vec<usize> = (m_lo..2 * m_lo).collect();
+        for c in 0..3 {
+            let cont = |k: f64| if c == 0 { f11(k) } else { f22(k) };
+            let mean = |f: &dyn Fn(usize) -> f64| band.iter().map(|&m| f(m)).sum::<f64>() / band.len() as f64;
+            let e = mean(&|m| est[m][c] / lines);
+            let th = mean(&|m| cont(m as f64 * dk));
+            let disc = mean(&|m| discrete(m as f64 * dk, c));
+            if (disc / th - 1.0).abs() < 0.03 {
+                assert!(
+                    (e / th - 1.0).abs() < 0.10,
+                    "component {c}, k1 in [{}, {}) 1/m: estimate/F = {:.4}",
+                    m_lo as f64 * dk,
+                    2.0 * m_lo as f64 * dk,
+                    e / th
+                );
+                checked[c] += 1;
+            }
+        }
+        m_lo *= 2;
+    }
+    // 5 octaves tested per component; the box's transverse resolution limits how many are
+    // resolved (measured: 8 of 15 pairs with this grid).
+    assert!(
+        checked.iter().all(|&c| c >= 2) && checked.iter().sum::<usize>() >= 6,
+        "resolved octaves per component: {checked:?}"
+    );
+}

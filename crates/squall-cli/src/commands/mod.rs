@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+mod boxcmd;
 mod downburst;
 mod profile;
 mod stats;
@@ -13,7 +14,7 @@ pub fn run(cli: &Cli) -> CliResult {
     match &cli.command {
         Command::Profile(a) => profile::run(a),
         Command::Turbulence(a) => turbulence::run(a, cli.seed.unwrap_or(1)),
-        Command::Box_(_) => not_yet("box", 4),
+        Command::Box_(a) => boxcmd::run(a, cli.seed.unwrap_or(1)),
         Command::Downburst(c) => downburst::run(c),
         Command::Run(_) => not_yet("run", 6),
         Command::Campaign(_) => not_yet("campaign", 6),

@@ -1,0 +1,158 @@
+//! `squall box`: a 3-D spectral turbulence box.
+
+use crate::args::{BoxArgs, BoxComponentsArg, BoxFormatArg};
+use crate::error::{CliError, CliResult, fail};
+use crate::plot::{self, Panel, Series, Style};
+use squall::field3d::{BoxComponents, BoxPlan, BoxSpec};
+use std::io::Write;
+
+/// Memory the kernel reports as available, bytes (None if unknown).
+fn available_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
+}
+
+pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
+    let mut n = [0usize; 3];
+    for (j, v) in a.n.iter().enumerate() {
+        if !(2..=1 << 20).contains(v) {
+            return fail(format!("--n must be three integers within [2, 1048576], got {v} for N{}", j + 1));
+        }
+        n[j] = *v as usize;
+    }
+    let mut d = [0.0; 3];
+    for (j, v) in a.spacing_m.iter().enumerate() {
+        if !(v.is_finite() && *v > 0.0) {
+            return fail(format!("--spacing-m must be three finite numbers > 0 m, got {v} for D{}", j + 1));
+        }
+        d[j] = *v;
+    }
+    for (name, v, unit) in [("--sigma-m-s", a.sigma_m_s, "m/s"), ("--length-scale-m", a.length_scale_m, "m")] {
+        if !(v.is_finite() && v > 0.0) {
+            return fail(format!("{name} must be a finite number > 0 {unit}, got {v}"));
+        }
+    }
+    if let Some(p) = &a.plot {
+        plot::check_extension(p)?;
+    }
+    let spec = BoxSpec {
+        n,
+        spacing_m: d,
+        sigma_m_s: a.sigma_m_s,
+        length_scale_m: a.length_scale_m,
+        components: match a.components {
+            BoxComponentsArg::Correlated => BoxComponents::Correlated,
+            BoxComponentsArg::Uncorrelated => BoxComponents::Uncorrelated,
+        },
+    };
+    let need = BoxPlan::peak_bytes(&spec);
+    if let Some(avail) = available_memory()
+        && need > avail
+    {
+        {
+            return fail(format!(
+                "a {}×{}×{} box needs {:.2} GiB of memory (16 bytes per point), but only {:.2} GiB is available",
+                n[0],
+                n[1],
+                n[2],
+                need as f64 / (1u64 << 30) as f64,
+                avail as f64 / (1u64 << 30) as f64
+            ));
+        }
+    }
+    // Check the output can be created before the work.
+    let targets: Vec<std::path::PathBuf> = match a.format {
+        BoxFormatArg::Npy => vec![a.out.clone()],
+        BoxFormatArg::Hawc2 => ["u", "v", "w"]
+            .iter()
+            .map(|c| {
+                let stem = a.out.file_stem().and_then(|s| s.to_str()).unwrap_or("box");
+                a.out.with_file_name(format!("{stem}_{c}.bin"))
+            })
+            .collect(),
+    };
+    let mut files = Vec::new();
+    for t in &targets {
+        files.push(std::fs::File::create(t).map_err(|e| CliError(format!("cannot create {}: {e}", t.display())))?);
+    }
+    let plan = BoxPlan::new(spec)?;
+    let bar = indicatif::ProgressBar::new(1000);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {percent}% ({elapsed})").expect("valid template"),
+    );
+    bar.set_message(format!("box {}×{}×{}", n[0], n[1], n[2]));
+    let b = plan.realise_with_progress(seed, &|f| bar.set_position((f * 1000.0) as u64));
+    bar.finish_and_clear();
+    let werr = |t: &std::path::Path, e: std::io::Error| CliError(format!("cannot write {}: {e}", t.display()));
+    match a.format {
+        BoxFormatArg::Npy => {
+            let mut w = std::io::BufWriter::new(&files[0]);
+            b.write_npy(&mut w).and_then(|_| w.flush()).map_err(|e| werr(&targets[0], e))?;
+        }
+        BoxFormatArg::Hawc2 => {
+            for (c, f) in files.iter().enumerate() {
+                let mut w = std::io::BufWriter::new(f);
+                b.write_hawc2(c, &mut w).and_then(|_| w.flush()).map_err(|e| werr(&targets[c], e))?;
+            }
+        }
+    }
+    for t in &targets {
+        eprintln!("wrote {}", t.display());
+    }
+    let var: Vec<f64> = (0..3)
+        .map(|c| b.component(c).iter().map(|v| (*v as f64).powi(2)).sum::<f64>() / b.component(c).len() as f64)
+        .collect();
+    let want: Vec<f64> = if spec.points() <= 1 << 21 {
+        (0..3).map(|c| plan.expected_covariance(c, c, [0.0; 3])).collect()
+    } else {
+        vec![]
+    };
+    eprintln!(
+        "variance u, v, w: {:.4}, {:.4}, {:.4} m²/s² (σ² = {:.4}{})",
+        var[0],
+        var[1],
+        var[2],
+        a.sigma_m_s.powi(2),
+        if want.is_empty() {
+            String::new()
+        } else {
+            format!("; the box's expectation {:.4}, {:.4}, {:.4}", want[0], want[1], want[2])
+        }
+    );
+    if let Some(p) = &a.plot {
+        let (k, s) = b.spectra_along_x();
+        let l = a.length_scale_m;
+        let s2 = a.sigma_m_s.powi(2);
+        let ak = squall::spectra::VON_KARMAN_A;
+        let x = |k: f64| (2.0 * std::f64::consts::PI * ak * l * k).powi(2);
+        let f11: Vec<f64> = k.iter().map(|k| 2.0 * s2 * l / (1.0 + x(*k)).powf(5.0 / 6.0)).collect();
+        let f22: Vec<f64> =
+            k.iter().map(|k| s2 * l * (1.0 + 8.0 / 3.0 * x(*k)) / (1.0 + x(*k)).powf(11.0 / 6.0)).collect();
+        let panel = |name: &str, est: &[f64], th: &[f64], th_name: &str| Panel {
+            title: name.into(),
+            x_label: "k1, cycles/m".into(),
+            y_label: "two-sided PSD, m²/s² per cycle/m".into(),
+            series: vec![
+                Series { label: "box".into(), x: k[1..].to_vec(), y: est[1..].to_vec(), style: Style::Line(0) },
+                Series { label: th_name.into(), x: k[1..].to_vec(), y: th[1..].to_vec(), style: Style::Theory },
+            ],
+            log_x: true,
+            log_y: true,
+        };
+        let panels = [
+            panel("u (longitudinal)", &s[0], &f11, "F11"),
+            panel("v (lateral)", &s[1], &f22, "F22"),
+            panel("w (lateral)", &s[2], &f22, "F22"),
+        ];
+        let title = format!(
+            "squall box {}×{}×{}, Δ = {} m, L = {l} m, {:?}: spectra along x",
+            n[0], n[1], n[2], d[0], a.components
+        )
+        .to_string();
+        plot::draw(p, &title, &panels, 3)?;
+        eprintln!("wrote {}", p.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,208 @@
+//! `squall box`: files, plot, and the error contract.
+
+use std::process::{Command, Output};
+
+fn squall(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_squall")).args(args).output().expect("the squall binary runs")
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("squall-cli-box-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+#[test]
+fn writes_npy_hawc2_and_a_plot() {
+    let npy = tmp("b.npy");
+    let png = tmp("b.png");
+    let base = [
+        "box",
+        "--n",
+        "32",
+        "16",
+        "16",
+        "--spacing-m",
+        "10",
+        "10",
+        "10",
+        "--sigma-m-s",
+        "1.5",
+        "--length-scale-m",
+        "50",
+        "--seed",
+        "4",
+    ];
+    let mut a: Vec<&str> = base.to_vec();
+    a.extend(["--out", npy.to_str().unwrap(), "--plot", png.to_str().unwrap()]);
+    let o = squall(&a);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let bytes = std::fs::read(&npy).unwrap();
+    assert_eq!(&bytes[..6], b"\x93NUMPY");
+    let hl = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+    assert!(std::str::from_utf8(&bytes[10..10 + hl]).unwrap().contains("(3, 32, 16, 16)"));
+    assert_eq!(bytes.len() - 10 - hl, 4 * 3 * 32 * 16 * 16);
+    assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
+    let h = tmp("h.bin");
+    let mut a: Vec<&str> = base.to_vec();
+    a.extend(["--out", h.to_str().unwrap(), "--format", "hawc2"]);
+    assert!(squall(&a).status.success());
+    let u = std::fs::read(tmp("h_u.bin")).unwrap();
+    assert_eq!(u.len(), 4 * 32 * 16 * 16);
+    // HAWC2 u equals the npy's first component (same seed)
+    assert_eq!(&u[..], &bytes[10 + hl..10 + hl + u.len()]);
+}
+
+#[test]
+fn bad_input_exits_2() {
+    let check = |args: &[&str], mention: &str| {
+        let o = squall(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(e.contains(mention), "{args:?}: {e}");
+    };
+    let out = tmp("x.npy");
+    let o = out.to_str().unwrap();
+    check(
+        &[
+            "box",
+            "--n",
+            "0",
+            "8",
+            "8",
+            "--spacing-m",
+            "1",
+            "1",
+            "1",
+            "--sigma-m-s",
+            "1",
+            "--length-scale-m",
+            "5",
+            "--out",
+            o,
+        ],
+        "--n",
+    );
+    check(
+        &[
+            "box",
+            "--n",
+            "8",
+            "8",
+            "8",
+            "--spacing-m",
+            "1",
+            "-1",
+            "1",
+            "--sigma-m-s",
+            "1",
+            "--length-scale-m",
+            "5",
+            "--out",
+            o,
+        ],
+        "--spacing-m",
+    );
+    check(
+        &[
+            "box",
+            "--n",
+            "8",
+            "8",
+            "8",
+            "--spacing-m",
+            "1",
+            "1",
+            "1",
+            "--sigma-m-s",
+            "nan",
+            "--length-scale-m",
+            "5",
+            "--out",
+            o,
+        ],
+        "--sigma-m-s",
+    );
+    check(
+        &[
+            "box",
+            "--n",
+            "8",
+            "8",
+            "8",
+            "--spacing-m",
+            "1",
+            "1",
+            "1",
+            "--sigma-m-s",
+            "1",
+            "--length-scale-m",
+            "0",
+            "--out",
+            o,
+        ],
+        "--length-scale-m",
+    );
+    check(
+        &[
+            "box",
+            "--n",
+            "8",
+            "8",
+            "8",
+            "--spacing-m",
+            "1",
+            "1",
+            "1",
+            "--sigma-m-s",
+            "1",
+            "--length-scale-m",
+            "5",
+            "--components",
+            "both",
+            "--out",
+            o,
+        ],
+        "both",
+    );
+    check(
+        &[
+            "box",
+            "--n",
+            "8",
+            "8",
+            "8",
+            "--spacing-m",
+            "1",
+            "1",
+            "1",
+            "--sigma-m-s",
+            "1",
+            "--length-scale-m",
+            "5",
+            "--out",
+            "/nonexistent/x.npy",
+        ],
+        "/nonexistent/x.npy",
+    );
+    check(
+        &[
+            "box",
+            "--n",
+            "100000",
+            "100000",
+            "64",
+            "--spacing-m",
+            "1",
+            "1",
+            "1",
+            "--sigma-m-s",
+            "1",
+            "--length-scale-m",
+            "5",
+            "--out",
+            o,
+        ],
+        "GiB",
+    );
+}
