@@ -20,9 +20,12 @@
 //! what makes a peer generator's variances drift with N3.
 //!
 //! ## Noise, determinism and parallelism
-//! ẑ is counter-based: a SplitMix64 hash of (seed, noise index, mode index) feeds a
-//! Box–Muller pair, so every mode's noise is known independently of evaluation order, and
-//! the box is bit-identical for any thread count (rayon over k3 planes and x1 slabs).
+//! On the interior k3 planes ẑ comes from one Xoshiro256++ stream per (noise index, k3
+//! plane, x1 row), seeded by SplitMix64 from the seed and those indices; on the two
+//! Hermitian planes it is counter-based (a SplitMix64 hash of seed, noise index and mode
+//! feeding a Box–Muller pair) so a mode can take its partner's value. Either way every
+//! mode's noise is fixed independently of evaluation order, and the box is bit-identical
+//! for any thread count (rayon over k3 planes and x1 slabs).
 //!
 //! ## Memory
 //! Components are synthesised one at a time: the f32 output (12 bytes per point) plus one
@@ -253,8 +256,57 @@ impl BoxPlan {
         if conj { u.conj() } else { u }
     }
 
+    /// Modes of an interior k3 plane (0 < i3 < N3/2, no Hermitian partners stored): noise
+    /// from one Xoshiro256++ stream per (noise index d, i3, i1) row, drawn along i2, so a
+    /// component pass re-draws exactly the same N̂_d as the others.
+    fn interior_plane(&self, seed: u64, c: usize, i3: usize, dk: f64, pl: &mut [Complex<f32>]) {
+        use rand::SeedableRng;
+        let s = &self.spec;
+        let (n1, n2) = (s.n[0], s.n[1]);
+        let ds: Vec<usize> = match s.components {
+            BoxComponents::Correlated => (0..=c).collect(),
+            BoxComponents::Uncorrelated => vec![c],
+        };
+        for i1 in 0..n1 {
+            let mut rngs: Vec<crate::rng::NoiseRng> = ds
+                .iter()
+                .map(|&d| {
+                    let mut st = seed ^ ((d as u64 + 1) << 56) ^ ((i3 as u64) << 28) ^ i1 as u64;
+                    let mut bytes = [0u8; 32];
+                    for ch in bytes.chunks_exact_mut(8) {
+                        ch.copy_from_slice(&crate::rng::splitmix64(&mut st).to_le_bytes());
+                    }
+                    crate::rng::NoiseRng::from_seed(bytes)
+                })
+                .collect();
+            for i2 in 0..n2 {
+                let k = self.k_at(i1, i2, i3);
+                let g = spectral_factor(k, s.sigma_m_s, s.length_scale_m, s.components);
+                let mut u = Complex::new(0.0, 0.0);
+                for (r, &d) in rngs.iter_mut().zip(&ds) {
+                    let a = crate::rng::standard_normal(r);
+                    let b = crate::rng::standard_normal(r);
+                    u += Complex::new(a, b) * (std::f64::consts::FRAC_1_SQRT_2 * g[c][d]);
+                }
+                let u = u * dk;
+                pl[i1 * n2 + i2] = Complex::new(u.re as f32, u.im as f32);
+            }
+        }
+    }
+
     /// Synthesise the box for `seed`; `progress` is called with the fraction done.
     pub fn realise_with_progress(&self, seed: u64, progress: &(dyn Fn(f64) + Sync)) -> TurbulenceBox {
+        self.synthesise(Some(seed), progress)
+    }
+
+    /// The same transforms as [`BoxPlan::realise`] on an all-zero spectrum, with the same
+    /// memory: the bare-FFT floor that the synthesis is benchmarked against.
+    #[doc(hidden)]
+    pub fn fft_floor(&self) -> TurbulenceBox {
+        self.synthesise(None, &|_| {})
+    }
+
+    fn synthesise(&self, seed: Option<u64>, progress: &(dyn Fn(f64) + Sync)) -> TurbulenceBox {
         let s = self.spec;
         let (n1, n2, n3) = (s.n[0], s.n[1], s.n[2]);
         let n3h = n3 / 2 + 1;
@@ -264,13 +316,19 @@ impl BoxPlan {
         let mut spec_buf = vec![Complex::<f32>::new(0.0, 0.0); n3h * plane];
         for c in 0..3 {
             // 1. modes, layout [i3][i1][i2], parallel over k3 planes
-            spec_buf.par_chunks_mut(plane).enumerate().for_each(|(i3, pl)| {
-                for i1 in 0..n1 {
-                    for i2 in 0..n2 {
-                        let m = self.mode(seed, c, i1, i2, i3, dk);
-                        pl[i1 * n2 + i2] = Complex::new(m.re as f32, m.im as f32);
+            spec_buf.par_chunks_mut(plane).enumerate().for_each(|(i3, pl)| match seed {
+                Some(seed) if i3 == 0 || (n3 % 2 == 0 && i3 == n3 / 2) => {
+                    // Hermitian planes: random-access (counter-based) noise so that each mode
+                    // can take its partner's value.
+                    for i1 in 0..n1 {
+                        for i2 in 0..n2 {
+                            let m = self.mode(seed, c, i1, i2, i3, dk);
+                            pl[i1 * n2 + i2] = Complex::new(m.re as f32, m.im as f32);
+                        }
                     }
                 }
+                Some(seed) => self.interior_plane(seed, c, i3, dk, pl),
+                None => pl.fill(Complex::new(0.0, 0.0)),
             });
             progress((c as f64 + 0.3) / 3.0);
             // 2. inverse c2c along i2 (contiguous rows) and i1 (columns) in each k3 plane
