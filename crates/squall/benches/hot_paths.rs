@@ -87,6 +87,26 @@ fn downburst(c: &mut Criterion) {
     g.finish();
 }
 
+fn box_sampler(c: &mut Criterion) {
+    use squall::field3d::{BoxComponents, BoxField, BoxPlan, BoxSpec};
+    let spec = BoxSpec {
+        n: [256, 64, 64],
+        spacing_m: [10.0; 3],
+        sigma_m_s: 1.0,
+        length_scale_m: 100.0,
+        components: BoxComponents::Correlated,
+    };
+    let b = std::sync::Arc::new(BoxPlan::new(spec).unwrap().realise(1));
+    let f = BoxField::new(b, Vec3::zeros());
+    let mut x = 0.0;
+    c.bench_function("box sampler with gradient (trilinear, periodic), moving point", |bch| {
+        bch.iter(|| {
+            x += 1.54;
+            black_box(f.sample(black_box(Vec3::new(x, 13.0, -300.0)), 0.0))
+        })
+    });
+}
+
 fn rng(c: &mut Criterion) {
     use rand::Rng;
     let mut g = c.benchmark_group("rng");
@@ -97,5 +117,5 @@ fn rng(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, turbulence, coupling, downburst, rng);
+criterion_group!(benches, turbulence, coupling, downburst, box_sampler, rng);
 criterion_main!(benches);

@@ -541,25 +541,32 @@ impl WindField for BoxField {
             nxt[a] = (i + 1) % n;
             fr[a] = if x.is_finite() { x - f } else { 0.0 };
         }
+        // corner offsets and weights, shared by the three components
+        let [_, n2, n3] = b.n;
+        let plane = b.n[0] * n2 * n3;
+        let mut off = [0usize; 8];
+        let mut wt = [0.0; 8];
+        let mut dw = [[0.0; 3]; 8];
+        for corner in 0..8 {
+            let pick = |a: usize| if (corner >> a) & 1 == 1 { nxt[a] } else { idx[a] };
+            off[corner] = (pick(0) * n2 + pick(1)) * n3 + pick(2);
+            let w1 = |a: usize| if (corner >> a) & 1 == 1 { fr[a] } else { 1.0 - fr[a] };
+            let s1 = |a: usize| if (corner >> a) & 1 == 1 { 1.0 / b.spacing_m[a] } else { -1.0 / b.spacing_m[a] };
+            let (w0, w1v, w2) = (w1(0), w1(1), w1(2));
+            wt[corner] = w0 * w1v * w2;
+            dw[corner] = [s1(0) * w1v * w2, w0 * s1(1) * w2, w0 * w1v * s1(2)];
+        }
         let mut w = Vec3::zeros();
         let mut g = Mat3::zeros();
         for c in 0..3 {
-            let mut val = 0.0;
-            let mut d = [0.0; 3];
+            let data = &b.data[c * plane..(c + 1) * plane];
+            let (mut val, mut d) = (0.0, [0.0; 3]);
             for corner in 0..8 {
-                let bit = |a: usize| (corner >> a) & 1;
-                let (i1, i2, i3) = (
-                    if bit(0) == 1 { nxt[0] } else { idx[0] },
-                    if bit(1) == 1 { nxt[1] } else { idx[1] },
-                    if bit(2) == 1 { nxt[2] } else { idx[2] },
-                );
-                let v = b.get(c, i1, i2, i3) as f64;
-                let wt = |a: usize| if bit(a) == 1 { fr[a] } else { 1.0 - fr[a] };
-                let dw = |a: usize| if bit(a) == 1 { 1.0 } else { -1.0 };
-                val += v * wt(0) * wt(1) * wt(2);
-                d[0] += v * dw(0) * wt(1) * wt(2) / b.spacing_m[0];
-                d[1] += v * wt(0) * dw(1) * wt(2) / b.spacing_m[1];
-                d[2] += v * wt(0) * wt(1) * dw(2) / b.spacing_m[2];
+                let v = data[off[corner]] as f64;
+                val += v * wt[corner];
+                for a in 0..3 {
+                    d[a] += v * dw[corner][a];
+                }
             }
             w[c] = val * self.scale[c];
             for a in 0..3 {
