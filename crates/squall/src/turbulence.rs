@@ -387,15 +387,17 @@ impl Tuning {
     }
 }
 
-/// A bank of filter groups with retuning, producing a unit-σ-scaled sample.
+/// A bank of filter groups with retuning and the σ(t) modulator shared by all outputs.
 #[derive(Debug, Clone)]
 struct FilterBank {
     groups: Vec<FilterGroup>,
     tuning: Tuning,
     settings: TimeDomainSettings,
+    modulator: PatchModulator,
 }
 
 impl FilterBank {
+    /// `prefix` names the modulator's streams (`"{prefix}/sigma/i"`).
     fn new(
         layout: &[(&str, Vec<Out>)],
         scales: &TurbulenceScales,
@@ -403,6 +405,7 @@ impl FilterBank {
         dt: f64,
         settings: TimeDomainSettings,
         seed: u64,
+        prefix: &str,
     ) -> Result<Self> {
         let v = v.max(HOLD_AIRSPEED_M_S);
         let l = scales.lengths_m();
@@ -414,11 +417,29 @@ impl FilterBank {
             filter.initialise_stationary(&mut rng);
             groups.push(FilterGroup { outs: outs.clone(), filter, rng });
         }
-        Ok(Self { groups, tuning: Tuning { v, l, dt }, settings })
+        let modulator = PatchModulator::new(
+            settings.kurtosis,
+            settings.patch_time_constant_s,
+            dt,
+            settings.discretisation,
+            seed,
+            prefix,
+        )?;
+        Ok(Self { groups, tuning: Tuning { v, l, dt }, settings, modulator })
+    }
+
+    /// Advance the filters and the modulator and return the σ- and σ(t)-scaled outputs
+    /// (slots this bank does not own are zero).
+    fn step(&mut self, v: f64, scales: &TurbulenceScales, dt: f64) -> GustSample {
+        let mut g = GustSample::default();
+        self.step_filters(v, scales, dt, &mut g);
+        let m = if dt > 0.0 && v >= HOLD_AIRSPEED_M_S { self.modulator.step(dt) } else { self.modulator.factor() };
+        scale(&mut g, m);
+        g
     }
 
     /// Advance and write σ-scaled outputs into `g` (only the slots this bank owns).
-    fn step(&mut self, v: f64, scales: &TurbulenceScales, dt: f64, g: &mut GustSample) {
+    fn step_filters(&mut self, v: f64, scales: &TurbulenceScales, dt: f64, g: &mut GustSample) {
         let l = scales.lengths_m();
         let moving = v >= HOLD_AIRSPEED_M_S && dt > 0.0;
         if moving && self.tuning.needs_retune(v, l, dt, self.settings.retune_tolerance) {
@@ -490,7 +511,6 @@ fn sanitise(v: f64, dt: f64) -> (f64, f64) {
 pub struct MilTurbulence<P: TurbulenceProfile> {
     profile: P,
     bank: FilterBank,
-    modulator: PatchModulator,
 }
 
 impl<P: TurbulenceProfile> MilTurbulence<P> {
@@ -519,16 +539,8 @@ impl<P: TurbulenceProfile> MilTurbulence<P> {
             ("mil/w", vec![w, Out::PitchFromW(von_karman)]),
             ("mil/p", vec![Out::Roll]),
         ];
-        let bank = FilterBank::new(&layout, &scales, airspeed_m_s, dt_s, settings, seed)?;
-        let modulator = PatchModulator::new(
-            settings.kurtosis,
-            settings.patch_time_constant_s,
-            dt_s,
-            settings.discretisation,
-            seed,
-            "mil",
-        )?;
-        Ok(Self { profile, bank, modulator })
+        let bank = FilterBank::new(&layout, &scales, airspeed_m_s, dt_s, settings, seed, "mil")?;
+        Ok(Self { profile, bank })
     }
 }
 
@@ -536,11 +548,7 @@ impl<P: TurbulenceProfile> TurbulenceModel for MilTurbulence<P> {
     fn step(&mut self, airspeed_m_s: f64, height_m: f64, dt_s: f64) -> GustSample {
         let (v, dt) = sanitise(airspeed_m_s, dt_s);
         let scales = self.profile.at_height(height_m);
-        let mut g = GustSample::default();
-        self.bank.step(v, &scales, dt, &mut g);
-        let m = if dt > 0.0 && v >= HOLD_AIRSPEED_M_S { self.modulator.step(dt) } else { self.modulator.factor() };
-        scale(&mut g, m);
-        g
+        self.bank.step(v, &scales, dt)
     }
 }
 
@@ -656,7 +664,6 @@ fn tail_delay_q(line: &mut DelayLine, w_now: f64, v: f64, l_h: f64) -> f64 {
 pub struct M1<P: TurbulenceProfile> {
     profile: P,
     bank: FilterBank,
-    modulator: PatchModulator,
     delay: DelayLine,
     settings: TimeDomainSettings,
 }
@@ -681,16 +688,8 @@ impl<P: TurbulenceProfile> M1<P> {
         }
         let layout =
             [("m1/u-r1", vec![Out::DrydenU, Out::YawFromU]), ("m1/w-p", w_group), ("m1/v", vec![Out::DrydenV])];
-        let bank = FilterBank::new(&layout, &scales, airspeed_m_s, dt_s, settings, seed)?;
-        let modulator = PatchModulator::new(
-            settings.kurtosis,
-            settings.patch_time_constant_s,
-            dt_s,
-            settings.discretisation,
-            seed,
-            "m1",
-        )?;
-        Ok(Self { profile, bank, modulator, delay: DelayLine::new(), settings })
+        let bank = FilterBank::new(&layout, &scales, airspeed_m_s, dt_s, settings, seed, "m1")?;
+        Ok(Self { profile, bank, delay: DelayLine::new(), settings })
     }
 }
 
@@ -698,10 +697,7 @@ impl<P: TurbulenceProfile> TurbulenceModel for M1<P> {
     fn step(&mut self, airspeed_m_s: f64, height_m: f64, dt_s: f64) -> GustSample {
         let (v, dt) = sanitise(airspeed_m_s, dt_s);
         let scales = self.profile.at_height(height_m);
-        let mut g = GustSample::default();
-        self.bank.step(v, &scales, dt, &mut g);
-        let m = if dt > 0.0 && v >= HOLD_AIRSPEED_M_S { self.modulator.step(dt) } else { self.modulator.factor() };
-        scale(&mut g, m);
+        let mut g = self.bank.step(v, &scales, dt);
         if self.settings.pitch_gust == PitchGust::TailDelay {
             if dt > 0.0 {
                 self.delay.push(dt, g.w_m_s);

@@ -7,6 +7,7 @@ use crate::args::{
 use crate::error::{CliError, CliResult, fail};
 use crate::plot;
 use squall::downburst::fit::{ProfilePoint, RingFitModel, fit_rings, glide_path_profile};
+use squall::downburst::grid::read_numeric_csv;
 use squall::downburst::{CellTable, CoreModel, DownburstCell, OsegueraBowles, Vicroy, VortexRing, triple_ring};
 use squall::{Vec3, WindField};
 use std::io::Write;
@@ -109,40 +110,13 @@ const GRAD: [&str; 9] = [
 
 fn sample(a: &DownburstSampleArgs) -> CliResult {
     let field = build(&a.model)?;
-    let shown = a.points.display();
-    let mut r = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_path(&a.points)
-        .map_err(|e| CliError(format!("cannot read {shown}: {e}")))?;
-    let headers: Vec<String> =
-        r.headers().map_err(|e| CliError(format!("{shown}: {e}")))?.iter().map(str::to_string).collect();
-    if headers != ["x_m", "y_m", "z_m", "t_s"] {
-        return fail(format!("{shown}: the header must be x_m,y_m,z_m,t_s (found {})", headers.join(",")));
-    }
+    let rows = read_numeric_csv(&a.points, &["x_m", "y_m", "z_m", "t_s"]).map_err(|e| CliError(e.to_string()))?;
     let out = std::fs::File::create(&a.out).map_err(|e| CliError(format!("cannot create {}: {e}", a.out.display())))?;
     let mut w = std::io::BufWriter::new(out);
     let werr = |e: std::io::Error| CliError(format!("cannot write {}: {e}", a.out.display()));
     writeln!(w, "x_m,y_m,z_m,t_s,wx_m_s,wy_m_s,wz_m_s,{}", GRAD.join(",")).map_err(werr)?;
-    let mut n = 0;
-    for rec in r.records() {
-        let rec = rec.map_err(|e| match e.kind() {
-            csv::ErrorKind::UnequalLengths { pos, len, .. } => CliError(format!(
-                "{shown} row {}: has {len} fields, expected 4 (ragged row)",
-                pos.as_ref().map_or(0, |p| p.line())
-            )),
-            _ => CliError(format!("{shown}: {e}")),
-        })?;
-        let line = rec.position().map_or(0, |p| p.line());
-        let mut v = [0.0; 4];
-        for (k, f) in rec.iter().enumerate() {
-            v[k] = f.parse().ok().filter(|x: &f64| x.is_finite()).ok_or_else(|| {
-                CliError(format!(
-                    "{shown} row {line}: {} = {f:?} is not a finite number",
-                    ["x_m", "y_m", "z_m", "t_s"][k]
-                ))
-            })?;
-        }
+    let n = rows.len();
+    for (_, v) in &rows {
         let s = field.sample(Vec3::new(v[0], v[1], v[2]), v[3]);
         let g = &s.gradient_ned_per_s;
         let grads: Vec<String> =
@@ -160,7 +134,6 @@ fn sample(a: &DownburstSampleArgs) -> CliResult {
             grads.join(",")
         )
         .map_err(werr)?;
-        n += 1;
     }
     w.flush().map_err(werr)?;
     eprintln!("wrote {n} samples to {}", a.out.display());
@@ -237,28 +210,10 @@ fn fit(a: &DownburstFitArgs) -> CliResult {
         DownburstModelArg::TripleRing => RingFitModel::Triple,
         _ => return fail("--model must be ring or triple-ring for a fit"),
     };
-    let mut r = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_path(&a.profile)
-        .map_err(|e| CliError(format!("cannot read {shown}: {e}")))?;
-    let cols = ["x_m", "z_m", "wx_m_s", "wz_up_m_s"];
-    let headers: Vec<String> =
-        r.headers().map_err(|e| CliError(format!("{shown}: {e}")))?.iter().map(str::to_string).collect();
-    if headers != cols {
-        return fail(format!("{shown}: the header must be {} (found {})", cols.join(","), headers.join(",")));
-    }
-    let mut data = Vec::new();
-    for rec in r.records() {
-        let rec = rec.map_err(|e| CliError(format!("{shown}: {e}")))?;
-        let line = rec.position().map_or(0, |p| p.line());
-        let mut v = [0.0; 4];
-        for (k, f) in rec.iter().enumerate() {
-            v[k] =
-                f.parse().ok().filter(|x: &f64| x.is_finite()).ok_or_else(|| {
-                    CliError(format!("{shown} row {line}: {} = {f:?} is not a finite number", cols[k]))
-                })?;
-        }
+    let rows =
+        read_numeric_csv(&a.profile, &["x_m", "z_m", "wx_m_s", "wz_up_m_s"]).map_err(|e| CliError(e.to_string()))?;
+    let mut data = Vec::with_capacity(rows.len());
+    for (line, v) in rows {
         if v[1] < 0.0 {
             return fail(format!("{shown} row {line}: z_m = {} is below ground (heights are positive up)", v[1]));
         }

@@ -148,7 +148,7 @@ impl VerticalSection {
 
     /// Read the CSV format (module docs), placing it along a track.
     pub fn read_csv(path: &Path, origin_ned_m: [f64; 2], track_rad: f64) -> Result<Self> {
-        let rows = read_rows(path, &["s_m", "height_m", "w_along_m_s", "w_up_m_s"])?;
+        let rows = read_numeric_csv(path, &["s_m", "height_m", "w_along_m_s", "w_up_m_s"])?;
         let (axes, values) = grid_from_rows(path, &rows, 2)?;
         let [s, h] = [axes[0].clone(), axes[1].clone()];
         Self::new(s, h, values[0].clone(), values[1].clone(), origin_ned_m, track_rad).map_err(|e| at(path, e))
@@ -171,14 +171,8 @@ impl VerticalSection {
 
     /// Read the NetCDF-3 format (module docs), placing it along a track.
     pub fn read_netcdf(path: &Path, origin_ned_m: [f64; 2], track_rad: f64) -> Result<Self> {
-        let mut r = netcdf3::FileReader::open(path)
-            .map_err(|e| Error::Invalid(format!("cannot read {}: {e:?}", path.display())))?;
-        let mut get = |name: &str| -> Result<Vec<f64>> {
-            r.read_var(name)
-                .map_err(|e| Error::Invalid(format!("{}: variable {name}: {e:?}", path.display())))?
-                .get_f64_into()
-                .map_err(|_| Error::Invalid(format!("{}: variable {name} must be f64", path.display())))
-        };
+        let mut r = open_netcdf(path)?;
+        let mut get = |name: &str| netcdf_f64(&mut r, path, name);
         let (s, h, wa, wu) = (get("s")?, get("height")?, get("w_along")?, get("w_up")?);
         Self::new(s, h, wa, wu, origin_ned_m, track_rad).map_err(|e| at(path, e))
     }
@@ -280,7 +274,7 @@ impl Grid3d {
 
     /// Read the CSV format (module docs).
     pub fn read_csv(path: &Path) -> Result<Self> {
-        let rows = read_rows(path, &["x_m", "y_m", "height_m", "wx_m_s", "wy_m_s", "wz_m_s"])?;
+        let rows = read_numeric_csv(path, &["x_m", "y_m", "height_m", "wx_m_s", "wy_m_s", "wz_m_s"])?;
         let (axes, values) = grid_from_rows(path, &rows, 3)?;
         let w = (0..values[0].len()).map(|k| [values[0][k], values[1][k], values[2][k]]).collect();
         Self::new(axes[0].clone(), axes[1].clone(), axes[2].clone(), w).map_err(|e| at(path, e))
@@ -312,14 +306,8 @@ impl Grid3d {
 
     /// Read the NetCDF-3 format (module docs).
     pub fn read_netcdf(path: &Path) -> Result<Self> {
-        let mut r = netcdf3::FileReader::open(path)
-            .map_err(|e| Error::Invalid(format!("cannot read {}: {e:?}", path.display())))?;
-        let mut get = |name: &str| -> Result<Vec<f64>> {
-            r.read_var(name)
-                .map_err(|e| Error::Invalid(format!("{}: variable {name}: {e:?}", path.display())))?
-                .get_f64_into()
-                .map_err(|_| Error::Invalid(format!("{}: variable {name} must be f64", path.display())))
-        };
+        let mut r = open_netcdf(path)?;
+        let mut get = |name: &str| netcdf_f64(&mut r, path, name);
         let (x, y, h) = (get("x")?, get("y")?, get("height")?);
         let (wx, wy, wz) = (get("wx")?, get("wy")?, get("wz")?);
         if wx.len() != wy.len() || wx.len() != wz.len() {
@@ -394,6 +382,17 @@ impl WindField for Grid3d {
     }
 }
 
+fn open_netcdf(path: &Path) -> Result<netcdf3::FileReader> {
+    netcdf3::FileReader::open(path).map_err(|e| Error::Invalid(format!("cannot read {}: {e:?}", path.display())))
+}
+
+fn netcdf_f64(r: &mut netcdf3::FileReader, path: &Path, name: &str) -> Result<Vec<f64>> {
+    r.read_var(name)
+        .map_err(|e| Error::Invalid(format!("{}: variable {name}: {e:?}", path.display())))?
+        .get_f64_into()
+        .map_err(|_| Error::Invalid(format!("{}: variable {name} must be f64", path.display())))
+}
+
 fn io(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::Invalid(format!("cannot write {}: {e}", path.display()))
 }
@@ -402,8 +401,10 @@ fn at(path: &Path, e: Error) -> Error {
     Error::Invalid(format!("{}: {e}", path.display()))
 }
 
-/// Rows (line number, values) of a CSV with exactly the given columns.
-fn read_rows(path: &Path, columns: &[&str]) -> Result<Vec<(usize, Vec<f64>)>> {
+/// Rows `(line number, values)` of a numeric CSV whose header is exactly `columns`;
+/// `#` starts a comment line. Errors name the file, the row and the column: a wrong header,
+/// a ragged row, a value that is not a finite number.
+pub fn read_numeric_csv(path: &Path, columns: &[&str]) -> Result<Vec<(usize, Vec<f64>)>> {
     let shown = path.display();
     let mut r = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
