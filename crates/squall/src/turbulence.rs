@@ -348,6 +348,8 @@ pub fn mil_filter_variance(
 #[derive(Debug, Clone)]
 struct FilterGroup {
     outs: Vec<Out>,
+    /// Per output: (index into the sample array u v w p q r, index of its σ in σ_u σ_v σ_w).
+    map: Vec<(usize, usize)>,
     filter: DiscreteShaping,
     rng: NoiseRng,
 }
@@ -415,7 +417,14 @@ impl FilterBank {
             let mut rng = stream(seed, name);
             let mut filter = DiscreteShaping::new(&ss, dt, settings.discretisation)?;
             filter.initialise_stationary(&mut rng);
-            groups.push(FilterGroup { outs: outs.clone(), filter, rng });
+            let map = outs
+                .iter()
+                .map(|o| {
+                    let (slot, sig) = o.slot_sigma();
+                    (slot as usize, sig as usize)
+                })
+                .collect();
+            groups.push(FilterGroup { outs: outs.clone(), map, filter, rng });
         }
         let modulator = PatchModulator::new(
             settings.kurtosis,
@@ -451,28 +460,17 @@ impl FilterBank {
             }
             self.tuning = Tuning { v, l, dt };
         }
+        let sig = scales.sigmas_m_s();
+        let mut out = [g.u_m_s, g.v_m_s, g.w_m_s, g.p_rad_s, g.q_rad_s, g.r_rad_s];
         for grp in &mut self.groups {
             if moving {
                 grp.filter.step(&mut grp.rng);
             }
-            for (i, o) in grp.outs.iter().enumerate() {
-                let (slot, sig) = o.slot_sigma();
-                let s = match sig {
-                    Sigma::U => scales.sigma_u_m_s,
-                    Sigma::V => scales.sigma_v_m_s,
-                    Sigma::W => scales.sigma_w_m_s,
-                };
-                let y = s * grp.filter.output(i);
-                match slot {
-                    Slot::U => g.u_m_s = y,
-                    Slot::V => g.v_m_s = y,
-                    Slot::W => g.w_m_s = y,
-                    Slot::P => g.p_rad_s = y,
-                    Slot::Q => g.q_rad_s = y,
-                    Slot::R => g.r_rad_s = y,
-                }
+            for (i, &(slot, s)) in grp.map.iter().enumerate() {
+                out[slot] = sig[s] * grp.filter.output(i);
             }
         }
+        *g = GustSample { u_m_s: out[0], v_m_s: out[1], w_m_s: out[2], p_rad_s: out[3], q_rad_s: out[4], r_rad_s: out[5] };
     }
 }
 
