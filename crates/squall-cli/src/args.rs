@@ -280,6 +280,10 @@ pub struct DownburstSectionArgs {
     /// Plot file (.png or .svg).
     #[arg(long)]
     pub plot: std::path::PathBuf,
+    /// Ground speed for the hazard summary along the glide slope (F-factor, Part 60 cues),
+    /// m/s.
+    #[arg(long, default_value_t = 77.0, allow_negative_numbers = true)]
+    pub approach_speed_m_s: f64,
     /// Also write the winds along the glide slope as CSV (distance, height, along-track
     /// and vertical wind), the input format of `squall downburst fit`.
     #[arg(long)]

@@ -578,3 +578,21 @@ fn gridded_input_errors() {
     assert!(Grid3d::new(vec![0.0, 1.0], vec![0.0, 1.0], vec![0.0, 1.0], vec![[0.0, 0.0, f64::INFINITY]; 8]).is_err());
     assert!(Grid3d::read_netcdf(&write("bad.nc", "not netcdf")).is_err());
 }
+
+/// The hazard along an approach through the model-spec reference ring (R = 1 km,
+/// h = 500 m, Γ = 28 000 m²/s): a glide path through the centre sees the outflow go from
+/// headwind to tailwind (ΔV ≈ 2 × 14.8 m/s near the ground, far above Part 60's 15 kt) and a
+/// positive 1-km F-factor in the downdraft; a calm field gives zero everywhere.
+#[test]
+fn hazard_along_an_approach() {
+    use squall::downburst::hazard::{PART60_AIRSPEED_CHANGE_M_S, along_path};
+    let cell = single(1000.0, 500.0, 28_000.0, CoreModel::LambOseen, 100.0);
+    let gs = 3f64.to_radians();
+    let (x0, x1) = (-4000.0, 3000.0);
+    let h = along_path(&cell, Vec3::new(x0, 0.0, -(x1 - x0) * gs.tan()), Vec3::new(x1, 0.0, 0.0), 77.0, 0.1, 60.0);
+    assert!(h.cues.airspeed_cue && h.cues.airspeed_change_m_s > 2.0 * PART60_AIRSPEED_CHANGE_M_S, "{:?}", h.cues);
+    assert!(h.cues.vertical_speed_cue, "{:?}", h.cues);
+    assert!(h.max_f_factor_1km > 0.1, "max 1-km F = {}", h.max_f_factor_1km);
+    let calm = along_path(&squall::field::Calm, Vec3::new(0.0, 0.0, -300.0), Vec3::new(5000.0, 0.0, 0.0), 77.0, 0.1, 60.0);
+    assert!(calm.f_factor.iter().all(|f| *f == 0.0) && !calm.cues.airspeed_cue);
+}

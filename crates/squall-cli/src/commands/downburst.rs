@@ -8,6 +8,7 @@ use crate::error::{CliError, CliResult, fail};
 use crate::plot;
 use squall::downburst::fit::{ProfilePoint, RingFitModel, fit_rings, glide_path_profile};
 use squall::downburst::grid::read_numeric_csv;
+use squall::downburst::hazard::along_path;
 use squall::downburst::{CellTable, CoreModel, DownburstCell, OsegueraBowles, Vicroy, VortexRing, triple_ring};
 use squall::{Vec3, WindField};
 use std::io::Write;
@@ -184,6 +185,31 @@ fn section(a: &DownburstSectionArgs) -> CliResult {
     let title = format!("squall downburst section --model {name}: vertical wind (colour), wind (arrows), glide slope");
     plot::section(&a.plot, &title, &cells, nx, nz, &arrows, &glide)?;
     eprintln!("wrote {}", a.plot.display());
+    if gs > 0.0 {
+        if !(a.approach_speed_m_s.is_finite() && a.approach_speed_m_s > 1.0) {
+            return fail(format!("--approach-speed-m-s must be a finite speed > 1 m/s, got {}", a.approach_speed_m_s));
+        }
+        let start = (a.touchdown_x_m - a.top_m / gs.tan()).max(xc - a.half_width_m);
+        let from = Vec3::new(start, yc, -(a.touchdown_x_m - start) * gs.tan());
+        let to = Vec3::new(a.touchdown_x_m, yc, 0.0);
+        let h = along_path(field.as_ref(), from, to, a.approach_speed_m_s, 0.05, 60.0);
+        let knots = |v: f64| v / squall::units::KNOT_M_S;
+        let fpm = |v: f64| v / squall::units::FOOT_M * 60.0;
+        println!("along the {}° glide slope at {} m/s (wind only, no aircraft response):", a.glide_slope_deg, a.approach_speed_m_s);
+        println!("  largest 1-km average F-factor {:.3} (hazard threshold ≈ 0.105)", h.max_f_factor_1km);
+        println!(
+            "  airspeed change within 60 s {:.1} m/s = {:.1} kt (Part 60 cue ≥ 15 kt: {})",
+            h.cues.airspeed_change_m_s,
+            knots(h.cues.airspeed_change_m_s),
+            if h.cues.airspeed_cue { "yes" } else { "no" }
+        );
+        println!(
+            "  vertical-wind change within 60 s {:.1} m/s = {:.0} ft/min (Part 60 cue ≥ 500 ft/min: {})",
+            h.cues.vertical_speed_change_m_s,
+            fpm(h.cues.vertical_speed_change_m_s),
+            if h.cues.vertical_speed_cue { "yes" } else { "no" }
+        );
+    }
     if let Some(p) = &a.profile_out {
         if gs <= 0.0 {
             return fail("--profile-out needs a glide slope (--glide-slope-deg > 0)");

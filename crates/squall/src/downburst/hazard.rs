@@ -215,3 +215,52 @@ mod tests {
         assert!((PART60_VERTICAL_SPEED_CHANGE_M_S - 2.54).abs() < 1e-9);
     }
 }
+
+/// The hazard a wind field presents along a straight glide path flown at a constant
+/// inertial speed, with no pilot or aircraft response: the F-factor history, its 1-km
+/// average, and the Part 60 cue magnitudes of the wind itself (the airspeed change is the
+/// change of the headwind along the track, the vertical-speed change that of the vertical
+/// wind) over `window_s`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PathHazard {
+    /// Distance flown, m, per sample.
+    pub distance_m: Vec<f64>,
+    /// Instantaneous F-factor per sample.
+    pub f_factor: Vec<f64>,
+    /// 1-km average F-factor per sample.
+    pub f_factor_1km: Vec<f64>,
+    /// Largest 1-km average.
+    pub max_f_factor_1km: f64,
+    /// Part 60 cue summary of the wind along the path.
+    pub cues: CueSummary,
+}
+
+/// Fly `field` at time-frozen `t_s` along the straight line from `start_ned_m` to
+/// `end_ned_m` at `speed_m_s` (inertial, constant; also used as the airspeed in F),
+/// sampling every `step_s`.
+pub fn along_path(field: &dyn crate::field::WindField, start_ned_m: Vec3, end_ned_m: Vec3, speed_m_s: f64, step_s: f64, window_s: f64) -> PathHazard {
+    let d = end_ned_m - start_ned_m;
+    let len = d.norm();
+    let dir = if len > 0.0 { d / len } else { Vec3::new(1.0, 0.0, 0.0) };
+    let v = dir * speed_m_s;
+    let track = Vec3::new(dir.x, dir.y, 0.0).try_normalize(1e-12).unwrap_or(Vec3::new(1.0, 0.0, 0.0));
+    let n = if speed_m_s > 0.0 && step_s > 0.0 { (len / (speed_m_s * step_s)).floor() as usize + 1 } else { 1 };
+    let mut avg = FFactorAverage::new();
+    let (mut dist, mut ff, mut f1, mut t, mut head, mut up) = (vec![], vec![], vec![], vec![], vec![], vec![]);
+    for k in 0..n {
+        let s = (k as f64 * speed_m_s * step_s).min(len);
+        let p = start_ned_m + dir * s;
+        let w = field.sample(p, k as f64 * step_s);
+        let f = f_factor(&w, &v, speed_m_s);
+        dist.push(s);
+        ff.push(f);
+        f1.push(avg.push(f, if k == 0 { 0.0 } else { speed_m_s * step_s }));
+        t.push(k as f64 * step_s);
+        // airspeed = speed + headwind = speed − W·track
+        head.push(speed_m_s - w.wind_ned_m_s.dot(&track));
+        up.push(-w.wind_ned_m_s.z);
+    }
+    let cues = CueSummary::from_history(&t, &head, &up, None, window_s);
+    let max_f = f1.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    PathHazard { distance_m: dist, f_factor: ff, f_factor_1km: f1, max_f_factor_1km: max_f, cues }
+}
