@@ -470,7 +470,14 @@ impl FilterBank {
                 out[slot] = sig[s] * grp.filter.output(i);
             }
         }
-        *g = GustSample { u_m_s: out[0], v_m_s: out[1], w_m_s: out[2], p_rad_s: out[3], q_rad_s: out[4], r_rad_s: out[5] };
+        *g = GustSample {
+            u_m_s: out[0],
+            v_m_s: out[1],
+            w_m_s: out[2],
+            p_rad_s: out[3],
+            q_rad_s: out[4],
+            r_rad_s: out[5],
+        };
     }
 }
 

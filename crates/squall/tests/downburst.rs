@@ -593,6 +593,7 @@ fn hazard_along_an_approach() {
     assert!(h.cues.airspeed_cue && h.cues.airspeed_change_m_s > 2.0 * PART60_AIRSPEED_CHANGE_M_S, "{:?}", h.cues);
     assert!(h.cues.vertical_speed_cue, "{:?}", h.cues);
     assert!(h.max_f_factor_1km > 0.1, "max 1-km F = {}", h.max_f_factor_1km);
-    let calm = along_path(&squall::field::Calm, Vec3::new(0.0, 0.0, -300.0), Vec3::new(5000.0, 0.0, 0.0), 77.0, 0.1, 60.0);
+    let calm =
+        along_path(&squall::field::Calm, Vec3::new(0.0, 0.0, -300.0), Vec3::new(5000.0, 0.0, 0.0), 77.0, 0.1, 60.0);
     assert!(calm.f_factor.iter().all(|f| *f == 0.0) && !calm.cues.airspeed_cue);
 }

@@ -195,7 +195,10 @@ fn section(a: &DownburstSectionArgs) -> CliResult {
         let h = along_path(field.as_ref(), from, to, a.approach_speed_m_s, 0.05, 60.0);
         let knots = |v: f64| v / squall::units::KNOT_M_S;
         let fpm = |v: f64| v / squall::units::FOOT_M * 60.0;
-        println!("along the {}° glide slope at {} m/s (wind only, no aircraft response):", a.glide_slope_deg, a.approach_speed_m_s);
+        println!(
+            "along the {}° glide slope at {} m/s (wind only, no aircraft response):",
+            a.glide_slope_deg, a.approach_speed_m_s
+        );
         println!("  largest 1-km average F-factor {:.3} (hazard threshold ≈ 0.105)", h.max_f_factor_1km);
         println!(
             "  airspeed change within 60 s {:.1} m/s = {:.1} kt (Part 60 cue ≥ 15 kt: {})",

@@ -238,7 +238,14 @@ pub struct PathHazard {
 /// Fly `field` at time-frozen `t_s` along the straight line from `start_ned_m` to
 /// `end_ned_m` at `speed_m_s` (inertial, constant; also used as the airspeed in F),
 /// sampling every `step_s`.
-pub fn along_path(field: &dyn crate::field::WindField, start_ned_m: Vec3, end_ned_m: Vec3, speed_m_s: f64, step_s: f64, window_s: f64) -> PathHazard {
+pub fn along_path(
+    field: &dyn crate::field::WindField,
+    start_ned_m: Vec3,
+    end_ned_m: Vec3,
+    speed_m_s: f64,
+    step_s: f64,
+    window_s: f64,
+) -> PathHazard {
     let d = end_ned_m - start_ned_m;
     let len = d.norm();
     let dir = if len > 0.0 { d / len } else { Vec3::new(1.0, 0.0, 0.0) };

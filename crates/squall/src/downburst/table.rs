@@ -183,21 +183,27 @@ impl CellTable {
         let (ht, dt) = hermite(t);
         let (hs, ds) = hermite(s);
         let (dr, dz) = (self.dr, self.dz);
+        // Tensor-product weights per corner, shared by both components: for the value and
+        // the two derivatives, the weights of (f, f_r, f_z, f_rz).
         let corners = [(0usize, 0usize), (1, 0), (0, 1), (1, 1)];
-        let mut out = [0.0; 6]; // u, u_r, u_z, w, w_r, w_z
+        let mut out = [0.0; 6]; // u, u_t, u_s, w, w_t, w_s
         for (ci, cj) in corners {
             let n = &self.nodes[(j + cj) * self.nr + i + ci];
-            // basis in t: value weight for this corner and its slope weight
             let (at, bt, dat, dbt) = (ht[2 * ci], ht[2 * ci + 1] * dr, dt[2 * ci], dt[2 * ci + 1] * dr);
             let (as_, bs, das, dbs) = (hs[2 * cj], hs[2 * cj + 1] * dz, ds[2 * cj], ds[2 * cj + 1] * dz);
+            let wv = [at * as_, bt * as_, at * bs, bt * bs];
+            let wt = [dat * as_, dbt * as_, dat * bs, dbt * bs];
+            let ws = [at * das, bt * das, at * dbs, bt * dbs];
             for (k, base) in [(0usize, 0usize), (3, 4)] {
-                let (f, fr, fz, frz) = (n[base], n[base + 1], n[base + 2], n[base + 3]);
-                out[k] += f * at * as_ + fr * bt * as_ + fz * at * bs + frz * bt * bs;
-                out[k + 1] += (f * dat * as_ + fr * dbt * as_ + fz * dat * bs + frz * dbt * bs) / dr;
-                out[k + 2] += (f * at * das + fr * bt * das + fz * at * dbs + frz * bt * dbs) / dz;
+                let f = [n[base], n[base + 1], n[base + 2], n[base + 3]];
+                out[k] += f[0] * wv[0] + f[1] * wv[1] + f[2] * wv[2] + f[3] * wv[3];
+                out[k + 1] += f[0] * wt[0] + f[1] * wt[1] + f[2] * wt[2] + f[3] * wt[3];
+                out[k + 2] += f[0] * ws[0] + f[1] * ws[1] + f[2] * ws[2] + f[3] * ws[3];
             }
         }
-        (out[0], out[3], [out[1], out[2], out[4], out[5]])
+        // d/dr = (1/Δr) d/dt, d/dz = (1/Δz) d/ds, applied once
+        let (ir, iz) = (1.0 / dr, 1.0 / dz);
+        (out[0], out[3], [out[1] * ir, out[2] * iz, out[4] * ir, out[5] * iz])
     }
 }
 
