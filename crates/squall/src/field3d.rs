@@ -576,3 +576,111 @@ impl WindField for BoxField {
         WindSample { wind_ned_m_s: w, gradient_ned_per_s: g, time_rate_ned_m_s2: Vec3::zeros() }
     }
 }
+
+/// A box whose amplitude follows the height: `W_c(p) = s_c(h) B_c(p)` with
+/// `s_c(h) = σ_c(h)/σ_box` from a [`crate::profile::TurbulenceProfile`] (model-spec.md §2.1:
+/// the paper does not say how a homogeneous box meets height-varying intensity [A]); the
+/// gradient includes `B_c ∂s_c/∂z` (central difference of the profile over ±0.5 m).
+/// Length scales stay those of the box.
+#[derive(Debug, Clone)]
+pub struct HeightScaledBox<P: crate::profile::TurbulenceProfile> {
+    /// The box (origin, no scaling of its own).
+    pub field: BoxField,
+    /// The intensity profile.
+    pub profile: P,
+}
+
+impl<P: crate::profile::TurbulenceProfile> HeightScaledBox<P> {
+    fn factors(&self, h: f64) -> [f64; 3] {
+        let s = self.profile.at_height(h).sigmas_m_s();
+        let sb = self.field.b.sigma_m_s;
+        [s[0] / sb, s[1] / sb, s[2] / sb]
+    }
+}
+
+impl<P: crate::profile::TurbulenceProfile> WindField for HeightScaledBox<P> {
+    fn sample(&self, p: Vec3, t: f64) -> WindSample {
+        let b = self.field.sample(p, t);
+        let h = -p.z;
+        let s = self.factors(h);
+        let (sp, sm) = (self.factors(h + 0.5), self.factors(h - 0.5));
+        let mut out = WindSample::ZERO;
+        for c in 0..3 {
+            out.wind_ned_m_s[c] = s[c] * b.wind_ned_m_s[c];
+            for a in 0..3 {
+                out.gradient_ned_per_s[(c, a)] = s[c] * b.gradient_ned_per_s[(c, a)];
+            }
+            // ∂s/∂z = −∂s/∂h
+            out.gradient_ned_per_s[(c, 2)] += -(sp[c] - sm[c]) * b.wind_ned_m_s[c];
+        }
+        out
+    }
+}
+
+/// The seven gust series of Robinson & Reid for M3/M4 ("As the aircraft flies through this
+/// field, the turbulence velocity components at its c.g. are determined and transformed
+/// from F_E into F_B … three velocities and the four gradients of Eq. 7"), each multiplied
+/// by the shared σ(t) of Eqs. 15–16.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct SevenSeries {
+    /// u_G, v_G, w_G: box wind at the c.g., body axes, m/s.
+    pub wind_body_m_s: [f64; 3],
+    /// p_G, rad/s.
+    pub p_g_rad_s: f64,
+    /// q_G, rad/s.
+    pub q_g_rad_s: f64,
+    /// r1_G, rad/s.
+    pub r1_g_rad_s: f64,
+    /// r2_G, rad/s.
+    pub r2_g_rad_s: f64,
+}
+
+/// Samples a box field through the four-point model and applies σ(t).
+pub struct BoxGusts<F: WindField> {
+    field: F,
+    model: crate::coupling::FourPointModel,
+    modulator: crate::turbulence::PatchModulator,
+}
+
+impl<F: WindField> BoxGusts<F> {
+    /// `field` (a [`BoxField`], [`HeightScaledBox`] or either advected with the mean wind),
+    /// the four-point `geometry`, and the σ(t) modulator for `kurtosis` (3 = none) with time
+    /// constant `patch_time_constant_s`, streams `"box/sigma/*"` of `seed`.
+    pub fn new(
+        field: F,
+        geometry: crate::coupling::FourPointGeometry,
+        kurtosis: f64,
+        patch_time_constant_s: f64,
+        dt_s: f64,
+        seed: u64,
+    ) -> Result<Self> {
+        let modulator = crate::turbulence::PatchModulator::new(
+            kurtosis,
+            patch_time_constant_s,
+            dt_s,
+            crate::filters::Discretisation::Exact,
+            seed,
+            "box",
+        )?;
+        Ok(Self {
+            field,
+            model: crate::coupling::FourPointModel::new(geometry, crate::coupling::GustRateMethod::FourPoint),
+            modulator,
+        })
+    }
+
+    /// Advance σ(t) by `dt_s` and return the seven series for the aircraft state `kin` at
+    /// time `t_s`.
+    pub fn step(&mut self, kin: &crate::coupling::AircraftKinematics, t_s: f64, dt_s: f64) -> SevenSeries {
+        let m = self.modulator.step(dt_s);
+        let d = self.model.evaluate(&self.field, kin, t_s);
+        let g = d.gust_rates;
+        SevenSeries {
+            wind_body_m_s: [d.wind_body_m_s.x * m, d.wind_body_m_s.y * m, d.wind_body_m_s.z * m],
+            p_g_rad_s: g.p_g_rad_s * m,
+            q_g_rad_s: g.q_g_rad_s * m,
+            r1_g_rad_s: g.r1_g_rad_s * m,
+            r2_g_rad_s: g.r2_g_rad_s * m,
+        }
+    }
+}

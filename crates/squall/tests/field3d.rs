@@ -304,3 +304,49 @@ fn one_dimensional_spectra_along_x() {
         "resolved octaves per component: {checked:?}"
     );
 }
+
+/// The box flown through: with the MIL-F-8785C profile the amplitude follows σ(h)/σ_box
+/// (gradient including the height derivative of the scale), and the seven series of the
+/// paper come out of the four-point model: in straight level flight through the frozen box
+/// q_G is the tail-delay difference of w (Eq. 17), and with kurtosis 3 (no σ(t)) u_G is the
+/// box's u at the c.g.
+#[test]
+fn box_gusts_seven_series() {
+    use squall::coupling::{AircraftKinematics, FourPointGeometry};
+    use squall::field3d::{BoxGusts, HeightScaledBox};
+    use squall::profile::{MilF8785c, Severity, SpectrumForm, TurbulenceProfile};
+    let plan = BoxPlan::new(spec([256, 32, 32], 10.0, 100.0, BoxComponents::Correlated)).unwrap();
+    let b = Arc::new(plan.realise(5));
+    let mil = MilF8785c::new(Severity::Moderate, SpectrumForm::VonKarman);
+    let scaled = HeightScaledBox { field: BoxField::new(b.clone(), Vec3::zeros()), profile: mil };
+    // scaling and its gradient
+    let p = Vec3::new(123.4, 56.7, -150.3);
+    let s = scaled.sample(p, 0.0);
+    let raw = BoxField::new(b.clone(), Vec3::zeros()).sample(p, 0.0);
+    let want = mil.at_height(150.3).sigma_u_m_s / b.sigma_m_s;
+    assert!((s.wind_ned_m_s.x / raw.wind_ned_m_s.x - want).abs() < 1e-12);
+    let n = central_difference(&scaled, p, 0.0, 1e-3, 1e-3);
+    assert!(
+        (s.gradient_ned_per_s - n.gradient_ned_per_s).abs().max() < 1e-5,
+        "{} vs {}",
+        s.gradient_ned_per_s,
+        n.gradient_ned_per_s
+    );
+    // seven series along a straight level path at 77 m/s; l_h/V = 0.4 s = 20 steps of 0.02 s
+    let v = 77.0;
+    let geom = FourPointGeometry::new(0.0, 29.82, 0.4 * v).unwrap();
+    let mut gusts = BoxGusts::new(BoxField::new(b.clone(), Vec3::zeros()), geom, 3.0, 60.0, 0.02, 1).unwrap();
+    let kin = |t: f64| AircraftKinematics {
+        position_ned_m: Vec3::new(v * t, 3.0, -200.0),
+        velocity_ned_m_s: Vec3::new(v, 0.0, 0.0),
+        dcm_ned_to_body: squall::Mat3::identity(),
+        body_rates_rad_s: Vec3::zeros(),
+    };
+    let series: Vec<_> = (0..200).map(|k| gusts.step(&kin(k as f64 * 0.02), k as f64 * 0.02, 0.02)).collect();
+    for k in 20..200 {
+        let want = -(series[k].wind_body_m_s[2] - series[k - 20].wind_body_m_s[2]) / (0.4 * v);
+        assert!((series[k].q_g_rad_s - want).abs() < 1e-9, "q_G at step {k}");
+        let u = BoxField::new(b.clone(), Vec3::zeros()).sample(kin(k as f64 * 0.02).position_ned_m, 0.0).wind_ned_m_s.x;
+        assert!((series[k].wind_body_m_s[0] - u).abs() < 1e-12);
+    }
+}
