@@ -8,7 +8,7 @@
 #[non_exhaustive]
 pub enum Error {
     /// A numeric parameter is outside its allowed range (or not finite).
-    #[error("{name} must be {allowed}, got {value}")]
+    #[error("{name} must be {allowed}, got {}", compact(*value))]
     OutOfRange {
         /// Parameter name, as spelled in the API and in scenario files (with its unit).
         name: &'static str,
@@ -20,6 +20,13 @@ pub enum Error {
     /// A parameter combination that cannot be satisfied.
     #[error("{0}")]
     Invalid(String),
+}
+
+/// A number as a person reads it: plain for ordinary magnitudes, scientific for extreme
+/// ones (so an error never prints 300 digits).
+pub fn compact(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() || (1e-4..1e9).contains(&a) { format!("{v}") } else { format!("{v:e}") }
 }
 
 /// Result alias for squall.

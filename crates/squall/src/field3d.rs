@@ -83,10 +83,17 @@ impl BoxSpec {
             }
         }
         for (j, d) in self.spacing_m.iter().enumerate() {
-            require_positive(["spacing_1_m", "spacing_2_m", "spacing_3_m"][j], *d, "finite and > 0 m")?;
+            crate::error::require_within(
+                ["spacing_1_m", "spacing_2_m", "spacing_3_m"][j],
+                *d,
+                1e-3,
+                1e5,
+                "within [1e-3, 1e5] m",
+            )?;
         }
         require_positive("sigma_m_s", self.sigma_m_s, "finite and > 0 m/s")?;
-        require_positive("length_scale_m", self.length_scale_m, "finite and > 0 m")?;
+        crate::error::require_within("sigma_m_s", self.sigma_m_s, 0.0, 100.0, "within (0, 100] m/s")?;
+        crate::error::require_within("length_scale_m", self.length_scale_m, 1e-2, 1e6, "within [0.01, 1e6] m")?;
         Ok(())
     }
 

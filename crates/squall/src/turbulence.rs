@@ -862,7 +862,13 @@ impl SdgTrain {
                 band.decay = (-ds / h).exp();
             }
             band.washout *= band.decay;
-            // spawn arrivals within (s, s_new]
+            // spawn arrivals within (s, s_new]; a step spanning more than 1e4 expected
+            // arrivals (a gust length far below the step) skips ahead and counts them as
+            // dropped rather than looping for ever
+            if (s_new - band.next_arrival) * rate > 1e4 {
+                self.dropped += ((s_new - band.next_arrival) * rate) as u64;
+                band.next_arrival = s_new + exp_draw(&mut self.rng) / rate;
+            }
             while band.next_arrival <= s_new {
                 let sign = if self.rng.random::<bool>() { amp } else { -amp };
                 if band.count < SDG_RAMP_CAPACITY {

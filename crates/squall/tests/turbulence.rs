@@ -447,3 +447,17 @@ fn intensities_follow_height_without_a_variance_jump() {
     assert!((ru - 1.0).abs() < 0.126, "u variance ratio {ru}");
     assert!((rw - 1.0).abs() < 0.126, "w variance ratio {rw}");
 }
+
+/// A gust length far below the distance flown per step (here L = 1 mm at 77 m/s, 1 s steps)
+/// does not hang the SDG trains: arrivals beyond 1e4 per step are skipped and counted.
+#[test]
+fn sdg_with_tiny_gusts_terminates() {
+    let s = TurbulenceScales::isotropic(1.0, 1e-3).unwrap();
+    let settings = TimeDomainSettings { kurtosis: 5.0, ..TimeDomainSettings::default() };
+    let mut m = StatisticalDiscreteGusts::new(s, settings, 100.0, 1).unwrap();
+    for _ in 0..10 {
+        let g = m.step(V, 100.0, 1.0);
+        assert!(g.u_m_s.is_finite());
+    }
+    assert!(m.dropped_gusts() > 0);
+}

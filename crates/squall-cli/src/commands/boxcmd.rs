@@ -24,14 +24,16 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
     }
     let mut d = [0.0; 3];
     for (j, v) in a.spacing_m.iter().enumerate() {
-        if !(v.is_finite() && *v > 0.0) {
-            return fail(format!("--spacing-m must be three finite numbers > 0 m, got {v} for D{}", j + 1));
+        if !(v.is_finite() && (1e-3..=1e5).contains(v)) {
+            return fail(format!("--spacing-m must be three numbers within [1e-3, 1e5] m, got {v} for D{}", j + 1));
         }
         d[j] = *v;
     }
-    for (name, v, unit) in [("--sigma-m-s", a.sigma_m_s, "m/s"), ("--length-scale-m", a.length_scale_m, "m")] {
-        if !(v.is_finite() && v > 0.0) {
-            return fail(format!("{name} must be a finite number > 0 {unit}, got {v}"));
+    for (name, v, lo, hi, unit) in
+        [("--sigma-m-s", a.sigma_m_s, 0.0, 100.0, "m/s"), ("--length-scale-m", a.length_scale_m, 1e-2, 1e6, "m")]
+    {
+        if !(v.is_finite() && v > lo && v <= hi) {
+            return fail(format!("{name} must be within ({lo}, {hi:e}] {unit}, got {v}"));
         }
     }
     if let Some(p) = &a.plot {

@@ -142,9 +142,9 @@ fn sample(a: &DownburstSampleArgs) -> CliResult {
 }
 
 fn section(a: &DownburstSectionArgs) -> CliResult {
-    for (name, v) in [("--half-width-m", a.half_width_m), ("--top-m", a.top_m)] {
-        if !(v.is_finite() && v > 0.0) {
-            return fail(format!("{name} must be a finite number > 0 m, got {v}"));
+    for (name, v, hi) in [("--half-width-m", a.half_width_m, 1e6), ("--top-m", a.top_m, 1e5)] {
+        if !(v.is_finite() && (10.0..=hi).contains(&v)) {
+            return fail(format!("{name} must be within [10, {hi:e}] m, got {v}"));
         }
     }
     if !(a.glide_slope_deg.is_finite() && (0.0..=20.0).contains(&a.glide_slope_deg)) {

@@ -23,16 +23,19 @@ fn finite_positive(name: &str, v: f64, unit: &str) -> CliResult {
 }
 
 pub fn run(a: &TurbulenceArgs, seed: u64) -> CliResult {
-    if !(a.airspeed_m_s.is_finite() && a.airspeed_m_s >= 0.0) {
-        return fail(format!("--airspeed-m-s must be a finite airspeed ≥ 0 m/s, got {}", a.airspeed_m_s));
+    if !(a.airspeed_m_s.is_finite() && (0.0..=1000.0).contains(&a.airspeed_m_s)) {
+        return fail(format!("--airspeed-m-s must be within [0, 1000] m/s, got {}", a.airspeed_m_s));
     }
     finite_positive("--duration-s", a.duration_s, "s")?;
     finite_positive("--dt-s", a.dt_s, "s")?;
     if a.dt_s > a.duration_s {
         return fail(format!("--dt-s ({} s) must not exceed --duration-s ({} s)", a.dt_s, a.duration_s));
     }
-    finite_positive("--span-m", a.span_m, "m")?;
-    finite_positive("--tail-arm-m", a.tail_arm_m, "m")?;
+    for (name, v) in [("--span-m", a.span_m), ("--tail-arm-m", a.tail_arm_m)] {
+        if !(v.is_finite() && v > 0.0 && v <= 1000.0) {
+            return fail(format!("{name} must be within (0, 1000] m, got {v}"));
+        }
+    }
     finite_positive("--patch-time-constant-s", a.patch_time_constant_s, "s")?;
     let steps = (a.duration_s / a.dt_s).round();
     if steps > MAX_SAMPLES {
@@ -172,8 +175,12 @@ fn intensity(a: &TurbulenceArgs) -> CliResult<(Intensity, f64)> {
             Ok((i, h))
         }
         (None, Some(s), Some(l)) => {
-            finite_positive("--sigma-m-s", s, "m/s")?;
-            finite_positive("--length-scale-m", l, "m")?;
+            if !(s.is_finite() && s > 0.0 && s <= 100.0) {
+                return fail(format!("--sigma-m-s must be within (0, 100] m/s, got {s}"));
+            }
+            if !(l.is_finite() && (1.0..=1e5).contains(&l)) {
+                return fail(format!("--length-scale-m must be within [1, 1e5] m, got {l}"));
+            }
             Ok((Intensity::Fixed(TurbulenceScales::isotropic(s, l)?), 300.0))
         }
         _ => fail("give either --height-m (σ and L from the height model) or both --sigma-m-s and --length-scale-m"),
