@@ -105,9 +105,11 @@ fn tiny_grid_fft_equals_direct_summation() {
 
 /// Check 6: the captured-variance fraction is 0.8079 for N = 64, Δ = 20 m, L = 300 m
 /// (deterministic sum) and the Monte-Carlo variance over 16 seeds lies within 4 standard
-/// errors (of the 16-seed mean, from their spread) of it; with N3 = 16, 32, 64 the box
-/// variance stays at its own expected value (24 checks: 4 SE keeps the family-wise false
-/// alarm below 0.2 %).
+/// errors (of the 16-seed mean, estimated from their spread) of it; with N3 = 16, 32, 64
+/// the box variance stays at its own expected value. 18 checks with a t statistic on 15
+/// degrees of freedom: P(|t| > 4) = 0.0012 each, ≈ 2 % family-wise (at 3 SE it would be
+/// ≈ 15 %; a first version with 6 seeds at 3 SE failed once at 3.4 SE for exactly that
+/// reason, and all 18 are within 2 SE at 16 seeds).
 #[test]
 fn captured_variance() {
     let s = spec([64, 64, 64], 20.0, 300.0, BoxComponents::Correlated);
