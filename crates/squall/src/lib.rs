@@ -23,6 +23,32 @@
 //!   *body-axis components* of the wind; squall returns it and, separately, the earth-frame
 //!   rate rotated into body axes, and says which equation each belongs in.
 //!
+//! ## Example: the wind terms for one frame
+//! ```
+//! use squall::coupling::{AircraftKinematics, FourPointGeometry, FourPointModel, GustRateMethod};
+//! use squall::downburst::{CoreModel, DownburstCell, VortexRing};
+//! use squall::frames::EulerAngles;
+//! use squall::profile::MeanWindProfile;
+//! use squall::{Vec3, WindFieldExt};
+//!
+//! // the paper's 8 m/s power-law wind from the north, plus a ring-vortex downburst 3 km ahead
+//! let ring = VortexRing::new(1000.0, 500.0, 28_000.0, CoreModel::LambOseen, 100.0)?;
+//! let wind = MeanWindProfile::robinson_reid(0.0).plus(DownburstCell::new(vec![ring], [3000.0, 0.0])?);
+//! let model = FourPointModel::new(FourPointGeometry::boeing_747(), GustRateMethod::FourPoint);
+//! let kin = AircraftKinematics {
+//!     position_ned_m: Vec3::new(0.0, 0.0, -160.0),
+//!     velocity_ned_m_s: Vec3::new(77.0, 0.0, 4.0),
+//!     dcm_ned_to_body: EulerAngles::new(0.0, 0.0, 0.0).dcm_ned_to_body(),
+//!     body_rates_rad_s: Vec3::zeros(),
+//! };
+//! let d = model.evaluate(&wind, &kin, 0.0);
+//! // V_B = C_BE V_E − W_B (Eq. 3); the aircraft meets the downburst's headwind outflow
+//! let v_air = d.air_velocity_body_m_s(&kin);
+//! assert!(v_air.x > 77.0);
+//! assert!(d.gust_rates.q_g_rad_s.is_finite());
+//! # Ok::<(), squall::Error>(())
+//! ```
+//!
 //! ## Reproducibility
 //! Every random process draws from its own named stream of a portable generator
 //! ([`rng`]), derived from one master seed with a documented mixing function. The same
