@@ -291,26 +291,37 @@ impl DiscreteShaping {
     /// Advance one step with fresh noise from `rng`. Allocates nothing.
     #[inline]
     pub fn step(&mut self, rng: &mut NoiseRng) {
+        // Fixed-size kernels for the common small systems (the loops unroll).
+        match self.n {
+            1 => self.step_fixed::<1>(rng),
+            2 => self.step_fixed::<2>(rng),
+            3 => self.step_fixed::<3>(rng),
+            4 => self.step_fixed::<4>(rng),
+            5 => self.step_fixed::<5>(rng),
+            6 => self.step_fixed::<6>(rng),
+            7 => self.step_fixed::<7>(rng),
+            _ => self.step_fixed::<MAX_STATES>(rng),
+        }
+    }
+
+    /// `x ← Φ x + G η` for `N ≥ n` (rows and columns beyond n are zero in the fixed
+    /// storage, and so are the draws beyond the noise dimension r).
+    #[inline(always)]
+    fn step_fixed<const N: usize>(&mut self, rng: &mut NoiseRng) {
         const S: usize = MAX_STATES;
-        let (n, r) = (self.n, self.r);
-        let mut eta = [0.0; S];
-        for e in eta[..r].iter_mut() {
+        let mut eta = [0.0; N];
+        for e in eta.iter_mut().take(self.r) {
             *e = standard_normal(rng);
         }
-        let mut xn = [0.0; S];
-        for (i, out) in xn[..n].iter_mut().enumerate() {
-            let prow = &self.phi[i * S..i * S + n];
-            let grow = &self.g[i * S..i * S + r];
+        let mut xn = [0.0; N];
+        for (i, out) in xn.iter_mut().enumerate() {
             let mut s = 0.0;
-            for (a, b) in prow.iter().zip(&self.x[..n]) {
-                s += a * b;
-            }
-            for (a, b) in grow.iter().zip(&eta[..r]) {
-                s += a * b;
+            for j in 0..N {
+                s += self.phi[i * S + j] * self.x[j] + self.g[i * S + j] * eta[j];
             }
             *out = s;
         }
-        self.x = xn;
+        self.x[..N].copy_from_slice(&xn);
     }
 
     /// Output `i` for the current state.
