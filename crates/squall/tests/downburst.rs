@@ -597,3 +597,37 @@ fn hazard_along_an_approach() {
         along_path(&squall::field::Calm, Vec3::new(0.0, 0.0, -300.0), Vec3::new(5000.0, 0.0, 0.0), 77.0, 0.1, 60.0);
     assert!(calm.f_factor.iter().all(|f| *f == 0.0) && !calm.cues.airspeed_cue);
 }
+
+/// A moving, growing cell through its table: the same strength, motion and ∂W/∂t as the
+/// exact cell (within the table's bound on the wind).
+#[test]
+fn moving_growing_table() {
+    use squall::downburst::CellTable;
+    let cell = DownburstCell::new(
+        vec![VortexRing::new(1000.0, 500.0, 28_000.0, CoreModel::LambOseen, 100.0).unwrap()],
+        [0.0, 0.0],
+    )
+    .unwrap()
+    .moving([6.0, -2.0], 0.0)
+    .unwrap()
+    .with_strength(StrengthProfile { onset_s: 0.0, rise_s: 100.0, hold_s: 200.0, decay_s: 100.0 })
+    .unwrap();
+    let table = CellTable::build_default(&cell).unwrap();
+    let b = table.error_bound_m_s();
+    for (t, p) in [
+        (0.0, Vec3::new(500.0, 0.0, -100.0)),
+        (50.0, Vec3::new(900.0, 100.0, -300.0)),
+        (250.0, Vec3::new(-700.0, 300.0, -40.0)),
+        (350.0, Vec3::new(2000.0, -500.0, -200.0)),
+    ] {
+        let (a, e) = (table.sample(p, t), cell.sample(p, t));
+        assert!((a.wind_ned_m_s - e.wind_ned_m_s).norm() <= b + 1e-12, "t = {t}");
+        // ∂W/∂t = s'W − s(∇W)c uses the interpolant's gradient, whose error is larger than the
+        // value's (a few per cent of the gradient near the core): 5 % plus the value bound.
+        assert!(
+            (a.time_rate_ned_m_s2 - e.time_rate_ned_m_s2).norm() < 0.05 * (1e-3 + e.time_rate_ned_m_s2.norm()) + b,
+            "t = {t}"
+        );
+    }
+    assert_eq!(table.sample(Vec3::new(0.0, 0.0, -100.0), 1000.0).wind_ned_m_s, Vec3::zeros());
+}

@@ -32,6 +32,10 @@ pub struct CellTable {
     nz: usize,
     dr: f64,
     dz: f64,
+    inv_dr: f64,
+    inv_dz: f64,
+    /// The strength never changes (skip the profile per sample).
+    steady: bool,
     r_max: f64,
     z_max: f64,
     /// Per node: [u, u_r, u_z, u_rz, w, w_r, w_z, w_rz] (u radial, w up; unit strength).
@@ -113,12 +117,16 @@ impl CellTable {
                 nodes.push([u.v, u.d[0], u.d[1], urz, w.v, w.d[0], w.d[1], wrz]);
             }
         }
+        let steady = *cell.strength() == super::StrengthProfile::default() && cell.velocity_ned() == Vec3::zeros();
         let mut t = Self {
             cell: cell.clone(),
             nr,
             nz,
             dr,
             dz,
+            inv_dr: 1.0 / dr,
+            inv_dz: 1.0 / dz,
+            steady,
             r_max: r_max_m,
             z_max: z_max_m,
             nodes,
@@ -176,8 +184,8 @@ impl CellTable {
     /// `(u_r, w_up, [∂u/∂r, ∂u/∂z, ∂w/∂r, ∂w/∂z])` at unit strength inside the table.
     #[inline]
     fn interpolate(&self, r: f64, z: f64) -> (f64, f64, [f64; 4]) {
-        let fi = (r / self.dr).min((self.nr - 1) as f64 - 1e-12).max(0.0);
-        let fj = (z / self.dz).min((self.nz - 1) as f64 - 1e-12).max(0.0);
+        let fi = (r * self.inv_dr).min((self.nr - 1) as f64 - 1e-12).max(0.0);
+        let fj = (z * self.inv_dz).min((self.nz - 1) as f64 - 1e-12).max(0.0);
         let (i, j) = (fi as usize, fj as usize);
         let (t, s) = (fi - i as f64, fj - j as f64);
         let (ht, dt) = hermite(t);
@@ -202,18 +210,18 @@ impl CellTable {
             }
         }
         // d/dr = (1/Δr) d/dt, d/dz = (1/Δz) d/ds, applied once
-        let (ir, iz) = (1.0 / dr, 1.0 / dz);
+        let (ir, iz) = (self.inv_dr, self.inv_dz);
         (out[0], out[3], [out[1] * ir, out[2] * iz, out[4] * ir, out[5] * iz])
     }
 }
 
 impl WindField for CellTable {
     fn sample(&self, p: Vec3, t: f64) -> WindSample {
-        let (s, ds) = self.cell.strength().at(t);
+        let (s, ds) = if self.steady { (1.0, 0.0) } else { self.cell.strength().at(t) };
         if s == 0.0 && ds == 0.0 {
             return WindSample::ZERO;
         }
-        let c = self.cell.centre_at(t);
+        let c = if self.steady { self.cell.centre_at(0.0) } else { self.cell.centre_at(t) };
         let local = Vec3::new(p.x - c[0], p.y - c[1], -p.z);
         let r = (local.x * local.x + local.y * local.y).sqrt();
         if r > self.r_max || local.z > self.z_max || local.z < 0.0 {
