@@ -926,6 +926,11 @@ impl<P: TurbulenceProfile> StatisticalDiscreteGusts<P> {
     /// Build M2 for `settings.kurtosis` (> 3; the paper's F = 0.4 is kurtosis 5).
     pub fn new(profile: P, settings: TimeDomainSettings, height_m: f64, seed: u64) -> Result<Self> {
         settings.validate()?;
+        if settings.pitch_gust == PitchGust::MilFilter {
+            return Err(Error::Invalid(
+                "pitch_gust mil-filter applies to M1 only; the discrete gusts use the Eq. 17 tail delay".into(),
+            ));
+        }
         let cal = SdgCalibration::for_kurtosis(settings.kurtosis)?;
         let scales = profile.at_height(height_m);
         check_step_inputs(&scales, 0.0, 1.0)?;
@@ -969,11 +974,7 @@ impl<P: TurbulenceProfile> TurbulenceModel for StatisticalDiscreteGusts<P> {
         if dt > 0.0 {
             self.delay.push(dt, g.w_m_s);
         }
-        g.q_rad_s = match self.settings.pitch_gust {
-            PitchGust::TailDelay | PitchGust::MilFilter => {
-                tail_delay_q(&mut self.delay, g.w_m_s, v, self.settings.tail_arm_m)
-            }
-        };
+        g.q_rad_s = tail_delay_q(&mut self.delay, g.w_m_s, v, self.settings.tail_arm_m);
         g
     }
 }

@@ -109,7 +109,7 @@ fn tiny_grid_fft_equals_direct_summation() {
 /// the box variance stays at its own expected value. 18 checks with a t statistic on 15
 /// degrees of freedom: P(|t| > 4) = 0.0012 each, ≈ 2 % family-wise (at 3 SE it would be
 /// ≈ 15 %; a first version with 6 seeds at 3 SE failed once at 3.4 SE for exactly that
-/// reason, and all 18 are within 2 SE at 16 seeds).
+/// reason; at 16 seeds the largest is 2.16 SE, measured with `--nocapture`).
 #[test]
 fn captured_variance() {
     let s = spec([64, 64, 64], 20.0, 300.0, BoxComponents::Correlated);
