@@ -1,9 +1,12 @@
 //! # squall-sim — the aircraft that flies through squall's atmosphere
 //!
-//! The 747-class 6-DOF model, pilot models and approach tasks of Robinson & Reid (1990)
-//! will live here (issue 6); the wind enters only through [`squall::coupling`]. So far the
-//! crate holds the evaluation metrics of the paper's downburst study
-//! ([`metrics`]: flight-path deterioration parameters, Eqs. 19–22).
+//! The 747-class 6-DOF model ([`aircraft`], [`eom`], [`trim`]) of Robinson & Reid (1990),
+//! pilot models, approach tasks and the evaluation metrics of the paper's study
+//! ([`metrics`]: flight-path deterioration parameters, Eqs. 19–22). The wind enters only
+//! through [`squall::coupling`].
 #![forbid(unsafe_code)]
 
+pub mod aircraft;
+pub mod eom;
 pub mod metrics;
+pub mod trim;

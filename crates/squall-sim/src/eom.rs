@@ -1,0 +1,390 @@
+//! Rigid-body equations of motion over a flat earth, F_E = NED, with the wind entering only
+//! through [`squall::coupling`] (Robinson & Reid 1990, Eqs. 1–7).
+//!
+//! ## State (20 numbers, [`State`])
+//! c.g. position in F_E (m); a velocity in body axes (m/s, see [`EomForm`]); the attitude
+//! quaternion `q_EB` (body → earth; `C_BE = R(q)ᵀ`); body rates ω_B (rad/s); elevator,
+//! aileron and rudder actuator positions (rad); the four engines' thrusts (N).
+//!
+//! ## The two forms of the translational equation ([`EomForm`])
+//! * [`EomForm::Inertial`] integrates the **inertial** velocity in body axes,
+//!   `V̇_Bi = A_B/m + g_B − ω × V_Bi`, and forms the air velocity `V_B = V_Bi − W_B` (Eq. 3)
+//!   wherever it is needed. No wind rate is needed at all, so the Eq. 5 trap cannot occur.
+//!   This is the default.
+//! * [`EomForm::Eq5`] integrates the **air-relative** velocity with Eq. 5 exactly as the
+//!   paper writes it, `V̇_B = A_B/m + g_B − Ẇ_B − ω × (V_B + W_B)`, with `Ẇ_B` the rate of the
+//!   body-axis wind components (`Disturbance::wind_component_rate_body_m_s2`).
+//! * [`EomForm::Eq5MisusedEarthRate`] is the pitfall of aircraft-747.md §0.5, kept so the
+//!   tests can show it is wrong: Eq. 5 with the earth-frame rate `C_BE dW_E/dt` in place of
+//!   `Ẇ_B`, which counts `ω × W` twice.
+//!
+//! The two correct forms agree to integration error (tested along a downburst approach).
+//! Per-frame gusts from time-domain models (M1, M2, MIL, or a box sampled once per frame)
+//! are held constant over a frame; with the Eq. 5 form their frame-to-frame change is
+//! applied to the air-velocity state as a jump (`V_B ← V_B − ΔW_B`), which is what the
+//! inertial form does implicitly.
+
+use crate::aircraft::{AirState, Aircraft, Controls, G_M_S2, Loads, density_kg_m3};
+use nalgebra::{Quaternion, UnitQuaternion};
+use serde::{Deserialize, Serialize};
+use squall::coupling::{AircraftKinematics, Disturbance, FourPointModel, GustRates};
+use squall::field::{Mat3, Vec3, WindField};
+
+/// Number of state variables.
+pub const N_STATE: usize = 20;
+const POS: usize = 0;
+const VEL: usize = 3;
+const QUAT: usize = 6;
+const RATES: usize = 10;
+const ACT: usize = 13;
+const THRUST: usize = 16;
+
+/// Which velocity the state carries (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EomForm {
+    /// Inertial velocity in body axes (default).
+    #[default]
+    Inertial,
+    /// Air-relative velocity with Eq. 5 as written and Ẇ_B the rate of the body components.
+    Eq5,
+    /// Eq. 5 with the earth-frame rate misused as Ẇ_B: deliberately wrong (the trap).
+    Eq5MisusedEarthRate,
+}
+
+/// The aircraft state vector.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State {
+    /// The raw numbers (layout in the module docs).
+    pub x: [f64; N_STATE],
+}
+
+impl State {
+    /// Build from parts; `velocity_body_m_s` is inertial or air-relative according to the
+    /// form in use.
+    pub fn new(
+        position_ned_m: Vec3,
+        velocity_body_m_s: Vec3,
+        attitude: UnitQuaternion<f64>,
+        body_rates_rad_s: Vec3,
+        surfaces_rad: [f64; 3],
+        thrust_n: [f64; 4],
+    ) -> Self {
+        let mut x = [0.0; N_STATE];
+        x[POS..POS + 3].copy_from_slice(position_ned_m.as_slice());
+        x[VEL..VEL + 3].copy_from_slice(velocity_body_m_s.as_slice());
+        let q = attitude.quaternion();
+        x[QUAT..QUAT + 4].copy_from_slice(&[q.w, q.i, q.j, q.k]);
+        x[RATES..RATES + 3].copy_from_slice(body_rates_rad_s.as_slice());
+        x[ACT..ACT + 3].copy_from_slice(&surfaces_rad);
+        x[THRUST..THRUST + 4].copy_from_slice(&thrust_n);
+        Self { x }
+    }
+
+    /// c.g. position, F_E, m.
+    #[inline]
+    pub fn position_ned_m(&self) -> Vec3 {
+        Vec3::new(self.x[POS], self.x[POS + 1], self.x[POS + 2])
+    }
+
+    /// The body-axis velocity state (inertial or air-relative by form), m/s.
+    #[inline]
+    pub fn velocity_body_m_s(&self) -> Vec3 {
+        Vec3::new(self.x[VEL], self.x[VEL + 1], self.x[VEL + 2])
+    }
+
+    /// Set the velocity state.
+    #[inline]
+    pub fn set_velocity_body_m_s(&mut self, v: Vec3) {
+        self.x[VEL..VEL + 3].copy_from_slice(v.as_slice());
+    }
+
+    /// Attitude, body → earth.
+    #[inline]
+    pub fn attitude(&self) -> UnitQuaternion<f64> {
+        UnitQuaternion::new_normalize(Quaternion::new(
+            self.x[QUAT],
+            self.x[QUAT + 1],
+            self.x[QUAT + 2],
+            self.x[QUAT + 3],
+        ))
+    }
+
+    /// `C_BE`, NED → body.
+    #[inline]
+    pub fn dcm_ned_to_body(&self) -> Mat3 {
+        let (w, i, j, k) = (self.x[QUAT], self.x[QUAT + 1], self.x[QUAT + 2], self.x[QUAT + 3]);
+        let n = (w * w + i * i + j * j + k * k).sqrt();
+        let (w, i, j, k) = (w / n, i / n, j / n, k / n);
+        // R(q) maps body to earth; C_BE is its transpose.
+        Mat3::new(
+            1.0 - 2.0 * (j * j + k * k),
+            2.0 * (i * j + w * k),
+            2.0 * (i * k - w * j),
+            2.0 * (i * j - w * k),
+            1.0 - 2.0 * (i * i + k * k),
+            2.0 * (j * k + w * i),
+            2.0 * (i * k + w * j),
+            2.0 * (j * k - w * i),
+            1.0 - 2.0 * (i * i + j * j),
+        )
+    }
+
+    /// Body rates ω_B, rad/s.
+    #[inline]
+    pub fn body_rates_rad_s(&self) -> Vec3 {
+        Vec3::new(self.x[RATES], self.x[RATES + 1], self.x[RATES + 2])
+    }
+
+    /// Elevator, aileron, rudder actuator positions, rad.
+    #[inline]
+    pub fn surfaces_rad(&self) -> [f64; 3] {
+        [self.x[ACT], self.x[ACT + 1], self.x[ACT + 2]]
+    }
+
+    /// Engine thrusts, N.
+    #[inline]
+    pub fn thrust_n(&self) -> [f64; 4] {
+        [self.x[THRUST], self.x[THRUST + 1], self.x[THRUST + 2], self.x[THRUST + 3]]
+    }
+
+    /// True when every number is finite.
+    pub fn is_finite(&self) -> bool {
+        self.x.iter().all(|v| v.is_finite())
+    }
+
+    fn normalise_quaternion(&mut self) {
+        let q = &mut self.x[QUAT..QUAT + 4];
+        let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
+        if n > 0.0 {
+            q.iter_mut().for_each(|v| *v /= n);
+        }
+    }
+}
+
+/// Gusts from per-frame sources (time-domain models, boxes sampled once a frame), held over
+/// the frame: body-axis wind and gust rotation rates.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FrameGusts {
+    /// Gust velocity in body axes, m/s.
+    pub wind_body_m_s: Vec3,
+    /// Gust rotation rates (p_G, q_G, r1_G, r2_G), rad/s.
+    pub rates: GustRates,
+}
+
+/// Commands held over one frame.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct Commands {
+    /// Elevator command, rad (clamped to the travel).
+    pub elevator_rad: f64,
+    /// Aileron command, rad.
+    pub aileron_rad: f64,
+    /// Rudder command, rad.
+    pub rudder_rad: f64,
+    /// Throttle lever 0…1 (all four engines).
+    pub throttle: f64,
+}
+
+/// Everything computed along with the derivative, for logging and the pilot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outputs {
+    /// Wind terms of the spatial field (without the frame gusts).
+    pub disturbance: Disturbance,
+    /// Total wind at the c.g. in body axes (field + gusts), m/s.
+    pub wind_body_m_s: Vec3,
+    /// Total wind in F_E, m/s.
+    pub wind_ned_m_s: Vec3,
+    /// Inertial velocity in F_E, m/s.
+    pub velocity_ned_m_s: Vec3,
+    /// Air-relative velocity in body axes, m/s.
+    pub v_air_body_m_s: Vec3,
+    /// Airspeed, m/s.
+    pub airspeed_m_s: f64,
+    /// Angle of attack, rad.
+    pub alpha_rad: f64,
+    /// Sideslip, rad.
+    pub beta_rad: f64,
+    /// Loads.
+    pub loads: Loads,
+    /// Main-gear height above ground, m.
+    pub gear_height_m: f64,
+}
+
+/// The right-hand side: aircraft, spatial wind field and the four-point sampler.
+pub struct Dynamics<'a> {
+    /// The aircraft.
+    pub aircraft: &'a Aircraft,
+    /// The spatial (continuous) wind field, sampled at every integrator stage.
+    pub field: &'a dyn WindField,
+    /// The four-point model.
+    pub four_point: &'a FourPointModel,
+    /// The translational form.
+    pub form: EomForm,
+}
+
+impl Dynamics<'_> {
+    /// Main-gear height above ground for a state, m.
+    pub fn gear_height_m(&self, s: &State, c_be: &Mat3) -> f64 {
+        let g = Vec3::from(self.aircraft.data().main_gear_body_m);
+        -(s.position_ned_m() + c_be.transpose() * g).z
+    }
+
+    /// State derivative and outputs at time `t_s`, with frame gusts `gusts`, commands
+    /// `cmd`, stabilizer `stabilizer_rad` and the α̇ estimate `alpha_dot_rad_s`.
+    pub fn derivative(
+        &self,
+        s: &State,
+        t_s: f64,
+        gusts: &FrameGusts,
+        cmd: &Commands,
+        stabilizer_rad: f64,
+        alpha_dot_rad_s: f64,
+    ) -> ([f64; N_STATE], Outputs) {
+        let ac = self.aircraft;
+        let data = ac.data();
+        let c = s.dcm_ned_to_body();
+        let ct = c.transpose();
+        let pos = s.position_ned_m();
+        let w_rates = s.body_rates_rad_s();
+        let vel = s.velocity_body_m_s();
+        // Inertial velocity in F_E; with the air-relative form it needs the wind first.
+        let v_ned = match self.form {
+            EomForm::Inertial => ct * vel,
+            _ => {
+                let w_e = self.field.sample(pos, t_s).wind_ned_m_s;
+                ct * (vel + gusts.wind_body_m_s) + w_e
+            }
+        };
+        let kin = AircraftKinematics {
+            position_ned_m: pos,
+            velocity_ned_m_s: v_ned,
+            dcm_ned_to_body: c,
+            body_rates_rad_s: w_rates,
+        };
+        let dist = self.four_point.evaluate(self.field, &kin, t_s);
+        let wind_body = dist.wind_body_m_s + gusts.wind_body_m_s;
+        let v_air = match self.form {
+            EomForm::Inertial => vel - wind_body,
+            _ => vel,
+        };
+        let mut total = dist;
+        total.gust_rates = GustRates {
+            p_g_rad_s: dist.gust_rates.p_g_rad_s + gusts.rates.p_g_rad_s,
+            q_g_rad_s: dist.gust_rates.q_g_rad_s + gusts.rates.q_g_rad_s,
+            r1_g_rad_s: dist.gust_rates.r1_g_rad_s + gusts.rates.r1_g_rad_s,
+            r2_g_rad_s: dist.gust_rates.r2_g_rad_s + gusts.rates.r2_g_rad_s,
+        };
+        let rel = total.relative_rates(&w_rates);
+        let gear_h = self.gear_height_m(s, &c);
+        let surf = s.surfaces_rad();
+        let controls = Controls { elevator_rad: surf[0], aileron_rad: surf[1], rudder_rad: surf[2], stabilizer_rad };
+        let air = AirState {
+            v_air_body_m_s: v_air,
+            rates: rel,
+            alpha_dot_rad_s,
+            density_kg_m3: density_kg_m3(-pos.z),
+            gear_height_m: gear_h,
+        };
+        let thrust = s.thrust_n();
+        let loads = ac.loads(&air, &controls, &thrust);
+        let g_body = c * Vec3::new(0.0, 0.0, G_M_S2);
+        let a_spec = loads.force_body_n / data.mass_kg;
+        let vdot = match self.form {
+            EomForm::Inertial => a_spec + g_body - w_rates.cross(&vel),
+            EomForm::Eq5 => a_spec + g_body - dist.wind_component_rate_body_m_s2 - w_rates.cross(&(vel + wind_body)),
+            EomForm::Eq5MisusedEarthRate => {
+                a_spec + g_body - dist.wind_rate_in_body_m_s2 - w_rates.cross(&(vel + wind_body))
+            }
+        };
+        let i = ac.inertia();
+        let wdot = ac.inertia_inv() * (loads.moment_body_n_m - w_rates.cross(&(i * w_rates)));
+        let (qw, qi, qj, qk) = (s.x[QUAT], s.x[QUAT + 1], s.x[QUAT + 2], s.x[QUAT + 3]);
+        let (p, q, r) = (w_rates.x, w_rates.y, w_rates.z);
+        // q̇ = ½ q ⊗ (0, ω)
+        let qdot = [
+            0.5 * (-qi * p - qj * q - qk * r),
+            0.5 * (qw * p + qj * r - qk * q),
+            0.5 * (qw * q + qk * p - qi * r),
+            0.5 * (qw * r + qi * q - qj * p),
+        ];
+        let tau = data.actuator_time_constant_s;
+        let [elo, ehi] = data.elevator_limits_rad;
+        let de_c = cmd.elevator_rad.clamp(elo, ehi);
+        let da_c = cmd.aileron_rad.clamp(-data.aileron_limit_rad, data.aileron_limit_rad);
+        let dr_c = cmd.rudder_rad.clamp(-data.rudder_limit_rad, data.rudder_limit_rad);
+        let demand = ac.thrust_demand_n(cmd.throttle);
+        let mut dx = [0.0; N_STATE];
+        dx[POS..POS + 3].copy_from_slice(v_ned.as_slice());
+        dx[VEL..VEL + 3].copy_from_slice(vdot.as_slice());
+        dx[QUAT..QUAT + 4].copy_from_slice(&qdot);
+        dx[RATES..RATES + 3].copy_from_slice(wdot.as_slice());
+        dx[ACT] = (de_c - surf[0]) / tau;
+        dx[ACT + 1] = (da_c - surf[1]) / tau;
+        dx[ACT + 2] = (dr_c - surf[2]) / tau;
+        for e in 0..4 {
+            dx[THRUST + e] = ac.thrust_rate_n_s(thrust[e], demand);
+        }
+        let speed = v_air.norm();
+        let alpha = v_air.z.atan2(v_air.x);
+        let beta = if speed > 0.0 { (v_air.y / speed).clamp(-1.0, 1.0).asin() } else { 0.0 };
+        let out = Outputs {
+            disturbance: dist,
+            wind_body_m_s: wind_body,
+            wind_ned_m_s: ct * wind_body,
+            velocity_ned_m_s: v_ned,
+            v_air_body_m_s: v_air,
+            airspeed_m_s: speed,
+            alpha_rad: alpha,
+            beta_rad: beta,
+            loads,
+            gear_height_m: gear_h,
+        };
+        (dx, out)
+    }
+
+    /// One classical fourth-order Runge–Kutta step of `dt_s` from `s` at `t_s`; returns the
+    /// outputs at the start of the step (the k1 evaluation). Allocates nothing.
+    #[allow(clippy::too_many_arguments)]
+    pub fn rk4_step(
+        &self,
+        s: &mut State,
+        t_s: f64,
+        dt_s: f64,
+        gusts: &FrameGusts,
+        cmd: &Commands,
+        stabilizer_rad: f64,
+        alpha_dot_rad_s: f64,
+    ) -> Outputs {
+        let f = |st: &State, t: f64| self.derivative(st, t, gusts, cmd, stabilizer_rad, alpha_dot_rad_s);
+        let add = |a: &State, k: &[f64; N_STATE], h: f64| {
+            let mut o = *a;
+            for i in 0..N_STATE {
+                o.x[i] += h * k[i];
+            }
+            o
+        };
+        let (k1, out) = f(s, t_s);
+        let (k2, _) = f(&add(s, &k1, 0.5 * dt_s), t_s + 0.5 * dt_s);
+        let (k3, _) = f(&add(s, &k2, 0.5 * dt_s), t_s + 0.5 * dt_s);
+        let (k4, _) = f(&add(s, &k3, dt_s), t_s + dt_s);
+        for i in 0..N_STATE {
+            s.x[i] += dt_s / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        s.normalise_quaternion();
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quaternion_dcm_matches_the_euler_dcm() {
+        let (psi, th, ph) = (0.7, -0.2, 0.4);
+        let q = UnitQuaternion::from_euler_angles(ph, th, psi);
+        let s = State::new(Vec3::zeros(), Vec3::zeros(), q, Vec3::zeros(), [0.0; 3], [0.0; 4]);
+        let c = squall::frames::dcm_ned_to_body(psi, th, ph);
+        assert!((s.dcm_ned_to_body() - c).abs().max() < 1e-12);
+    }
+}
