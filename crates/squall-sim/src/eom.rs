@@ -307,23 +307,12 @@ impl Dynamics<'_> {
             0.5 * (qw * q + qk * p - qi * r),
             0.5 * (qw * r + qi * q - qj * p),
         ];
-        let tau = data.actuator_time_constant_s;
-        let [elo, ehi] = data.elevator_limits_rad;
-        let de_c = cmd.elevator_rad.clamp(elo, ehi);
-        let da_c = cmd.aileron_rad.clamp(-data.aileron_limit_rad, data.aileron_limit_rad);
-        let dr_c = cmd.rudder_rad.clamp(-data.rudder_limit_rad, data.rudder_limit_rad);
-        let demand = ac.thrust_demand_n(cmd.throttle);
         let mut dx = [0.0; N_STATE];
         dx[POS..POS + 3].copy_from_slice(v_ned.as_slice());
         dx[VEL..VEL + 3].copy_from_slice(vdot.as_slice());
         dx[QUAT..QUAT + 4].copy_from_slice(&qdot);
         dx[RATES..RATES + 3].copy_from_slice(wdot.as_slice());
-        dx[ACT] = (de_c - surf[0]) / tau;
-        dx[ACT + 1] = (da_c - surf[1]) / tau;
-        dx[ACT + 2] = (dr_c - surf[2]) / tau;
-        for e in 0..4 {
-            dx[THRUST + e] = ac.thrust_rate_n_s(thrust[e], demand);
-        }
+        self.command_rates(s, cmd, &mut dx);
         let speed = v_air.norm();
         let alpha = v_air.z.atan2(v_air.x);
         let beta = if speed > 0.0 { (v_air.y / speed).clamp(-1.0, 1.0).asin() } else { 0.0 };
@@ -342,6 +331,59 @@ impl Dynamics<'_> {
         (dx, out)
     }
 
+    /// The actuator and engine rates for commands `cmd` (the only part of the derivative
+    /// that depends on the commands; the executive senses with one command and flies
+    /// another without a second evaluation).
+    #[inline]
+    pub fn command_rates(&self, s: &State, cmd: &Commands, dx: &mut [f64; N_STATE]) {
+        let ac = self.aircraft;
+        let data = ac.data();
+        let surf = s.surfaces_rad();
+        let tau = data.actuator_time_constant_s;
+        let [elo, ehi] = data.elevator_limits_rad;
+        let de_c = cmd.elevator_rad.clamp(elo, ehi);
+        let da_c = cmd.aileron_rad.clamp(-data.aileron_limit_rad, data.aileron_limit_rad);
+        let dr_c = cmd.rudder_rad.clamp(-data.rudder_limit_rad, data.rudder_limit_rad);
+        let demand = ac.thrust_demand_n(cmd.throttle);
+        dx[ACT] = (de_c - surf[0]) / tau;
+        dx[ACT + 1] = (da_c - surf[1]) / tau;
+        dx[ACT + 2] = (dr_c - surf[2]) / tau;
+        let thrust = s.thrust_n();
+        for e in 0..4 {
+            dx[THRUST + e] = ac.thrust_rate_n_s(thrust[e], demand);
+        }
+    }
+
+    /// The rest of an RK4 step whose first stage `k1` (with `cmd`'s rates) is already known.
+    #[allow(clippy::too_many_arguments)]
+    pub fn rk4_step_from(
+        &self,
+        s: &mut State,
+        k1: &[f64; N_STATE],
+        t_s: f64,
+        dt_s: f64,
+        gusts: &FrameGusts,
+        cmd: &Commands,
+        stabilizer_rad: f64,
+        alpha_dot_rad_s: f64,
+    ) {
+        let f = |st: &State, t: f64| self.derivative(st, t, gusts, cmd, stabilizer_rad, alpha_dot_rad_s).0;
+        let add = |a: &State, k: &[f64; N_STATE], h: f64| {
+            let mut o = *a;
+            for i in 0..N_STATE {
+                o.x[i] += h * k[i];
+            }
+            o
+        };
+        let k2 = f(&add(s, k1, 0.5 * dt_s), t_s + 0.5 * dt_s);
+        let k3 = f(&add(s, &k2, 0.5 * dt_s), t_s + 0.5 * dt_s);
+        let k4 = f(&add(s, &k3, dt_s), t_s + dt_s);
+        for i in 0..N_STATE {
+            s.x[i] += dt_s / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        s.normalise_quaternion();
+    }
+
     /// One classical fourth-order Runge–Kutta step of `dt_s` from `s` at `t_s`; returns the
     /// outputs at the start of the step (the k1 evaluation). Allocates nothing.
     #[allow(clippy::too_many_arguments)]
@@ -355,22 +397,8 @@ impl Dynamics<'_> {
         stabilizer_rad: f64,
         alpha_dot_rad_s: f64,
     ) -> Outputs {
-        let f = |st: &State, t: f64| self.derivative(st, t, gusts, cmd, stabilizer_rad, alpha_dot_rad_s);
-        let add = |a: &State, k: &[f64; N_STATE], h: f64| {
-            let mut o = *a;
-            for i in 0..N_STATE {
-                o.x[i] += h * k[i];
-            }
-            o
-        };
-        let (k1, out) = f(s, t_s);
-        let (k2, _) = f(&add(s, &k1, 0.5 * dt_s), t_s + 0.5 * dt_s);
-        let (k3, _) = f(&add(s, &k2, 0.5 * dt_s), t_s + 0.5 * dt_s);
-        let (k4, _) = f(&add(s, &k3, dt_s), t_s + dt_s);
-        for i in 0..N_STATE {
-            s.x[i] += dt_s / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        }
-        s.normalise_quaternion();
+        let (k1, out) = self.derivative(s, t_s, gusts, cmd, stabilizer_rad, alpha_dot_rad_s);
+        self.rk4_step_from(s, &k1, t_s, dt_s, gusts, cmd, stabilizer_rad, alpha_dot_rad_s);
         out
     }
 }

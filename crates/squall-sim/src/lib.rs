@@ -9,4 +9,7 @@
 pub mod aircraft;
 pub mod eom;
 pub mod metrics;
+pub mod pilot;
+pub mod sim;
+pub mod task;
 pub mod trim;

@@ -1,0 +1,688 @@
+//! The executive: one fixed frame of `dt_s`, always in this order —
+//!
+//! 1. **atmosphere**: per-frame gust sources (time-domain M1/M2/MIL models, or a 3-D box
+//!    sampled at the four points) advance once, at the state at the start of the frame;
+//! 2. **sensing**: the first Runge–Kutta stage at the start-of-frame state gives airspeed,
+//!    α, β, loads and the wind terms (one evaluation serves both);
+//! 3. **task and pilot**: the zone logic gives the guidance, the pilot the commands;
+//! 4. **aircraft**: the remaining RK4 stages integrate the equations of motion over the
+//!    frame with the commands and frame gusts held, sampling the continuous wind field
+//!    (mean wind, downbursts, gridded data) at every stage through the four-point model;
+//! 5. **metrics and log**: the frame's sample goes to the accumulators (and, every
+//!    `log_every` frames, to the time history).
+//!
+//! A frame allocates nothing: the time history and the approach samples are reserved for
+//! the run's maximum duration up front. A non-finite or runaway state stops the run with
+//! [`SimError::Diverged`] before anything non-finite is recorded.
+
+use crate::aircraft::{Aircraft, G_M_S2};
+use crate::eom::{Commands, Dynamics, EomForm, FrameGusts, Outputs, State};
+use crate::metrics::{ApproachSample, Fpdp, FpdpWindow, fpdp};
+use crate::pilot::{Instruments, Mode, Pilot, PilotGains, Recovery};
+use crate::task::{Guidance, Lateral, Nav, Task};
+use crate::trim::{Trim, trim};
+use nalgebra::UnitQuaternion;
+use serde::{Deserialize, Serialize};
+use squall::coupling::{AircraftKinematics, FourPointGeometry, FourPointModel, GustRateMethod, GustRates};
+use squall::downburst::hazard::{FFactorAverage, f_factor};
+use squall::field::{Vec3, WindField, WindSample};
+use squall::turbulence::{GustSample, TurbulenceModel};
+
+/// A source of per-frame gusts (module docs, step 1).
+pub trait GustSource: Send {
+    /// Advance by `dt_s` at the aircraft state `kin` (time `t_s`, airspeed, height above
+    /// ground) and return the gusts to hold over the frame.
+    fn step(&mut self, kin: &AircraftKinematics, airspeed_m_s: f64, height_m: f64, t_s: f64, dt_s: f64) -> FrameGusts;
+}
+
+/// A time-domain model (M1, M2, MIL Dryden / von Kármán) as a gust source: u, v, w are
+/// body-axis gusts; p, q are p_G, q_G; the single r is used for both r1_G and r2_G.
+pub struct TimeDomainGusts(pub Box<dyn TurbulenceModel>);
+
+/// Map a time-domain sample to frame gusts.
+pub fn frame_gusts_from(g: &GustSample) -> FrameGusts {
+    FrameGusts {
+        wind_body_m_s: Vec3::new(g.u_m_s, g.v_m_s, g.w_m_s),
+        rates: GustRates { p_g_rad_s: g.p_rad_s, q_g_rad_s: g.q_rad_s, r1_g_rad_s: g.r_rad_s, r2_g_rad_s: g.r_rad_s },
+    }
+}
+
+impl GustSource for TimeDomainGusts {
+    fn step(&mut self, _: &AircraftKinematics, airspeed_m_s: f64, height_m: f64, _: f64, dt_s: f64) -> FrameGusts {
+        frame_gusts_from(&self.0.step(airspeed_m_s, height_m.max(0.0), dt_s))
+    }
+}
+
+impl<F: WindField> GustSource for squall::field3d::BoxGusts<F> {
+    fn step(&mut self, kin: &AircraftKinematics, _: f64, _: f64, t_s: f64, dt_s: f64) -> FrameGusts {
+        let s = squall::field3d::BoxGusts::step(self, kin, t_s, dt_s);
+        FrameGusts {
+            wind_body_m_s: Vec3::from(s.wind_body_m_s),
+            rates: GustRates {
+                p_g_rad_s: s.p_g_rad_s,
+                q_g_rad_s: s.q_g_rad_s,
+                r1_g_rad_s: s.r1_g_rad_s,
+                r2_g_rad_s: s.r2_g_rad_s,
+            },
+        }
+    }
+}
+
+/// The atmosphere of a run.
+pub struct Atmosphere {
+    /// The continuous field sampled at every integrator stage.
+    pub field: Box<dyn WindField>,
+    /// Per-frame gusts, if any.
+    pub gusts: Option<Box<dyn GustSource>>,
+}
+
+/// Run settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimSettings {
+    /// Frame step, s.
+    pub dt_s: f64,
+    /// Longest run, s.
+    pub max_time_s: f64,
+    /// Translational equation form.
+    pub eom_form: EomForm,
+    /// Gust rates by four-point finite differences (the paper's) or the analytic gradient.
+    pub gust_rate_method: GustRateMethod,
+    /// Time-history row every this many frames.
+    pub log_every: usize,
+    /// Approach speed V_A, m/s (the paper's 77).
+    pub approach_speed_m_s: f64,
+    /// FPDP window.
+    pub fpdp_min_glide_slope_height_m: f64,
+    /// FPDPs stop at the go-around.
+    pub fpdp_stop_at_go_around: bool,
+    /// After a recovery begins, the run ends this long after (or 300 m higher), s.
+    pub climb_out_s: f64,
+}
+
+impl Default for SimSettings {
+    fn default() -> Self {
+        Self {
+            dt_s: 0.01,
+            max_time_s: 1200.0,
+            eom_form: EomForm::Inertial,
+            gust_rate_method: GustRateMethod::FourPoint,
+            log_every: 10,
+            approach_speed_m_s: 77.0,
+            fpdp_min_glide_slope_height_m: 30.0,
+            fpdp_stop_at_go_around: true,
+            climb_out_s: 60.0,
+        }
+    }
+}
+
+impl SimSettings {
+    /// Check the fields.
+    pub fn validate(&self) -> squall::error::Result<()> {
+        use squall::error::require_within;
+        require_within("sim.dt_s", self.dt_s, 0.001, 0.05, "within [0.001, 0.05] s (RK4 frame step)")?;
+        require_within("sim.max_time_s", self.max_time_s, 1.0, 7200.0, "within [1, 7200] s")?;
+        require_within("sim.approach_speed_m_s", self.approach_speed_m_s, 50.0, 120.0, "within [50, 120] m/s")?;
+        require_within(
+            "sim.fpdp_min_glide_slope_height_m",
+            self.fpdp_min_glide_slope_height_m,
+            0.0,
+            500.0,
+            "within [0, 500] m",
+        )?;
+        require_within("sim.climb_out_s", self.climb_out_s, 1.0, 600.0, "within [1, 600] s")?;
+        if !(1..=10_000).contains(&self.log_every) {
+            return Err(squall::error::Error::Invalid(format!(
+                "sim.log_every must be within [1, 10000] frames, got {}",
+                self.log_every
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// One row of the time history (field names carry the units; they are the CSV header).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[allow(missing_docs)]
+pub struct Row {
+    pub t_s: f64,
+    pub zone: u8,
+    pub recovery: u8,
+    pub north_m: f64,
+    pub east_m: f64,
+    pub height_m: f64,
+    pub along_m: f64,
+    pub cross_m: f64,
+    pub glide_slope_height_m: f64,
+    pub airspeed_m_s: f64,
+    pub ground_speed_m_s: f64,
+    pub vertical_speed_m_s: f64,
+    pub alpha_deg: f64,
+    pub beta_deg: f64,
+    pub theta_deg: f64,
+    pub phi_deg: f64,
+    pub psi_deg: f64,
+    pub p_deg_s: f64,
+    pub q_deg_s: f64,
+    pub r_deg_s: f64,
+    pub elevator_deg: f64,
+    pub aileron_deg: f64,
+    pub rudder_deg: f64,
+    pub throttle: f64,
+    pub thrust_kn: f64,
+    pub wind_north_m_s: f64,
+    pub wind_east_m_s: f64,
+    pub wind_down_m_s: f64,
+    pub f_factor: f64,
+    pub load_factor_g: f64,
+}
+
+/// Per-zone statistics channels.
+pub const CHANNELS: [&str; 11] = [
+    "elevator_deg",
+    "aileron_deg",
+    "rudder_deg",
+    "throttle",
+    "theta_deg",
+    "phi_deg",
+    "airspeed_m_s",
+    "alpha_deg",
+    "height_error_m",
+    "cross_track_error_m",
+    "load_factor_g",
+];
+
+#[derive(Debug, Clone, Copy, Default)]
+struct Welford {
+    n: u64,
+    mean: f64,
+    m2: f64,
+}
+
+impl Welford {
+    fn push(&mut self, x: f64) {
+        self.n += 1;
+        let d = x - self.mean;
+        self.mean += d / self.n as f64;
+        self.m2 += d * (x - self.mean);
+    }
+    fn sd(&self) -> f64 {
+        if self.n > 1 { (self.m2 / (self.n - 1) as f64).sqrt() } else { 0.0 }
+    }
+}
+
+/// Mean and standard deviation of one channel in one zone.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChannelStats {
+    /// Channel name (with unit).
+    pub channel: String,
+    /// Mean.
+    pub mean: f64,
+    /// Sample standard deviation.
+    pub sd: f64,
+}
+
+/// Statistics of one zone.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ZoneStats {
+    /// Zone 1–7.
+    pub zone: u8,
+    /// Time spent in it, s.
+    pub duration_s: f64,
+    /// Per channel.
+    pub channels: Vec<ChannelStats>,
+}
+
+/// The touchdown.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Touchdown {
+    /// Time, s.
+    pub t_s: f64,
+    /// Distance past the threshold, m.
+    pub along_m: f64,
+    /// Distance right of the centreline, m.
+    pub cross_m: f64,
+    /// Sink rate at contact, m/s (positive down).
+    pub sink_rate_m_s: f64,
+    /// Airspeed at contact, m/s.
+    pub airspeed_m_s: f64,
+    /// Pitch attitude, deg.
+    pub theta_deg: f64,
+    /// Within the touchdown zone of the ILS geometry.
+    pub in_touchdown_zone: bool,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Outcome {
+    /// Main-gear contact on the runway.
+    Landed,
+    /// Ground contact before the runway threshold.
+    GroundContactShort,
+    /// Recovery flown and climbing out.
+    GoAround,
+    /// The time limit.
+    TimeLimit,
+}
+
+/// A run's summary (written as summary JSON).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// How it ended.
+    pub outcome: Outcome,
+    /// Simulated time, s.
+    pub duration_s: f64,
+    /// Frames.
+    pub frames: u64,
+    /// The trim at the start.
+    pub trim_alpha_deg: f64,
+    /// Trim pitch, deg.
+    pub trim_theta_deg: f64,
+    /// Trim thrust, kN.
+    pub trim_thrust_kn: f64,
+    /// Touchdown, if any.
+    pub touchdown: Option<Touchdown>,
+    /// FPDPs (Eqs. 19–22); `null` when a parameter's condition never held.
+    pub gs_plus: Option<f64>,
+    /// GS−.
+    pub gs_minus: Option<f64>,
+    /// V+, m/s.
+    pub v_plus_m_s: Option<f64>,
+    /// V−, m/s.
+    pub v_minus_m_s: Option<f64>,
+    /// FPDP window: minimum glide-slope height, m.
+    pub fpdp_min_glide_slope_height_m: f64,
+    /// Lowest airspeed, m/s.
+    pub min_airspeed_m_s: f64,
+    /// Highest airspeed, m/s.
+    pub max_airspeed_m_s: f64,
+    /// Highest α, deg.
+    pub max_alpha_deg: f64,
+    /// Time with α at or above the stick shaker, s.
+    pub stick_shaker_s: f64,
+    /// Largest deviation below the glide slope while H_G/S ≥ the FPDP window, m.
+    pub max_below_glide_slope_m: f64,
+    /// Largest deviation above it, m.
+    pub max_above_glide_slope_m: f64,
+    /// Largest instantaneous F-factor.
+    pub max_f_factor: f64,
+    /// Largest 1-km average F-factor.
+    pub max_f_factor_1km: f64,
+    /// Recovery start, s.
+    pub recovery_time_s: Option<f64>,
+    /// Per-zone means and SDs.
+    pub zones: Vec<ZoneStats>,
+}
+
+/// Why a run stopped early.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// Bad configuration or impossible trim.
+    #[error("{0}")]
+    Config(#[from] squall::error::Error),
+    /// The state became non-finite or ran away.
+    #[error("the simulation diverged at t = {t_s:.2} s ({what}); nothing after the last finite frame was recorded")]
+    Diverged {
+        /// Time, s.
+        t_s: f64,
+        /// What went wrong.
+        what: String,
+    },
+}
+
+/// A complete run's results.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    /// Summary.
+    pub summary: Summary,
+    /// Time history (every `log_every` frames).
+    pub rows: Vec<Row>,
+}
+
+/// A simulation ready to run.
+pub struct Simulation {
+    aircraft: Aircraft,
+    atmosphere: Atmosphere,
+    four_point: FourPointModel,
+    pilot: Pilot,
+    task: Task,
+    settings: SimSettings,
+    trim: Trim,
+    state: State,
+}
+
+impl Simulation {
+    /// Trim at the task's start and set up. Errors name the scenario key.
+    pub fn new(
+        aircraft: Aircraft,
+        atmosphere: Atmosphere,
+        gains: PilotGains,
+        recovery: Recovery,
+        task: Task,
+        settings: SimSettings,
+    ) -> Result<Self, SimError> {
+        settings.validate()?;
+        let (p0, psi0, v0, gamma0) = task.start();
+        let tr = trim(&aircraft, v0, gamma0, -p0.z)?;
+        let pilot = Pilot::new(
+            gains,
+            recovery,
+            settings.approach_speed_m_s,
+            tr.alpha_rad,
+            tr.throttle,
+            aircraft.data().stick_shaker_alpha_rad,
+            settings.dt_s,
+        )?;
+        let geometry = FourPointGeometry::new(0.0, aircraft.data().span_m / 2.0, aircraft.data().tail_arm_m)?;
+        let four_point = FourPointModel::new(geometry, settings.gust_rate_method);
+        let att = UnitQuaternion::from_euler_angles(0.0, tr.theta_rad, psi0);
+        let v_air_body = Vec3::new(v0 * tr.alpha_rad.cos(), 0.0, v0 * tr.alpha_rad.sin());
+        let c = att.to_rotation_matrix().matrix().transpose();
+        let w_e = atmosphere.field.sample(p0, 0.0).wind_ned_m_s;
+        let vel = match settings.eom_form {
+            EomForm::Inertial => v_air_body + c * w_e,
+            _ => v_air_body,
+        };
+        let state = State::new(p0, vel, att, Vec3::zeros(), [0.0; 3], [tr.thrust_per_engine_n; 4]);
+        Ok(Self { aircraft, atmosphere, four_point, pilot, task, settings, trim: tr, state })
+    }
+
+    /// The trim at the start.
+    pub fn trim(&self) -> &Trim {
+        &self.trim
+    }
+
+    /// Fly the task to its end.
+    pub fn run(mut self) -> Result<RunResult, SimError> {
+        let st = self.settings;
+        let dt = st.dt_s;
+        let max_frames = (st.max_time_s / dt).ceil() as u64;
+        let mut rows = Vec::with_capacity((max_frames as usize) / st.log_every + 2);
+        let mut approach = Vec::with_capacity(max_frames as usize + 2);
+        let mut zones = [[Welford::default(); CHANNELS.len()]; 7];
+        let mut zone_time = [0.0f64; 7];
+        let mut f_avg = FFactorAverage::new();
+        let (mut min_v, mut max_v, mut max_alpha, mut shaker) =
+            (f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY, 0.0);
+        let (mut max_below, mut max_above, mut max_f, mut max_f1) =
+            (0.0f64, 0.0f64, f64::NEG_INFINITY, f64::NEG_INFINITY);
+        let mut gusts = FrameGusts::default();
+        let mut cmd = Commands { throttle: self.trim.throttle, ..Default::default() };
+        let mut prev_alpha = self.trim.alpha_rad;
+        let mut alpha_dot = 0.0;
+        let mut t = 0.0;
+        let mut frame: u64 = 0;
+        let mut prev_gear: Option<(f64, f64, Vec3, f64, f64, f64)> = None;
+        let ils = *self.task.ils();
+        let stab = self.trim.stabilizer_rad;
+        let mut outcome = Outcome::TimeLimit;
+        let mut touchdown = None;
+        let mut last_out: Option<Outputs> = None;
+        loop {
+            let dynamics = Dynamics {
+                aircraft: &self.aircraft,
+                field: self.atmosphere.field.as_ref(),
+                four_point: &self.four_point,
+                form: st.eom_form,
+            };
+            let c = self.state.dcm_ned_to_body();
+            let pos = self.state.position_ned_m();
+            // 1. atmosphere
+            if let Some(src) = self.atmosphere.gusts.as_mut() {
+                let v_ned = last_out
+                    .map(|o| o.velocity_ned_m_s)
+                    .unwrap_or_else(|| c.transpose() * self.state.velocity_body_m_s());
+                let kin = AircraftKinematics {
+                    position_ned_m: pos,
+                    velocity_ned_m_s: v_ned,
+                    dcm_ned_to_body: c,
+                    body_rates_rad_s: self.state.body_rates_rad_s(),
+                };
+                let airspeed = last_out.map(|o| o.airspeed_m_s).unwrap_or(self.trim.airspeed_m_s);
+                let new = src.step(&kin, airspeed, -pos.z, t, dt);
+                if st.eom_form != EomForm::Inertial {
+                    let v = self.state.velocity_body_m_s() - (new.wind_body_m_s - gusts.wind_body_m_s);
+                    self.state.set_velocity_body_m_s(v);
+                }
+                gusts = new;
+            }
+            // 2. sensing (first RK stage)
+            let (mut k1, out) = dynamics.derivative(&self.state, t, &gusts, &cmd, stab, alpha_dot);
+            if frame > 0 {
+                alpha_dot = (out.alpha_rad - prev_alpha) / dt;
+            }
+            prev_alpha = out.alpha_rad;
+            let euler = squall::frames::euler_from_dcm_ned_to_body(&c);
+            let (along, cross) = ils.along_cross_m(&pos);
+            let v_e = out.velocity_ned_m_s;
+            let (sh, ch) = ils.runway_heading_rad.sin_cos();
+            let along_speed = v_e.x * ch + v_e.y * sh;
+            let cross_rate = -v_e.x * sh + v_e.y * ch;
+            let height = -pos.z;
+            let d = &out.disturbance;
+            let sample = WindSample {
+                wind_ned_m_s: d.wind_ned_m_s,
+                gradient_ned_per_s: squall::field::Mat3::zeros(),
+                time_rate_ned_m_s2: d.wind_rate_ned_m_s2,
+            };
+            let ff = f_factor(&sample, &v_e, out.airspeed_m_s);
+            let rates = self.state.body_rates_rad_s();
+            // 3. task and pilot
+            let nav = Nav {
+                along_m: along,
+                cross_m: cross,
+                height_m: height,
+                along_speed_m_s: along_speed,
+                relative_heading_rad: wrap(euler.psi_rad - ils.runway_heading_rad),
+            };
+            let guidance: Guidance = self.task.guidance(&nav, dt);
+            let ins = Instruments {
+                t_s: t,
+                airspeed_m_s: out.airspeed_m_s,
+                alpha_rad: out.alpha_rad,
+                theta_rad: euler.theta_rad,
+                phi_rad: euler.phi_rad,
+                psi_rad: euler.psi_rad,
+                track_rad: v_e.y.atan2(v_e.x),
+                rates_rad_s: [rates.x, rates.y, rates.z],
+                height_m: height,
+                gear_height_m: out.gear_height_m,
+                vertical_speed_m_s: -v_e.z,
+                along_m: along,
+                cross_m: cross,
+                cross_rate_m_s: cross_rate,
+                runway_heading_rad: ils.runway_heading_rad,
+                glide_slope_rad: ils.glide_slope_rad,
+                aim_point_m: ils.aim_point_m,
+                f_factor: ff,
+            };
+            cmd = self.pilot.step(&ins, &guidance, dt);
+            dynamics.command_rates(&self.state, &cmd, &mut k1);
+            // 5. metrics and log (for the start-of-frame state)
+            let h_gs = ils.glide_slope_height_m(along);
+            let recovery = self.pilot.mode() == Mode::Recovery;
+            let surf = self.state.surfaces_rad();
+            let nz = -out.loads.force_body_n.z / (self.aircraft.data().mass_kg * G_M_S2);
+            let zi = (guidance.zone.clamp(1, 7) - 1) as usize;
+            let h_err = guidance.vertical.height_m - height;
+            let cross_err = match guidance.lateral {
+                Lateral::Course { offset_m } => cross - offset_m,
+                Lateral::Heading(_) => 0.0,
+            };
+            let vals = [
+                surf[0].to_degrees(),
+                surf[1].to_degrees(),
+                surf[2].to_degrees(),
+                cmd.throttle,
+                euler.theta_rad.to_degrees(),
+                euler.phi_rad.to_degrees(),
+                out.airspeed_m_s,
+                out.alpha_rad.to_degrees(),
+                h_err,
+                cross_err,
+                nz,
+            ];
+            if !recovery {
+                for (w, v) in zones[zi].iter_mut().zip(vals) {
+                    w.push(v);
+                }
+                zone_time[zi] += dt;
+            }
+            min_v = min_v.min(out.airspeed_m_s);
+            max_v = max_v.max(out.airspeed_m_s);
+            max_alpha = max_alpha.max(out.alpha_rad);
+            if out.alpha_rad >= self.aircraft.data().stick_shaker_alpha_rad {
+                shaker += dt;
+            }
+            if guidance.vertical.glide_slope && h_gs >= st.fpdp_min_glide_slope_height_m && !recovery {
+                max_below = max_below.max(h_gs - height);
+                max_above = max_above.max(height - h_gs);
+            }
+            max_f = max_f.max(ff);
+            max_f1 = max_f1.max(f_avg.push(ff, v_e.norm() * dt));
+            if guidance.vertical.glide_slope {
+                approach.push(ApproachSample {
+                    t_s: t,
+                    height_m: height,
+                    glide_slope_height_m: h_gs,
+                    airspeed_m_s: out.airspeed_m_s,
+                    go_around: recovery,
+                });
+            }
+            if frame.is_multiple_of(st.log_every as u64) {
+                let w = out.wind_ned_m_s;
+                rows.push(Row {
+                    t_s: t,
+                    zone: guidance.zone,
+                    recovery: recovery as u8,
+                    north_m: pos.x,
+                    east_m: pos.y,
+                    height_m: height,
+                    along_m: along,
+                    cross_m: cross,
+                    glide_slope_height_m: h_gs,
+                    airspeed_m_s: out.airspeed_m_s,
+                    ground_speed_m_s: Vec3::new(v_e.x, v_e.y, 0.0).norm(),
+                    vertical_speed_m_s: -v_e.z,
+                    alpha_deg: out.alpha_rad.to_degrees(),
+                    beta_deg: out.beta_rad.to_degrees(),
+                    theta_deg: euler.theta_rad.to_degrees(),
+                    phi_deg: euler.phi_rad.to_degrees(),
+                    psi_deg: euler.psi_rad.to_degrees(),
+                    p_deg_s: rates.x.to_degrees(),
+                    q_deg_s: rates.y.to_degrees(),
+                    r_deg_s: rates.z.to_degrees(),
+                    elevator_deg: surf[0].to_degrees(),
+                    aileron_deg: surf[1].to_degrees(),
+                    rudder_deg: surf[2].to_degrees(),
+                    throttle: cmd.throttle,
+                    thrust_kn: out.loads.thrust_n / 1e3,
+                    wind_north_m_s: w.x,
+                    wind_east_m_s: w.y,
+                    wind_down_m_s: w.z,
+                    f_factor: ff,
+                    load_factor_g: nz,
+                });
+            }
+            // termination checks on the start-of-frame state
+            if out.gear_height_m <= 0.0 && -v_e.z <= 0.0 && frame > 0 {
+                // interpolate the contact between the previous frame and this one
+                let (t0, g0, p0, sink0, v0, th0) =
+                    prev_gear.unwrap_or((t, out.gear_height_m, pos, -v_e.z, out.airspeed_m_s, 0.0));
+                let f = if g0 - out.gear_height_m > 1e-12 { g0 / (g0 - out.gear_height_m) } else { 1.0 };
+                let pc = p0 + (pos - p0) * f;
+                let (a, cr) = ils.along_cross_m(&pc);
+                let sink = -(sink0 + (-v_e.z - sink0) * f);
+                touchdown = Some(Touchdown {
+                    t_s: t0 + (t - t0) * f,
+                    along_m: a,
+                    cross_m: cr,
+                    sink_rate_m_s: sink,
+                    airspeed_m_s: v0 + (out.airspeed_m_s - v0) * f,
+                    theta_deg: th0 + (euler.theta_rad.to_degrees() - th0) * f,
+                    in_touchdown_zone: a >= ils.touchdown_zone_start_m
+                        && a <= ils.touchdown_zone_end_m
+                        && cr.abs() < 30.0,
+                });
+                outcome = if a >= 0.0 { Outcome::Landed } else { Outcome::GroundContactShort };
+                break;
+            }
+            if let Some(tr) = self.pilot.recovery_time_s()
+                && t - tr >= st.climb_out_s
+            {
+                outcome = Outcome::GoAround;
+                break;
+            }
+            if frame >= max_frames {
+                break;
+            }
+            prev_gear = Some((t, out.gear_height_m, pos, -v_e.z, out.airspeed_m_s, euler.theta_rad.to_degrees()));
+            // 4. aircraft
+            dynamics.rk4_step_from(&mut self.state, &k1, t, dt, &gusts, &cmd, stab, alpha_dot);
+            t += dt;
+            frame += 1;
+            if !self.state.is_finite() {
+                return Err(SimError::Diverged { t_s: t, what: "a state variable became non-finite".into() });
+            }
+            let v = self.state.velocity_body_m_s().norm();
+            if !(v < 400.0) || self.state.body_rates_rad_s().amax() > 5.0 {
+                return Err(SimError::Diverged {
+                    t_s: t,
+                    what: format!(
+                        "runaway state: body speed {v:.1} m/s, largest body rate {:.2} rad/s",
+                        self.state.body_rates_rad_s().amax()
+                    ),
+                });
+            }
+            last_out = Some(out);
+        }
+        let window = FpdpWindow {
+            min_glide_slope_height_m: st.fpdp_min_glide_slope_height_m,
+            stop_at_go_around: st.fpdp_stop_at_go_around,
+        };
+        let f: Fpdp = fpdp(&approach, st.approach_speed_m_s, window);
+        let zones = (0..7)
+            .filter(|&i| zone_time[i] > 0.0)
+            .map(|i| ZoneStats {
+                zone: i as u8 + 1,
+                duration_s: zone_time[i],
+                channels: CHANNELS
+                    .iter()
+                    .zip(zones[i].iter())
+                    .map(|(n, w)| ChannelStats { channel: (*n).to_string(), mean: w.mean, sd: w.sd() })
+                    .collect(),
+            })
+            .collect();
+        let summary = Summary {
+            outcome,
+            duration_s: t,
+            frames: frame,
+            trim_alpha_deg: self.trim.alpha_rad.to_degrees(),
+            trim_theta_deg: self.trim.theta_rad.to_degrees(),
+            trim_thrust_kn: self.trim.thrust_total_n / 1e3,
+            touchdown,
+            gs_plus: f.gs_plus,
+            gs_minus: f.gs_minus,
+            v_plus_m_s: f.v_plus_m_s,
+            v_minus_m_s: f.v_minus_m_s,
+            fpdp_min_glide_slope_height_m: st.fpdp_min_glide_slope_height_m,
+            min_airspeed_m_s: min_v,
+            max_airspeed_m_s: max_v,
+            max_alpha_deg: max_alpha.to_degrees(),
+            stick_shaker_s: shaker,
+            max_below_glide_slope_m: max_below,
+            max_above_glide_slope_m: max_above,
+            max_f_factor: max_f,
+            max_f_factor_1km: max_f1,
+            recovery_time_s: self.pilot.recovery_time_s(),
+            zones,
+        };
+        Ok(RunResult { summary, rows })
+    }
+}
+
+fn wrap(a: f64) -> f64 {
+    let t = std::f64::consts::TAU;
+    a - t * ((a + std::f64::consts::PI) / t).floor()
+}

@@ -1,0 +1,178 @@
+//! End-to-end flight tests (issue 6 "must show"): trim holding, drift with the air mass,
+//! the Eq. 5 trap, the no-shear landing, and the paper's downburst sequence with the
+//! recovery law.
+
+use nalgebra::UnitQuaternion;
+use squall::coupling::{FourPointGeometry, FourPointModel, GustRateMethod};
+use squall::downburst::{CoreModel, DownburstCell, VortexRing};
+use squall::field::{Calm, SteadyWind, Vec3, WindField};
+use squall_sim::aircraft::{Aircraft, AircraftData};
+use squall_sim::eom::{Commands, Dynamics, EomForm, FrameGusts, State};
+use squall_sim::pilot::{PilotGains, Recovery, Trigger};
+use squall_sim::sim::{Atmosphere, Outcome, RunResult, SimSettings, Simulation};
+use squall_sim::task::{IlsGeometry, Task, TaskKind};
+use squall_sim::trim::trim;
+
+fn aircraft() -> Aircraft {
+    Aircraft::new(AircraftData::default()).unwrap()
+}
+
+/// Fly `seconds` with the controls frozen at the −3° trim from 500 m, in `field`, returning
+/// the position and air-relative velocity (body) every second.
+fn frozen(field: &dyn WindField, form: EomForm, seconds: usize) -> Vec<(Vec3, Vec3)> {
+    let ac = aircraft();
+    let tr = trim(&ac, 77.0, -3f64.to_radians(), 500.0).unwrap();
+    let att = UnitQuaternion::from_euler_angles(0.0, tr.theta_rad, 0.3);
+    let v_air = Vec3::new(77.0 * tr.alpha_rad.cos(), 0.0, 77.0 * tr.alpha_rad.sin());
+    let p0 = Vec3::new(0.0, 0.0, -500.0);
+    let c = att.to_rotation_matrix().matrix().transpose();
+    let w = field.sample(p0, 0.0).wind_ned_m_s;
+    let vel = if form == EomForm::Inertial { v_air + c * w } else { v_air };
+    let mut s = State::new(p0, vel, att, Vec3::zeros(), [0.0; 3], [tr.thrust_per_engine_n; 4]);
+    let fp = FourPointModel::new(FourPointGeometry::boeing_747(), GustRateMethod::FourPoint);
+    let dynamics = Dynamics { aircraft: &ac, field, four_point: &fp, form };
+    let cmd = Commands { throttle: tr.throttle, ..Default::default() };
+    let dt = 0.01;
+    let mut out = Vec::new();
+    for k in 0..seconds * 100 {
+        let o = dynamics.rk4_step(&mut s, k as f64 * dt, dt, &FrameGusts::default(), &cmd, tr.stabilizer_rad, 0.0);
+        if k % 100 == 0 {
+            out.push((s.position_ned_m(), o.v_air_body_m_s));
+        }
+    }
+    out
+}
+
+#[test]
+fn frozen_controls_hold_the_trimmed_glide_path() {
+    // 60 s at the trim with the controls frozen: the flight path may drift only by the
+    // slow phugoid and the density change with height (≈ 1.8 % over the 240 m descent).
+    let h = frozen(&Calm, EomForm::Inertial, 61);
+    let (p0, v0) = h[0];
+    let (p60, v60) = h[60];
+    let dist = ((p60.x - p0.x).powi(2) + (p60.y - p0.y).powi(2)).sqrt();
+    let descent = p60.z - p0.z;
+    let gamma = (descent / dist).atan().to_degrees();
+    assert!((gamma - 3.0).abs() < 0.25, "mean flight-path angle over 60 s {gamma}°");
+    assert!((v60.norm() - v0.norm()).abs() < 1.5, "airspeed drift {} m/s", v60.norm() - v0.norm());
+}
+
+#[test]
+fn steady_wind_carries_the_aircraft_with_the_air_mass() {
+    // In a uniform steady wind the motion relative to the air is identical to still air
+    // and the ground track is displaced by W t exactly (both EOM forms).
+    let w = Vec3::new(-8.0, 6.0, 0.0);
+    let wind = SteadyWind::new(w);
+    for form in [EomForm::Inertial, EomForm::Eq5] {
+        let calm = frozen(&Calm, form, 30);
+        let windy = frozen(&wind, form, 30);
+        for (k, ((pc, vc), (pw, vw))) in calm.iter().zip(&windy).enumerate() {
+            let t = k as f64 + 0.01; // positions are recorded after step k·100
+            let expected = pc + w * t;
+            assert!((pw - expected).norm() < 1e-6, "{form:?} t={t}: position off by {}", (pw - expected).norm());
+            assert!((vw - vc).norm() < 1e-9, "{form:?} t={t}: air velocity differs by {}", (vw - vc).norm());
+        }
+    }
+}
+
+fn ring_cell(gamma: f64) -> DownburstCell {
+    // A strong single ring (with its ground image) centred 3.5 km before the threshold:
+    // R = 1000 m, h = 500 m, Rankine core 200 m.
+    let ring = VortexRing::new(1000.0, 500.0, gamma, CoreModel::Rankine, 200.0).unwrap();
+    DownburstCell::new(vec![ring], [-3500.0, 0.0]).unwrap()
+}
+
+fn approach(field: Box<dyn WindField>, form: EomForm, trigger: Trigger) -> RunResult {
+    let task = Task::new(TaskKind::Approach { start_distance_m: 9000.0 }, IlsGeometry::default(), 77.0).unwrap();
+    let settings = SimSettings { eom_form: form, log_every: 10, ..Default::default() };
+    let recovery = Recovery { trigger, ..Default::default() };
+    let sim = Simulation::new(
+        aircraft(),
+        Atmosphere { field, gusts: None },
+        PilotGains::pilot_like(),
+        recovery,
+        task,
+        settings,
+    )
+    .unwrap();
+    sim.run().unwrap()
+}
+
+#[test]
+fn eq5_with_body_component_rate_equals_inertial_integration_and_the_trap_does_not() {
+    // Through a strong downburst, with the pilot flying: Eq. 5 with Ẇ_B the rate of the
+    // body components reproduces the run that integrates inertial velocity (no wind rate
+    // at all); Eq. 5 with the earth-frame rate (the aircraft-747.md §0.5 pitfall) does not.
+    let a = approach(Box::new(ring_cell(25_000.0)), EomForm::Inertial, Trigger::Never);
+    let b = approach(Box::new(ring_cell(25_000.0)), EomForm::Eq5, Trigger::Never);
+    let c = approach(Box::new(ring_cell(25_000.0)), EomForm::Eq5MisusedEarthRate, Trigger::Never);
+    let n = a.rows.len().min(b.rows.len()).min(c.rows.len()) - 1;
+    let (mut dh_ok, mut dv_ok, mut dh_bad) = (0.0f64, 0.0f64, 0.0f64);
+    for k in 0..n {
+        dh_ok = dh_ok.max((a.rows[k].height_m - b.rows[k].height_m).abs());
+        dv_ok = dv_ok.max((a.rows[k].airspeed_m_s - b.rows[k].airspeed_m_s).abs());
+        dh_bad = dh_bad.max((a.rows[k].height_m - c.rows[k].height_m).abs());
+    }
+    assert!(dh_ok < 0.01 && dv_ok < 0.001, "correct forms differ: {dh_ok} m, {dv_ok} m/s");
+    assert!(dh_bad > 100.0 * dh_ok.max(1e-4), "the misused earth rate should differ visibly: {dh_bad} m");
+}
+
+#[test]
+fn no_shear_approach_lands_in_the_touchdown_zone() {
+    let r = approach(Box::new(Calm), EomForm::Inertial, Trigger::Rule);
+    let s = &r.summary;
+    assert_eq!(s.outcome, Outcome::Landed, "{s:?}");
+    let td = s.touchdown.unwrap();
+    assert!(td.in_touchdown_zone, "touchdown {} m past the threshold", td.along_m);
+    // a firm but normal landing: 0.3–3 m/s (the 747 gear limit is 10 ft/s ≈ 3 m/s)
+    assert!(td.sink_rate_m_s > 0.3 && td.sink_rate_m_s < 3.0, "sink rate {}", td.sink_rate_m_s);
+    assert!(s.max_below_glide_slope_m < 1.0 && s.max_above_glide_slope_m < 1.0, "{s:?}");
+    assert_eq!(s.recovery_time_s, None);
+}
+
+#[test]
+fn downburst_gives_the_papers_sequence_and_the_recovery_climbs_away() {
+    // Without recovery: headwind first (airspeed gain, balloon above the glide slope), then
+    // downdraft and tailwind (airspeed loss, below the glide slope).
+    let r = approach(Box::new(ring_cell(25_000.0)), EomForm::Inertial, Trigger::Never);
+    let rows = &r.rows;
+    // the encounter: until the aircraft leaves the ring's downwind edge (centre + R); after
+    // it the pilot's recovery from the tailwind makes a second, unrelated balloon
+    let window = |row: &&squall_sim::sim::Row| row.glide_slope_height_m >= 30.0 && row.along_m <= -3500.0 + 1000.0;
+    let (mut t_vmax, mut vmax, mut t_vmin, mut vmin) = (0.0, f64::MIN, 0.0, f64::MAX);
+    let (mut t_above, mut above, mut t_below, mut below) = (0.0, f64::MIN, 0.0, f64::MIN);
+    for row in rows.iter().filter(window) {
+        if row.airspeed_m_s > vmax {
+            (t_vmax, vmax) = (row.t_s, row.airspeed_m_s);
+        }
+        if row.airspeed_m_s < vmin {
+            (t_vmin, vmin) = (row.t_s, row.airspeed_m_s);
+        }
+        let dev = row.height_m - row.glide_slope_height_m;
+        if dev > above {
+            (t_above, above) = (row.t_s, dev);
+        }
+        if -dev > below {
+            (t_below, below) = (row.t_s, -dev);
+        }
+    }
+    let s = &r.summary;
+    assert!(vmax > 77.0 + 5.0 && vmin < 77.0 - 5.0, "airspeed {vmin}…{vmax}");
+    assert!(t_vmax < t_vmin, "gain ({t_vmax} s) before loss ({t_vmin} s)");
+    assert!(above > 5.0 && below > 5.0, "balloon {above} m, sink {below} m");
+    assert!(t_above < t_below, "above ({t_above} s) before below ({t_below} s)");
+    assert!(s.gs_plus.unwrap() > 1.0 && s.gs_minus.unwrap() < 1.0 && s.v_minus_m_s.unwrap() < 0.0, "{s:?}");
+    assert!(s.max_f_factor_1km > 0.1, "a hazardous shear: 1-km F {}", s.max_f_factor_1km);
+
+    // With the recovery law: it triggers, reaches full thrust, and climbs away.
+    let g = approach(Box::new(ring_cell(25_000.0)), EomForm::Inertial, Trigger::Rule);
+    let gs = &g.summary;
+    assert_eq!(gs.outcome, Outcome::GoAround, "{gs:?}");
+    let t0 = gs.recovery_time_s.unwrap();
+    let at = |t: f64| g.rows.iter().find(|r| r.t_s >= t).unwrap();
+    let h0 = at(t0).height_m;
+    let last = g.rows.last().unwrap();
+    assert!(last.height_m > h0 + 50.0, "climb-out: {h0} m at the trigger, {} m at the end", last.height_m);
+    assert!(g.rows.iter().filter(|r| r.t_s > t0 + 10.0).all(|r| r.throttle > 0.99), "full thrust held");
+    assert!(gs.max_alpha_deg < AircraftData::default().stall_alpha_rad.to_degrees(), "no stall: {gs:?}");
+}
