@@ -29,17 +29,79 @@ pub enum Command {
     /// Sample, draw or fit downburst models.
     #[command(subcommand)]
     Downburst(DownburstCommand),
-    /// Fly one scenario.
-    Run(StubArgs),
-    /// Fly many scenarios and seeds.
-    Campaign(StubArgs),
-    /// Run the paper's study on the built-in scenarios and write a report.
-    Demo(StubArgs),
+    /// Fly one scenario (TOML) and write its time history, summary and plots.
+    Run(RunArgs),
+    /// Fly many scenarios and seeds in parallel, in shards, and merge shards.
+    #[command(subcommand)]
+    Campaign(CampaignCommand),
+    /// Run the paper's study on the built-in scenarios and write DIR/report.md.
+    Demo(DemoArgs),
     /// Evaluation statistics: ANOVA, paired comparisons, Latin squares.
     #[command(subcommand)]
     Stats(StatsCommand),
     /// Write the verification report (every model against its theory).
     Verify(StubArgs),
+}
+
+/// `squall run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Scenario file (TOML; see scenarios/ for examples).
+    pub scenario: std::path::PathBuf,
+    /// Output directory (created): history.csv, summary.json, approach.png, wind.png.
+    #[arg(long)]
+    pub out: std::path::PathBuf,
+}
+
+/// `squall campaign …`.
+#[derive(Debug, Subcommand)]
+pub enum CampaignCommand {
+    /// Fly a campaign file's scenarios × seeds (or one shard of them) and write the results
+    /// as JSON.
+    Run(CampaignRunArgs),
+    /// Merge shard files of one campaign into one results file.
+    Merge(CampaignMergeArgs),
+}
+
+/// `squall campaign run`.
+#[derive(Debug, Args)]
+pub struct CampaignRunArgs {
+    /// Campaign file (TOML: name, scenarios = [...], seeds = { first, count }).
+    pub campaign: std::path::PathBuf,
+    /// Results file (JSON).
+    #[arg(long)]
+    pub out: std::path::PathBuf,
+    /// Run only shard I of N (1-based), e.g. 2/8 for the second of eight batch jobs.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Worker threads (0 = all cores).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+}
+
+/// `squall campaign merge`.
+#[derive(Debug, Args)]
+pub struct CampaignMergeArgs {
+    /// Shard files written by `squall campaign run --shard`.
+    #[arg(required = true)]
+    pub shards: Vec<std::path::PathBuf>,
+    /// Merged results file (JSON).
+    #[arg(long)]
+    pub out: std::path::PathBuf,
+}
+
+/// `squall demo`.
+#[derive(Debug, Args)]
+pub struct DemoArgs {
+    /// Output directory (created): report.md, plots, campaign results, the scenarios used.
+    #[arg(long, default_value = "squall-demo")]
+    pub out: std::path::PathBuf,
+    /// Pilots (seeds) per scenario, 1–50.
+    #[arg(long, default_value_t = 6)]
+    pub pilots: u64,
+    /// Worker threads (0 = all cores).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
 }
 
 /// `squall stats …`.

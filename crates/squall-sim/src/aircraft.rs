@@ -107,7 +107,7 @@ pub fn ground_effect_factors(gear_height_m: f64) -> (f64, f64) {
 /// Roskam Airplane J, flight condition 1 "power approach" derivatives (per rad; stability
 /// axes; aircraft-747.md §1.4), with the CDα/CDu swap of one transcription resolved.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 #[allow(missing_docs)]
 pub struct Derivatives {
     pub cl_q: f64,

@@ -7,9 +7,11 @@
 #![forbid(unsafe_code)]
 
 pub mod aircraft;
+pub mod campaign;
 pub mod eom;
 pub mod metrics;
 pub mod pilot;
+pub mod scenario;
 pub mod sim;
 pub mod task;
 pub mod trim;

@@ -3,6 +3,7 @@
 mod boxcmd;
 mod downburst;
 mod profile;
+mod sim;
 mod stats;
 mod turbulence;
 
@@ -16,9 +17,9 @@ pub fn run(cli: &Cli) -> CliResult {
         Command::Turbulence(a) => turbulence::run(a, cli.seed.unwrap_or(1)),
         Command::Box_(a) => boxcmd::run(a, cli.seed.unwrap_or(1)),
         Command::Downburst(c) => downburst::run(c),
-        Command::Run(_) => not_yet("run", 6),
-        Command::Campaign(_) => not_yet("campaign", 6),
-        Command::Demo(_) => not_yet("demo", 6),
+        Command::Run(a) => sim::run(a, cli.seed),
+        Command::Campaign(c) => sim::campaign(c),
+        Command::Demo(a) => sim::demo(a),
         Command::Stats(c) => stats::run(c, cli),
         Command::Verify(_) => not_yet("verify", 3),
     }

@@ -1,0 +1,432 @@
+//! `squall run`, `squall campaign run|merge` and `squall demo`: the flight simulation of
+//! squall-sim driven from scenario files.
+
+use crate::args::{CampaignCommand, DemoArgs, RunArgs};
+use crate::error::{CliError, CliResult, fail};
+use crate::plot::{Panel, Series, Style, draw};
+use squall_sim::campaign::{Campaign, Shard, ShardResult, merge};
+use squall_sim::scenario::{Scenario, load, parse};
+use squall_sim::sim::{Row, RunResult, Summary};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+fn werr(p: &Path, e: impl std::fmt::Display) -> CliError {
+    CliError(format!("cannot write {}: {e}", p.display()))
+}
+
+fn create_dir(dir: &Path) -> CliResult {
+    std::fs::create_dir_all(dir).map_err(|e| CliError(format!("cannot create directory {}: {e}", dir.display())))
+}
+
+/// Write the time history with units in the header.
+fn write_history(path: &Path, rows: &[Row]) -> CliResult {
+    let mut w = csv::Writer::from_path(path).map_err(|e| werr(path, e))?;
+    for r in rows {
+        w.serialize(r).map_err(|e| werr(path, e))?;
+    }
+    w.flush().map_err(|e| werr(path, e))
+}
+
+fn series(rows: &[Row], label: &str, style: usize, x: impl Fn(&Row) -> f64, y: impl Fn(&Row) -> f64) -> Series {
+    Series {
+        label: label.to_string(),
+        x: rows.iter().map(&x).collect(),
+        y: rows.iter().map(&y).collect(),
+        style: Style::Line(style),
+    }
+}
+
+fn panel(title: &str, x: &str, y: &str, series: Vec<Series>) -> Panel {
+    Panel { title: title.into(), x_label: x.into(), y_label: y.into(), series, log_x: false, log_y: false }
+}
+
+fn plot_run(dir: &Path, name: &str, r: &RunResult) -> CliResult {
+    let rows = &r.rows;
+    let t = |r: &Row| r.t_s;
+    let traj = panel(
+        "trajectory vs glide slope",
+        "distance from threshold (m)",
+        "height (m)",
+        vec![
+            series(rows, "aircraft", 0, |r| r.along_m, |r| r.height_m),
+            Series {
+                style: Style::Theory,
+                ..series(rows, "glide slope", 1, |r| r.along_m, |r| r.glide_slope_height_m)
+            },
+        ],
+    );
+    let speed = panel("airspeed", "t (s)", "m/s", vec![series(rows, "airspeed", 0, t, |r| r.airspeed_m_s)]);
+    let alpha = panel(
+        "angle of attack and pitch",
+        "t (s)",
+        "deg",
+        vec![series(rows, "alpha", 0, t, |r| r.alpha_deg), series(rows, "theta", 1, t, |r| r.theta_deg)],
+    );
+    let thrust = panel("thrust", "t (s)", "kN", vec![series(rows, "total thrust", 0, t, |r| r.thrust_kn)]);
+    draw(&dir.join("approach.png"), &format!("{name}: approach"), &[traj, speed, alpha, thrust], 2)?;
+    let wind = panel(
+        "wind at the c.g. (F_E)",
+        "t (s)",
+        "m/s",
+        vec![
+            series(rows, "north", 0, t, |r| r.wind_north_m_s),
+            series(rows, "east", 1, t, |r| r.wind_east_m_s),
+            series(rows, "down", 2, t, |r| r.wind_down_m_s),
+        ],
+    );
+    let ff = panel("F-factor", "t (s)", "-", vec![series(rows, "F", 0, t, |r| r.f_factor)]);
+    draw(&dir.join("wind.png"), &format!("{name}: wind"), &[wind, ff], 2)
+}
+
+/// `squall run`.
+pub fn run(a: &RunArgs, seed: Option<u64>) -> CliResult {
+    let sc = load(&a.scenario)?;
+    let seed = seed.unwrap_or(sc.seed);
+    let base = a.scenario.parent().unwrap_or(Path::new(".")).to_path_buf();
+    let sim = sc.build(seed, &base).map_err(|e| CliError(format!("{}: {e}", a.scenario.display())))?;
+    let r = sim.run().map_err(|e| CliError(format!("{}: {e}", a.scenario.display())))?;
+    create_dir(&a.out)?;
+    write_history(&a.out.join("history.csv"), &r.rows)?;
+    let sp = a.out.join("summary.json");
+    let json = serde_json::to_string_pretty(&r.summary).map_err(|e| werr(&sp, e))?;
+    std::fs::write(&sp, json).map_err(|e| werr(&sp, e))?;
+    plot_run(&a.out, &sc.name, &r)?;
+    println!("{}", one_line(&sc.name, seed, &r.summary));
+    println!("wrote {}/history.csv, summary.json, approach.png, wind.png", a.out.display());
+    Ok(())
+}
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map(|x| format!("{x:.digits$}")).unwrap_or_else(|| "–".into())
+}
+
+fn one_line(name: &str, seed: u64, s: &Summary) -> String {
+    let td = s
+        .touchdown
+        .map(|t| format!(", touchdown {:.0} m past the threshold at {:.2} m/s", t.along_m, t.sink_rate_m_s))
+        .unwrap_or_default();
+    format!(
+        "{name} (seed {seed}): {:?} after {:.1} s{td}; GS+ {} GS− {} V+ {} V− {} m/s; min airspeed {:.1} m/s, max α {:.1}°, max 1-km F {:.3}",
+        s.outcome,
+        s.duration_s,
+        opt(s.gs_plus, 3),
+        opt(s.gs_minus, 3),
+        opt(s.v_plus_m_s, 2),
+        opt(s.v_minus_m_s, 2),
+        s.min_airspeed_m_s,
+        s.max_alpha_deg,
+        s.max_f_factor_1km
+    )
+}
+
+fn progress_bar(n: u64, msg: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(n);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} runs ({elapsed})")
+            .expect("valid template"),
+    );
+    bar.set_message(msg.to_string());
+    bar
+}
+
+fn write_json(path: &Path, r: &ShardResult) -> CliResult {
+    let json = serde_json::to_string_pretty(r).map_err(|e| werr(path, e))?;
+    std::fs::write(path, json).map_err(|e| werr(path, e))
+}
+
+/// `squall campaign …`.
+pub fn campaign(c: &CampaignCommand) -> CliResult {
+    match c {
+        CampaignCommand::Run(a) => {
+            let camp = Campaign::load(&a.campaign)?;
+            let shard = match &a.shard {
+                Some(s) => Shard::parse(s)?,
+                None => Shard::ALL,
+            };
+            let n = (0..camp.len()).filter(|i| i % shard.count as usize == (shard.index - 1) as usize).count();
+            let bar = progress_bar(n as u64, &camp.name);
+            let r = camp.run_shard(shard, a.threads, &|| bar.inc(1))?;
+            bar.finish_and_clear();
+            write_json(&a.out, &r)?;
+            let failed = r.runs.iter().filter(|x| x.result.is_err()).count();
+            println!(
+                "{}: shard {}/{} — {} runs, {} failed; wrote {}",
+                camp.name,
+                shard.index,
+                shard.count,
+                r.runs.len(),
+                failed,
+                a.out.display()
+            );
+            Ok(())
+        }
+        CampaignCommand::Merge(a) => {
+            let mut shards = Vec::new();
+            for p in &a.shards {
+                let text =
+                    std::fs::read_to_string(p).map_err(|e| CliError(format!("cannot read {}: {e}", p.display())))?;
+                let s: ShardResult = serde_json::from_str(&text)
+                    .map_err(|e| CliError(format!("{} is not a squall shard file: {e}", p.display())))?;
+                shards.push(s);
+            }
+            let m = merge(&shards)?;
+            write_json(&a.out, &m)?;
+            println!(
+                "merged {} shards, {} runs of {}; wrote {}",
+                shards.len(),
+                m.runs.len(),
+                m.campaign,
+                a.out.display()
+            );
+            Ok(())
+        }
+    }
+}
+
+/// The built-in scenarios (the files in scenarios/, compiled in).
+pub const BUILT_IN: [(&str, &str); 10] = [
+    ("turbulence-nt.toml", include_str!("../../../../scenarios/turbulence-nt.toml")),
+    ("turbulence-m1.toml", include_str!("../../../../scenarios/turbulence-m1.toml")),
+    ("turbulence-m2.toml", include_str!("../../../../scenarios/turbulence-m2.toml")),
+    ("turbulence-m3.toml", include_str!("../../../../scenarios/turbulence-m3.toml")),
+    ("turbulence-m4.toml", include_str!("../../../../scenarios/turbulence-m4.toml")),
+    ("downburst-ns.toml", include_str!("../../../../scenarios/downburst-ns.toml")),
+    ("downburst-sr1.toml", include_str!("../../../../scenarios/downburst-sr1.toml")),
+    ("downburst-tr1.toml", include_str!("../../../../scenarios/downburst-tr1.toml")),
+    ("downburst-sr2.toml", include_str!("../../../../scenarios/downburst-sr2.toml")),
+    ("downburst-tr2.toml", include_str!("../../../../scenarios/downburst-tr2.toml")),
+];
+
+fn mean_sd(v: &[f64]) -> (f64, f64) {
+    let n = v.len() as f64;
+    if v.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let m = v.iter().sum::<f64>() / n;
+    let sd = if v.len() > 1 { (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt() } else { 0.0 };
+    (m, sd)
+}
+
+fn cell(v: &[f64], digits: usize) -> String {
+    if v.is_empty() {
+        return "–".into();
+    }
+    let (m, s) = mean_sd(v);
+    format!("{m:.digits$} ± {s:.digits$}")
+}
+
+/// `squall demo`.
+pub fn demo(a: &DemoArgs) -> CliResult {
+    if !(1..=50).contains(&a.pilots) {
+        return fail(format!("--pilots must be within [1, 50], got {}", a.pilots));
+    }
+    let start = std::time::Instant::now();
+    create_dir(&a.out)?;
+    let sdir = a.out.join("scenarios");
+    create_dir(&sdir)?;
+    let mut parsed: Vec<Scenario> = Vec::new();
+    for (name, text) in BUILT_IN {
+        std::fs::write(sdir.join(name), text).map_err(|e| werr(&sdir.join(name), e))?;
+        parsed.push(parse(text, &format!("built-in {name}"))?);
+    }
+    let seeds: Vec<u64> = (1..=a.pilots).collect();
+    let make = |name: &str, range: std::ops::Range<usize>| Campaign {
+        name: name.to_string(),
+        scenarios: parsed[range].iter().map(|s| (s.clone(), PathBuf::from("."))).collect(),
+        seeds: seeds.clone(),
+    };
+    let turb = make("robinson-reid-1990-turbulence", 0..5);
+    let down = make("robinson-reid-1990-downburst", 5..10);
+    let total = (turb.len() + down.len()) as u64;
+    let bar = progress_bar(total, "paper's study");
+    let rt = turb.run_shard(Shard::ALL, a.threads, &|| bar.inc(1))?;
+    let rd = down.run_shard(Shard::ALL, a.threads, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    write_json(&a.out.join("turbulence-results.json"), &rt)?;
+    write_json(&a.out.join("downburst-results.json"), &rd)?;
+    // one representative history per downburst scenario (pilot 1) for the plots
+    let mut hist: Vec<(String, RunResult)> = Vec::new();
+    for s in &parsed[5..10] {
+        let r = s.build(1, Path::new(".")).and_then(|x| x.run()).map_err(|e| CliError(format!("{}: {e}", s.name)))?;
+        hist.push((s.name.clone(), r));
+    }
+    let nt = parsed[0].build(1, Path::new(".")).and_then(|x| x.run()).map_err(|e| CliError(format!("NT: {e}")))?;
+    let m1 = parsed[1].build(1, Path::new(".")).and_then(|x| x.run()).map_err(|e| CliError(format!("M1: {e}")))?;
+    plot_run(&a.out, "NT full task, pilot 1", &nt)?;
+    for f in ["approach.png", "wind.png"] {
+        std::fs::rename(a.out.join(f), a.out.join(format!("full-task-nt-{f}"))).map_err(|e| werr(&a.out.join(f), e))?;
+    }
+    plot_run(&a.out, "M1 full task, pilot 1", &m1)?;
+    for f in ["approach.png", "wind.png"] {
+        std::fs::rename(a.out.join(f), a.out.join(format!("full-task-m1-{f}"))).map_err(|e| werr(&a.out.join(f), e))?;
+    }
+    let dev = |rows: &[Row]| -> Vec<Row> { rows.iter().filter(|r| r.along_m > -9000.0).copied().collect() };
+    let panels = vec![
+        panel(
+            "height above the glide slope (pilot 1)",
+            "distance from threshold (m)",
+            "m",
+            hist.iter()
+                .enumerate()
+                .map(|(i, (n, r))| series(&dev(&r.rows), n, i, |r| r.along_m, |r| r.height_m - r.glide_slope_height_m))
+                .collect(),
+        ),
+        panel(
+            "airspeed (pilot 1)",
+            "distance from threshold (m)",
+            "m/s",
+            hist.iter()
+                .enumerate()
+                .map(|(i, (n, r))| series(&r.rows, n, i, |r| r.along_m, |r| r.airspeed_m_s))
+                .collect(),
+        ),
+        panel(
+            "along-track wind (pilot 1; negative = headwind)",
+            "distance from threshold (m)",
+            "m/s",
+            hist.iter()
+                .enumerate()
+                .map(|(i, (n, r))| series(&r.rows, n, i, |r| r.along_m, |r| r.wind_north_m_s))
+                .collect(),
+        ),
+        panel(
+            "vertical wind (pilot 1; positive = down)",
+            "distance from threshold (m)",
+            "m/s",
+            hist.iter()
+                .enumerate()
+                .map(|(i, (n, r))| series(&r.rows, n, i, |r| r.along_m, |r| r.wind_down_m_s))
+                .collect(),
+        ),
+    ];
+    draw(&a.out.join("downburst-approaches.png"), "zone 7 through the shears", &panels, 2)?;
+    let report = report(a, &rt, &rd, start.elapsed().as_secs_f64());
+    let rp = a.out.join("report.md");
+    std::fs::write(&rp, report).map_err(|e| werr(&rp, e))?;
+    println!("squall demo: {total} runs in {:.1} s; wrote {}", start.elapsed().as_secs_f64(), rp.display());
+    Ok(())
+}
+
+fn ok_runs<'a>(r: &'a ShardResult, name: &str) -> Vec<&'a Summary> {
+    r.runs.iter().filter(|x| x.scenario == name).filter_map(|x| x.result.as_ref().ok()).collect()
+}
+
+fn report(a: &DemoArgs, rt: &ShardResult, rd: &ShardResult, secs: f64) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# squall demo: the study of Robinson & Reid (1990)\n");
+    let _ = writeln!(
+        s,
+        "{} pilots (seeds 1–{}: the pilot-like ILS coupler with ±15 % gain dispersion) flew every built-in scenario \
+         ({} runs, {secs:.0} s on this machine). Scenario files are in `scenarios/`, raw results in \
+         `downburst-results.json` and `turbulence-results.json`. Reproduce with `squall demo --out {}`.\n",
+        a.pilots,
+        a.pilots,
+        rt.runs.len() + rd.runs.len(),
+        a.out.display()
+    );
+    let failed: Vec<&str> =
+        rt.runs.iter().chain(&rd.runs).filter_map(|r| r.result.as_ref().err().map(|e| e.as_str())).collect();
+    if !failed.is_empty() {
+        let _ = writeln!(s, "**{} runs failed:** {}\n", failed.len(), failed.join("; "));
+    }
+    let _ = writeln!(s, "## Flight-path deterioration parameters per wind shear (like Fig. 5)\n");
+    let _ = writeln!(
+        s,
+        "Eqs. 19–22 with the typos fixed (model-spec.md §4.1), evaluated while the glide-slope height is ≥ 30 m and up \
+         to the go-around, if any; mean ± SD over the pilots. SR/TR 1 and 2 are single and triple rings fitted to two \
+         shear profiles (`scenarios/profiles/`), substitutes for the JAWS AB and CD sets, which are not public.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| shear | GS+ | GS− | V+ (m/s) | V− (m/s) | go-arounds | landed | min airspeed (m/s) | max α (°) | max 1-km F |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
+    for name in ["NS", "SR1", "TR1", "SR2", "TR2"] {
+        let runs = ok_runs(rd, name);
+        let col = |f: &dyn Fn(&Summary) -> Option<f64>| runs.iter().filter_map(|r| f(r)).collect::<Vec<f64>>();
+        let ga = runs.iter().filter(|r| r.recovery_time_s.is_some()).count();
+        let landed = runs.iter().filter(|r| r.outcome == squall_sim::sim::Outcome::Landed).count();
+        let _ = writeln!(
+            s,
+            "| {name} | {} | {} | {} | {} | {ga}/{} | {landed}/{} | {} | {} | {} |",
+            cell(&col(&|r| r.gs_plus), 3),
+            cell(&col(&|r| r.gs_minus), 3),
+            cell(&col(&|r| r.v_plus_m_s), 2),
+            cell(&col(&|r| r.v_minus_m_s), 2),
+            runs.len(),
+            runs.len(),
+            cell(&col(&|r| Some(r.min_airspeed_m_s)), 1),
+            cell(&col(&|r| Some(r.max_alpha_deg)), 1),
+            cell(&col(&|r| Some(r.max_f_factor_1km)), 3),
+        );
+    }
+    let _ = writeln!(s, "\n![approaches](downburst-approaches.png)\n");
+    let _ = writeln!(s, "## Means and standard deviations per turbulence model (full task)\n");
+    let _ = writeln!(
+        s,
+        "Per run, the standard deviation of each channel over zone 7 (ILS approach) and over zones 1–6; the table gives \
+         their mean ± SD over the pilots. NT is the no-turbulence baseline (mean wind only).\n"
+    );
+    let chans = [
+        ("elevator_deg", "δe (°)"),
+        ("aileron_deg", "δa (°)"),
+        ("theta_deg", "θ (°)"),
+        ("phi_deg", "φ (°)"),
+        ("airspeed_m_s", "V (m/s)"),
+        ("height_error_m", "height error (m)"),
+        ("cross_track_error_m", "cross-track error (m)"),
+        ("load_factor_g", "n_z (g)"),
+    ];
+    for (title, zones) in [("zone 7", 7..=7u8), ("zones 1–6", 1..=6u8)] {
+        let _ = writeln!(s, "### SD per run, {title}\n");
+        let _ = write!(s, "| model |");
+        for (_, h) in chans {
+            let _ = write!(s, " {h} |");
+        }
+        let _ = writeln!(s, "\n|---|{}", "---|".repeat(chans.len()));
+        for name in ["NT", "M1", "M2", "M3", "M4"] {
+            let runs = ok_runs(rt, name);
+            let _ = write!(s, "| {name} |");
+            for (c, _) in chans {
+                let v: Vec<f64> = runs
+                    .iter()
+                    .filter_map(|r| {
+                        // time-weighted pooled SD over the zones in range
+                        let (mut w, mut acc) = (0.0, 0.0);
+                        for z in r.zones.iter().filter(|z| zones.contains(&z.zone)) {
+                            if let Some(ch) = z.channels.iter().find(|x| x.channel == c) {
+                                w += z.duration_s;
+                                acc += z.duration_s * ch.sd * ch.sd;
+                            }
+                        }
+                        (w > 0.0).then(|| (acc / w).sqrt())
+                    })
+                    .collect();
+                let _ = write!(s, " {} |", cell(&v, 2));
+            }
+            let _ = writeln!(s);
+        }
+        let _ = writeln!(s);
+    }
+    let _ = writeln!(s, "| model | landed | touchdown past threshold (m) | sink rate (m/s) |\n|---|---|---|---|");
+    for name in ["NT", "M1", "M2", "M3", "M4"] {
+        let runs = ok_runs(rt, name);
+        let td: Vec<_> = runs.iter().filter_map(|r| r.touchdown).collect();
+        let _ = writeln!(
+            s,
+            "| {name} | {}/{} | {} | {} |",
+            td.iter().filter(|t| t.in_touchdown_zone).count(),
+            runs.len(),
+            cell(&td.iter().map(|t| t.along_m).collect::<Vec<_>>(), 0),
+            cell(&td.iter().map(|t| t.sink_rate_m_s).collect::<Vec<_>>(), 2)
+        );
+    }
+    let _ = writeln!(s, "\n![full task NT](full-task-nt-approach.png)\n\n![full task M1](full-task-m1-approach.png)\n");
+    let _ = writeln!(
+        s,
+        "## What this is and is not\n\nThe pilots are models (aircraft-747.md §3), not the paper's six airline pilots, so \
+         these numbers show the models' effect on a closed-loop 747 rather than reproduce Fig. 5's values, which are \
+         only given graphically. The recovery is the windshear law of §3.3 triggered by its documented rule."
+    );
+    s
+}

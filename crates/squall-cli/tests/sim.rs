@@ -1,0 +1,115 @@
+//! `squall run` and `squall campaign`: outputs and the error contract for scenario files.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn squall(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_squall")).args(args).output().expect("the squall binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("squall-cli-sim-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn scenarios() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios")
+}
+
+#[test]
+fn run_writes_history_summary_and_plots_without_nan() {
+    let out = scratch("run");
+    let sc = scenarios().join("downburst-sr1.toml");
+    let o = squall(&["run", sc.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    for col in ["t_s", "height_m", "glide_slope_height_m", "airspeed_m_s", "alpha_deg", "thrust_kn", "wind_north_m_s"] {
+        assert!(header.split(',').any(|h| h == col), "header lacks {col}: {header}");
+    }
+    assert!(!csv.to_ascii_lowercase().contains("nan") && !csv.contains("inf"), "non-finite values in the history");
+    assert!(csv.lines().count() > 1000);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["outcome"], "landed");
+    assert!(summary["gs_plus"].as_f64().unwrap() > 1.0);
+    for f in ["approach.png", "wind.png"] {
+        assert!(std::fs::metadata(out.join(f)).unwrap().len() > 10_000, "{f}");
+    }
+}
+
+fn bad(name: &str, text: &str, expect: &[&str]) {
+    let d = scratch(name);
+    let p = d.join("s.toml");
+    std::fs::write(&p, text).unwrap();
+    let o = squall(&["run", p.to_str().unwrap(), "--out", d.join("out").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{name}: {}", stderr(&o));
+    let e = stderr(&o);
+    assert_eq!(e.trim().lines().count(), 1, "{name}: one line: {e}");
+    for x in expect {
+        assert!(e.contains(x), "{name}: {e} lacks {x}");
+    }
+    assert!(!d.join("out").join("history.csv").exists(), "{name}: wrote outputs");
+}
+
+#[test]
+fn bad_scenarios_name_the_key_and_exit_2() {
+    bad("unknown", "name = \"x\"\n[pilot]\nmodle = \"pilot-like\"\n", &["s.toml", "modle", "line 3"]);
+    bad("unit", "name = \"x\"\n[atmosphere.mean_wind]\nspeed_kt = 15\n", &["speed_kt", "SI units"]);
+    bad("mass", "name = \"x\"\n[aircraft]\nmass_kg = -226800\n", &["aircraft.mass_kg", "50 000"]);
+    bad("trim", "name = \"x\"\n[sim]\napproach_speed_m_s = 52\n", &["impossible trim", "initial.airspeed_m_s"]);
+    bad("range", "name = \"x\"\n[sim]\ndt_s = 0.5\n", &["sim.dt_s", "0.05"]);
+    // an aircraft made violently unstable in pitch diverges: the NaN guard stops it
+    bad(
+        "diverge",
+        "name = \"x\"\n[aircraft.derivatives]\ncm_q = 90.0\ncm_alpha_dot = 90.0\ncm_de = 1.4\n",
+        &["diverged"],
+    );
+}
+
+#[test]
+fn campaign_shards_merge_and_foreign_shards_are_refused() {
+    let d = scratch("campaign");
+    let sc = scenarios();
+    let camp = d.join("c.toml");
+    let text = format!(
+        "name = \"small\"\nscenarios = [\"{0}/downburst-ns.toml\", \"{0}/downburst-sr1.toml\"]\nseeds = {{ first = 1, count = 2 }}\n",
+        sc.display()
+    );
+    // absolute scenario paths (relative ones resolve against the campaign's directory)
+    std::fs::write(&camp, &text).unwrap();
+    let (a, b, all) = (d.join("a.json"), d.join("b.json"), d.join("all.json"));
+    for (s, f) in [("1/2", &a), ("2/2", &b)] {
+        let o = squall(&["campaign", "run", camp.to_str().unwrap(), "--shard", s, "--out", f.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let o = squall(&["campaign", "run", camp.to_str().unwrap(), "--threads", "1", "--out", all.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let merged = d.join("merged.json");
+    let o = squall(&["campaign", "merge", a.to_str().unwrap(), b.to_str().unwrap(), "--out", merged.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let runs = |p: &Path| {
+        let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap();
+        v["runs"].clone()
+    };
+    assert_eq!(runs(&merged), runs(&all));
+    // a shard of another campaign
+    let other = d.join("o.toml");
+    std::fs::write(&other, text.replace("small", "other")).unwrap();
+    let ob = d.join("ob.json");
+    let o = squall(&["campaign", "run", other.to_str().unwrap(), "--shard", "2/2", "--out", ob.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o =
+        squall(&["campaign", "merge", a.to_str().unwrap(), ob.to_str().unwrap(), "--out", merged.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("refusing to merge"), "{}", stderr(&o));
+    let o = squall(&["campaign", "run", camp.to_str().unwrap(), "--shard", "3/2", "--out", ob.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--shard"), "{}", stderr(&o));
+}

@@ -1,0 +1,235 @@
+//! Campaigns: many scenarios × seeds, in parallel (rayon), deterministic, splittable into
+//! shards for several machines or batch-array jobs, and merged back.
+//!
+//! Run `i` of a campaign is scenario `i / n_seeds` flown with seed `seeds[i % n_seeds]`;
+//! shard `k` of `N` (1-based) takes the runs with `i % N == k − 1`. Each run depends only
+//! on its scenario and seed, so results are the same bits whatever the thread count or
+//! sharding. A shard file carries the campaign's fingerprint (FNV-1a over the name, the
+//! canonical scenarios and the seeds) and [`merge`] refuses shards of different campaigns,
+//! duplicates and gaps.
+
+use crate::scenario::{Scenario, load};
+use crate::sim::Summary;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use squall::error::{Error, Result};
+use std::path::{Path, PathBuf};
+
+/// The campaign file (TOML).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CampaignFile {
+    /// Name.
+    pub name: String,
+    /// Scenario files, relative to the campaign file.
+    pub scenarios: Vec<PathBuf>,
+    /// Seeds: `first` … `first + count − 1`.
+    pub seeds: SeedRange,
+}
+
+/// A range of seeds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SeedRange {
+    /// First seed.
+    pub first: u64,
+    /// How many (1 … 100 000).
+    pub count: u64,
+}
+
+/// A loaded campaign.
+#[derive(Debug, Clone)]
+pub struct Campaign {
+    /// Name.
+    pub name: String,
+    /// Scenarios with the directory their relative paths resolve against.
+    pub scenarios: Vec<(Scenario, PathBuf)>,
+    /// Seeds.
+    pub seeds: Vec<u64>,
+}
+
+/// Which part of a campaign to run: shard `index` (1-based) of `count`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// 1 … count.
+    pub index: u32,
+    /// Number of shards.
+    pub count: u32,
+}
+
+impl Shard {
+    /// The whole campaign.
+    pub const ALL: Shard = Shard { index: 1, count: 1 };
+
+    /// Parse `I/N`.
+    pub fn parse(s: &str) -> Result<Self> {
+        let bad = || Error::Invalid(format!("--shard must be I/N with 1 ≤ I ≤ N ≤ 10000, got {s:?}"));
+        let (a, b) = s.split_once('/').ok_or_else(bad)?;
+        let (index, count): (u32, u32) = (a.trim().parse().map_err(|_| bad())?, b.trim().parse().map_err(|_| bad())?);
+        if index == 0 || count == 0 || index > count || count > 10_000 {
+            return Err(bad());
+        }
+        Ok(Self { index, count })
+    }
+}
+
+/// One run's record.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunRecord {
+    /// Index in the campaign.
+    pub index: usize,
+    /// Scenario name.
+    pub scenario: String,
+    /// Seed.
+    pub seed: u64,
+    /// The summary, or the error that stopped the run.
+    pub result: std::result::Result<Summary, String>,
+}
+
+/// A shard's results (the shard file, JSON).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShardResult {
+    /// Campaign name.
+    pub campaign: String,
+    /// Fingerprint of the campaign definition.
+    pub fingerprint: String,
+    /// Which shard.
+    pub shard: Shard,
+    /// Runs in the whole campaign.
+    pub total_runs: usize,
+    /// This shard's runs, by index.
+    pub runs: Vec<RunRecord>,
+}
+
+fn fnv1a(bytes: &[u8], mut h: u64) -> u64 {
+    for b in bytes {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
+}
+
+impl Campaign {
+    /// Load a campaign file and its scenarios.
+    pub fn load(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Error::Invalid(format!("cannot read campaign {}: {e}", path.display())))?;
+        let f: CampaignFile =
+            toml::from_str(&text).map_err(|e| Error::Invalid(format!("{}: {}", path.display(), e.message())))?;
+        if f.scenarios.is_empty() {
+            return Err(Error::Invalid(format!("{}: scenarios must list at least one file", path.display())));
+        }
+        if !(1..=100_000).contains(&f.seeds.count) {
+            return Err(Error::Invalid(format!(
+                "{}: seeds.count must be within [1, 100000], got {}",
+                path.display(),
+                f.seeds.count
+            )));
+        }
+        let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+        let mut scenarios = Vec::new();
+        for s in &f.scenarios {
+            let p = dir.join(s);
+            let sc = load(&p)?;
+            scenarios.push((sc, p.parent().unwrap_or(Path::new(".")).to_path_buf()));
+        }
+        Ok(Self { name: f.name, scenarios, seeds: (f.seeds.first..f.seeds.first + f.seeds.count).collect() })
+    }
+
+    /// Number of runs.
+    pub fn len(&self) -> usize {
+        self.scenarios.len() * self.seeds.len()
+    }
+
+    /// True with no runs.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The fingerprint (hex).
+    pub fn fingerprint(&self) -> String {
+        let mut h = fnv1a(self.name.as_bytes(), 0xcbf2_9ce4_8422_2325);
+        for (s, _) in &self.scenarios {
+            let canon = serde_json::to_string(s).unwrap_or_default();
+            h = fnv1a(canon.as_bytes(), h);
+        }
+        for s in &self.seeds {
+            h = fnv1a(&s.to_le_bytes(), h);
+        }
+        format!("{h:016x}")
+    }
+
+    /// Fly run `index`.
+    pub fn run_one(&self, index: usize) -> RunRecord {
+        let (sc, dir) = &self.scenarios[index / self.seeds.len()];
+        let seed = self.seeds[index % self.seeds.len()];
+        let result =
+            sc.build(seed, dir).and_then(|sim| sim.run()).map(|r| r.summary).map_err(|e| format!("{}: {e}", sc.name));
+        RunRecord { index, scenario: sc.name.clone(), seed, result }
+    }
+
+    /// Fly one shard on `threads` threads (0 = all cores), calling `progress` after each
+    /// run.
+    pub fn run_shard(&self, shard: Shard, threads: usize, progress: &(dyn Fn() + Sync)) -> Result<ShardResult> {
+        let indices: Vec<usize> =
+            (0..self.len()).filter(|i| i % shard.count as usize == (shard.index - 1) as usize).collect();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| Error::Invalid(format!("cannot start the thread pool: {e}")))?;
+        let runs = pool.install(|| {
+            indices
+                .par_iter()
+                .map(|&i| {
+                    let r = self.run_one(i);
+                    progress();
+                    r
+                })
+                .collect()
+        });
+        Ok(ShardResult {
+            campaign: self.name.clone(),
+            fingerprint: self.fingerprint(),
+            shard,
+            total_runs: self.len(),
+            runs,
+        })
+    }
+}
+
+/// Merge shard results into one, in run order. Refuses shards of different campaigns,
+/// overlapping shards and incomplete sets.
+pub fn merge(shards: &[ShardResult]) -> Result<ShardResult> {
+    let first = shards.first().ok_or_else(|| Error::Invalid("merge needs at least one shard".into()))?;
+    for s in shards {
+        if s.fingerprint != first.fingerprint || s.campaign != first.campaign || s.total_runs != first.total_runs {
+            return Err(Error::Invalid(format!(
+                "shard {}/{} belongs to campaign {:?} ({}), not {:?} ({}): refusing to merge",
+                s.shard.index, s.shard.count, s.campaign, s.fingerprint, first.campaign, first.fingerprint
+            )));
+        }
+    }
+    let mut slots: Vec<Option<RunRecord>> = vec![None; first.total_runs];
+    for s in shards {
+        for r in &s.runs {
+            if r.index >= slots.len() {
+                return Err(Error::Invalid(format!("run index {} outside the campaign", r.index)));
+            }
+            if slots[r.index].is_some() {
+                return Err(Error::Invalid(format!("run {} appears in more than one shard", r.index)));
+            }
+            slots[r.index] = Some(r.clone());
+        }
+    }
+    if let Some(missing) = slots.iter().position(|s| s.is_none()) {
+        let n = slots.iter().filter(|s| s.is_none()).count();
+        return Err(Error::Invalid(format!("{n} runs are missing (the first is run {missing}): a shard is absent")));
+    }
+    Ok(ShardResult {
+        campaign: first.campaign.clone(),
+        fingerprint: first.fingerprint.clone(),
+        shard: Shard::ALL,
+        total_runs: first.total_runs,
+        runs: slots.into_iter().flatten().collect(),
+    })
+}

@@ -1,0 +1,547 @@
+//! Scenario files (TOML). Every key carries its unit in its name; unknown keys are errors
+//! (a `speed_kt` where `speed_m_s` is expected is reported with the key and the file), so
+//! a typo never silently falls back to a default.
+//!
+//! ```toml
+//! name = "SR1"
+//! seed = 1
+//! [task]
+//! kind = "approach"            # or "full" (zones 1–7, with its geometry keys)
+//! start_distance_m = 9000
+//! [pilot]
+//! model = "pilot-like"         # or "autopilot-like"
+//! gain_dispersion = 0.15       # per-seed variation of the gains ("different pilots")
+//! [pilot.recovery]
+//! trigger = "rule"             # "never", "rule", "at-time"
+//! [atmosphere.mean_wind]
+//! speed_m_s = 8.0              # at reference_height_m, power law, from the runway heading
+//! [atmosphere.turbulence]
+//! model = "m1"                 # m1, m2, m3, m4, dryden, von-karman
+//! kurtosis = 5.0
+//! [[atmosphere.downburst]]
+//! model = "single-ring"        # or "triple-ring" (Eq. 18)
+//! radius_m = 1000.0
+//! height_m = 500.0
+//! circulation_m2_s = 25000.0
+//! centre_along_m = -3500.0
+//! ```
+//! The sections `[aircraft]`, `[ils]` and `[sim]` override the defaults of
+//! [`AircraftData`], [`IlsGeometry`] and [`SimSettings`] key by key.
+
+use crate::aircraft::{Aircraft, AircraftData};
+use crate::pilot::{PilotGains, Recovery};
+use crate::sim::{Atmosphere, GustSource, SimError, SimSettings, Simulation, TimeDomainGusts};
+use crate::task::{IlsGeometry, Task, TaskKind};
+use rand::RngExt;
+use serde::{Deserialize, Serialize};
+use squall::downburst::{CellTable, CoreModel, DownburstCell, VortexRing, triple_ring};
+use squall::error::{Error, Result, require_positive, require_within};
+use squall::field::{FieldSum, Vec3, WindField};
+use squall::field3d::{BoxComponents, BoxField, BoxGusts, BoxPlan, BoxSpec, HeightScaledBox};
+use squall::profile::{Esdu85020, MeanWindLaw, MeanWindProfile, MilF8785c, Severity, SpectrumForm, TurbulenceScales};
+use squall::turbulence::{Intensity, M1, MilTurbulence, PitchGust, StatisticalDiscreteGusts, TimeDomainSettings};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// A complete scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Short name (used in reports and campaign tables).
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// Master seed; every noise source draws from its own named stream of it.
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// Aircraft data overrides.
+    #[serde(default)]
+    pub aircraft: AircraftData,
+    /// Runway and ILS.
+    #[serde(default)]
+    pub ils: IlsGeometry,
+    /// The task.
+    #[serde(default)]
+    pub task: TaskKind,
+    /// Run settings.
+    #[serde(default)]
+    pub sim: SimSettings,
+    /// The pilot.
+    #[serde(default)]
+    pub pilot: PilotConfig,
+    /// The atmosphere.
+    #[serde(default)]
+    pub atmosphere: AtmosphereConfig,
+}
+
+fn default_seed() -> u64 {
+    1
+}
+
+/// Pilot model choice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PilotModel {
+    /// aircraft-747.md §3.2 pilot-like gains with a 0.3 s delay.
+    #[default]
+    PilotLike,
+    /// The tighter autopilot-like gains.
+    AutopilotLike,
+}
+
+/// `[pilot]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PilotConfig {
+    /// Gain set.
+    pub model: PilotModel,
+    /// A full gains table replacing the model's set (starts from the pilot-like defaults).
+    pub gains: Option<PilotGains>,
+    /// Per-seed relative variation of the loop gains and the delay, uniform in ±this
+    /// (stream `pilot/gains`): 0 = every seed flies the same pilot.
+    pub gain_dispersion: f64,
+    /// Recovery law.
+    pub recovery: Recovery,
+}
+
+impl Default for PilotConfig {
+    fn default() -> Self {
+        Self { model: PilotModel::PilotLike, gains: None, gain_dispersion: 0.0, recovery: Recovery::default() }
+    }
+}
+
+impl PilotConfig {
+    /// The gains for `seed`.
+    pub fn gains_for_seed(&self, seed: u64) -> Result<PilotGains> {
+        require_within("pilot.gain_dispersion", self.gain_dispersion, 0.0, 0.5, "within [0, 0.5]")?;
+        let mut g = self.gains.unwrap_or(match self.model {
+            PilotModel::PilotLike => PilotGains::pilot_like(),
+            PilotModel::AutopilotLike => PilotGains::autopilot_like(),
+        });
+        if self.gain_dispersion > 0.0 {
+            let mut rng = squall::rng::stream(seed, "pilot/gains");
+            let d = self.gain_dispersion;
+            let mut f = || 1.0 + d * (2.0 * rng.random::<f64>() - 1.0);
+            g.pitch_gain_deg_per_deg *= f();
+            g.pitch_rate_gain_deg_per_deg_s *= f();
+            g.delay_s *= f();
+            g.height_gain_deg_per_m *= f();
+            g.height_integral_gain_deg_per_m_s *= f();
+            g.sink_rate_gain_deg_per_m_s *= f();
+            g.speed_gain_per_m_s *= f();
+            g.speed_integral_gain_per_m *= f();
+            g.bank_gain_deg_per_deg *= f();
+            g.heading_gain_deg_per_deg *= f();
+            g.cross_track_gain_deg_per_m *= f();
+        }
+        Ok(g)
+    }
+}
+
+/// `[atmosphere]`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AtmosphereConfig {
+    /// Mean wind with height.
+    pub mean_wind: Option<MeanWindConfig>,
+    /// Continuous turbulence.
+    pub turbulence: Option<TurbulenceConfig>,
+    /// Downburst cells (`[[atmosphere.downburst]]`).
+    pub downburst: Vec<DownburstConfig>,
+    /// Measured gridded wind (`[atmosphere.grid]`).
+    pub grid: Option<GridConfig>,
+}
+
+/// `[atmosphere.mean_wind]`: power law (the paper: 8 m/s at 10 m, on a reciprocal heading
+/// to the runway, Counihan's exponent for open country).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MeanWindConfig {
+    /// Speed at the reference height, m/s.
+    pub speed_m_s: f64,
+    /// Reference height, m.
+    pub reference_height_m: f64,
+    /// Power-law exponent (default Counihan's for z0 = 0.03 m: 0.1309).
+    pub exponent: Option<f64>,
+    /// Direction the wind blows from, rad clockwise from north (default: the runway
+    /// heading, i.e. a headwind on the approach).
+    pub from_direction_rad: Option<f64>,
+}
+
+impl Default for MeanWindConfig {
+    fn default() -> Self {
+        Self { speed_m_s: 8.0, reference_height_m: 10.0, exponent: None, from_direction_rad: None }
+    }
+}
+
+/// Turbulence model choice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TurbulenceKind {
+    /// M1, the modulated time-domain model.
+    M1,
+    /// M2, statistical discrete gusts.
+    M2,
+    /// M3, 3-D spectral von Kármán, uncorrelated components.
+    M3,
+    /// M4, 3-D spectral von Kármán with the u–w correlation.
+    M4,
+    /// MIL-F-8785C Dryden.
+    Dryden,
+    /// MIL-F-8785C von Kármán.
+    VonKarman,
+}
+
+/// Intensity and scale source.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum IntensityKind {
+    /// ESDU 85020 (the paper: "the data in Ref. 16"), with the mean-wind speed at 10 m,
+    /// z0 = 0.03 m, latitude 43.7° (Toronto).
+    #[default]
+    Esdu,
+    /// MIL-F-8785C light.
+    MilLight,
+    /// MIL-F-8785C moderate.
+    MilModerate,
+    /// MIL-F-8785C severe.
+    MilSevere,
+    /// Fixed `sigma_m_s` and `length_scale_m`.
+    Fixed,
+}
+
+/// `[atmosphere.turbulence]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TurbulenceConfig {
+    /// Model.
+    pub model: TurbulenceKind,
+    /// Intensity source.
+    #[serde(default)]
+    pub intensity: IntensityKind,
+    /// σ for fixed intensity, m/s.
+    #[serde(default = "one")]
+    pub sigma_m_s: f64,
+    /// L for fixed intensity and for the M3/M4 box, m.
+    #[serde(default = "three_hundred")]
+    pub length_scale_m: f64,
+    /// Kurtosis of the σ(t) modulation (the paper: 5).
+    #[serde(default = "five")]
+    pub kurtosis: f64,
+    /// σ(t) time constant, s.
+    #[serde(default = "sixty")]
+    pub patch_time_constant_s: f64,
+    /// Pitch gust method for M1/M2.
+    #[serde(default)]
+    pub pitch_gust: PitchGust,
+    /// M3/M4 box points (x, y, z).
+    #[serde(default = "box_n")]
+    pub box_points: [usize; 3],
+    /// M3/M4 box spacing, m.
+    #[serde(default = "box_spacing")]
+    pub box_spacing_m: [f64; 3],
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn three_hundred() -> f64 {
+    300.0
+}
+fn five() -> f64 {
+    5.0
+}
+fn sixty() -> f64 {
+    60.0
+}
+fn box_n() -> [usize; 3] {
+    [4096, 32, 32]
+}
+fn box_spacing() -> [f64; 3] {
+    [10.0, 10.0, 10.0]
+}
+fn yes() -> bool {
+    true
+}
+
+/// Ring system of a downburst cell.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RingModel {
+    /// One ring with its ground image.
+    SingleRing,
+    /// Eq. 18's three concentric rings with their images.
+    TripleRing,
+}
+
+/// `[[atmosphere.downburst]]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DownburstConfig {
+    /// Ring system.
+    pub model: RingModel,
+    /// Ring radius (reference radius r0 for the triple ring), m.
+    pub radius_m: f64,
+    /// Ring-plane height, m.
+    pub height_m: f64,
+    /// Circulation (Γ_ref for the triple ring), m²/s; positive is a downburst.
+    pub circulation_m2_s: f64,
+    /// Core model.
+    #[serde(default)]
+    pub core: CoreModel,
+    /// Core radius (of r0 for the triple ring), m (default 0.1 × min(radius, height), the fraction `squall downburst fit` uses).
+    pub core_radius_m: Option<f64>,
+    /// Cell centre, distance along the runway direction from the threshold, m.
+    pub centre_along_m: f64,
+    /// Cell centre, distance right of the extended centreline, m.
+    #[serde(default)]
+    pub centre_cross_m: f64,
+    /// Sample through a constant-cost look-up table (default) or exactly.
+    #[serde(default = "yes")]
+    pub lookup_table: bool,
+}
+
+/// Grid file kind.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GridKind {
+    /// 2-D vertical section (s, height → along-track and vertical wind), placed along the
+    /// approach from `origin_along_m`.
+    VerticalSection,
+    /// 3-D grid over north, east, height.
+    Grid3d,
+}
+
+/// `[atmosphere.grid]`: measured wind played back by interpolation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridConfig {
+    /// Kind.
+    pub kind: GridKind,
+    /// File (CSV, or NetCDF-3 with `.nc`), relative to the scenario file.
+    pub path: PathBuf,
+    /// For a vertical section: where s = 0 lies, along the runway direction, m.
+    #[serde(default)]
+    pub origin_along_m: f64,
+}
+
+/// Parse a scenario from TOML text; `origin` names the file in errors.
+pub fn parse(text: &str, origin: &str) -> Result<Scenario> {
+    toml::from_str::<Scenario>(text).map_err(|e| {
+        let msg = e.message().to_string();
+        let hint = if msg.contains("unknown field") {
+            " (squall's keys carry SI units in their names, e.g. `_m`, `_m_s`, `_rad`, `_s`, `_kg`)"
+        } else {
+            ""
+        };
+        let loc = e.span().map(|s| {
+            let line = text[..s.start.min(text.len())].matches('\n').count() + 1;
+            format!(" at line {line}")
+        });
+        Error::Invalid(format!("{origin}{}: {msg}{hint}", loc.unwrap_or_default()))
+    })
+}
+
+/// Read a scenario file.
+pub fn load(path: &Path) -> Result<Scenario> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::Invalid(format!("cannot read scenario {}: {e}", path.display())))?;
+    parse(&text, &path.display().to_string())
+}
+
+impl Scenario {
+    /// Build the simulation for `seed` (overriding the file's seed), resolving grid paths
+    /// against `base_dir`.
+    pub fn build(&self, seed: u64, base_dir: &Path) -> std::result::Result<Simulation, SimError> {
+        let aircraft = Aircraft::new(self.aircraft.clone())?;
+        let task = Task::new(self.task, self.ils, self.sim.approach_speed_m_s)?;
+        let (p0, _, v0, _) = task.start();
+        let gains = self.pilot.gains_for_seed(seed)?;
+        let atmosphere = self.atmosphere.build(&self.ils, &self.aircraft, &self.sim, seed, p0, v0, base_dir)?;
+        Simulation::new(aircraft, atmosphere, gains, self.pilot.recovery, task, self.sim)
+    }
+}
+
+impl AtmosphereConfig {
+    /// Build the fields and gust source.
+    #[allow(clippy::too_many_arguments)]
+    pub fn build(
+        &self,
+        ils: &IlsGeometry,
+        aircraft: &AircraftData,
+        sim: &SimSettings,
+        seed: u64,
+        start_ned_m: Vec3,
+        start_airspeed_m_s: f64,
+        base_dir: &Path,
+    ) -> Result<Atmosphere> {
+        let mut field = FieldSum::new();
+        let mut surface_wind = 8.0;
+        if let Some(m) = &self.mean_wind {
+            require_within("atmosphere.mean_wind.speed_m_s", m.speed_m_s, 0.0, 50.0, "within [0, 50] m/s")?;
+            require_within(
+                "atmosphere.mean_wind.reference_height_m",
+                m.reference_height_m,
+                1.0,
+                300.0,
+                "within [1, 300] m",
+            )?;
+            let exponent = m.exponent.unwrap_or(squall::profile::counihan_exponent(0.03));
+            require_within("atmosphere.mean_wind.exponent", exponent, 0.0, 1.0, "within [0, 1]")?;
+            let from = m.from_direction_rad.unwrap_or(ils.runway_heading_rad);
+            require_within("atmosphere.mean_wind.from_direction_rad", from, -7.0, 7.0, "within ±2π rad")?;
+            field.push(Box::new(MeanWindProfile::new(
+                m.speed_m_s,
+                m.reference_height_m,
+                MeanWindLaw::PowerLaw { exponent },
+                from,
+            )?));
+            surface_wind = m.speed_m_s.max(0.5);
+        }
+        for (i, d) in self.downburst.iter().enumerate() {
+            field.push(downburst_field(d, ils).map_err(|e| Error::Invalid(format!("atmosphere.downburst[{i}]: {e}")))?);
+        }
+        if let Some(g) = &self.grid {
+            let path = if g.path.is_absolute() { g.path.clone() } else { base_dir.join(&g.path) };
+            let nc = path.extension().is_some_and(|e| e == "nc");
+            let f: Box<dyn WindField> = match g.kind {
+                GridKind::VerticalSection => {
+                    let o = ils.point(g.origin_along_m, 0.0, 0.0);
+                    let (o, tr) = ([o.x, o.y], ils.runway_heading_rad);
+                    Box::new(if nc {
+                        squall::downburst::grid::VerticalSection::read_netcdf(&path, o, tr)?
+                    } else {
+                        squall::downburst::grid::VerticalSection::read_csv(&path, o, tr)?
+                    })
+                }
+                GridKind::Grid3d => Box::new(if nc {
+                    squall::downburst::grid::Grid3d::read_netcdf(&path)?
+                } else {
+                    squall::downburst::grid::Grid3d::read_csv(&path)?
+                }),
+            };
+            field.push(f);
+        }
+        let gusts = match &self.turbulence {
+            None => None,
+            Some(t) => Some(turbulence_source(t, aircraft, sim, seed, start_ned_m, start_airspeed_m_s, surface_wind)?),
+        };
+        let field: Box<dyn WindField> = if field.is_empty() { Box::new(squall::field::Calm) } else { Box::new(field) };
+        Ok(Atmosphere { field, gusts })
+    }
+}
+
+fn downburst_field(d: &DownburstConfig, ils: &IlsGeometry) -> Result<Box<dyn WindField>> {
+    require_positive("radius_m", d.radius_m, "finite and > 0 m")?;
+    let core_radius = d.core_radius_m.unwrap_or(squall::downburst::fit::FIT_CORE_FRACTION * d.radius_m.min(d.height_m));
+    let rings = match d.model {
+        RingModel::SingleRing => {
+            vec![VortexRing::new(d.radius_m, d.height_m, d.circulation_m2_s, d.core, core_radius)?]
+        }
+        RingModel::TripleRing => triple_ring(d.radius_m, d.height_m, d.circulation_m2_s, d.core, core_radius)?,
+    };
+    require_within("centre_along_m", d.centre_along_m, -1e5, 1e5, "within ±100 km")?;
+    require_within("centre_cross_m", d.centre_cross_m, -1e5, 1e5, "within ±100 km")?;
+    let c = ils.point(d.centre_along_m, d.centre_cross_m, 0.0);
+    let cell = DownburstCell::new(rings, [c.x, c.y])?;
+    Ok(if d.lookup_table { Box::new(CellTable::build_default(&cell)?) } else { Box::new(cell) })
+}
+
+fn intensity_of(t: &TurbulenceConfig, surface_wind_m_s: f64) -> Result<Intensity> {
+    Ok(match t.intensity {
+        IntensityKind::Esdu => Intensity::Esdu(Esdu85020::new(0.03, surface_wind_m_s, 10.0, 43.7f64.to_radians())?),
+        IntensityKind::MilLight => Intensity::Mil(MilF8785c::new(Severity::Light, SpectrumForm::VonKarman)),
+        IntensityKind::MilModerate => Intensity::Mil(MilF8785c::new(Severity::Moderate, SpectrumForm::VonKarman)),
+        IntensityKind::MilSevere => Intensity::Mil(MilF8785c::new(Severity::Severe, SpectrumForm::VonKarman)),
+        IntensityKind::Fixed => Intensity::Fixed(TurbulenceScales::isotropic(t.sigma_m_s, t.length_scale_m)?),
+    })
+}
+
+fn turbulence_source(
+    t: &TurbulenceConfig,
+    aircraft: &AircraftData,
+    sim: &SimSettings,
+    seed: u64,
+    start: Vec3,
+    v0: f64,
+    surface_wind_m_s: f64,
+) -> Result<Box<dyn GustSource>> {
+    let intensity = intensity_of(t, surface_wind_m_s)?;
+    let settings = TimeDomainSettings {
+        span_m: aircraft.span_m,
+        tail_arm_m: aircraft.tail_arm_m,
+        kurtosis: t.kurtosis,
+        patch_time_constant_s: t.patch_time_constant_s,
+        pitch_gust: t.pitch_gust,
+        ..Default::default()
+    };
+    settings.validate().map_err(|e| Error::Invalid(format!("atmosphere.turbulence: {e}")))?;
+    let h = (-start.z).max(1.0);
+    let dt = sim.dt_s;
+    Ok(match t.model {
+        TurbulenceKind::M1 => Box::new(TimeDomainGusts(Box::new(M1::new(intensity, settings, v0, h, dt, seed)?))),
+        TurbulenceKind::M2 => {
+            Box::new(TimeDomainGusts(Box::new(StatisticalDiscreteGusts::new(intensity, settings, h, seed)?)))
+        }
+        TurbulenceKind::Dryden => {
+            Box::new(TimeDomainGusts(Box::new(MilTurbulence::new(false, intensity, settings, v0, h, dt, seed)?)))
+        }
+        TurbulenceKind::VonKarman => {
+            Box::new(TimeDomainGusts(Box::new(MilTurbulence::new(true, intensity, settings, v0, h, dt, seed)?)))
+        }
+        TurbulenceKind::M3 | TurbulenceKind::M4 => {
+            let spec = BoxSpec {
+                n: t.box_points,
+                spacing_m: t.box_spacing_m,
+                sigma_m_s: 1.0,
+                length_scale_m: t.length_scale_m,
+                components: if t.model == TurbulenceKind::M3 {
+                    BoxComponents::Uncorrelated
+                } else {
+                    BoxComponents::Correlated
+                },
+            };
+            let b = BoxPlan::new(spec).map_err(|e| Error::Invalid(format!("atmosphere.turbulence box: {e}")))?;
+            let realised = Arc::new(b.realise(squall::rng::child_seed(seed, "box/field")));
+            let field = HeightScaledBox { field: BoxField::new(realised, start), profile: intensity };
+            let geometry = squall::coupling::FourPointGeometry::new(0.0, aircraft.span_m / 2.0, aircraft.tail_arm_m)?;
+            Box::new(BoxGusts::new(field, geometry, t.kurtosis, t.patch_time_constant_s, dt, seed)?)
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unknown_keys_and_wrong_units_are_named() {
+        let e = parse("name = \"x\"\n[aircraft]\nmass_lb = 500000\n", "s.toml").unwrap_err().to_string();
+        assert!(e.contains("s.toml") && e.contains("mass_lb") && e.contains("line 3") && e.contains("SI units"), "{e}");
+        let e = parse("name = \"x\"\n[task]\nkind = \"approach\"\nstart_distance_nm = 5\n", "s.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("start_distance_nm"), "{e}");
+    }
+
+    #[test]
+    fn negative_mass_and_impossible_trim_are_reported() {
+        let s = parse("name = \"x\"\n[aircraft]\nmass_kg = -5\n", "s.toml").unwrap();
+        let e = s.build(1, Path::new(".")).err().unwrap().to_string();
+        assert!(e.contains("aircraft.mass_kg"), "{e}");
+        let s = parse("name = \"x\"\n[sim]\napproach_speed_m_s = 50\n", "s.toml").unwrap();
+        let e = s.build(1, Path::new(".")).err().unwrap().to_string();
+        assert!(e.contains("impossible trim"), "{e}");
+    }
+
+    #[test]
+    fn pilot_dispersion_is_seeded() {
+        let p = PilotConfig { gain_dispersion: 0.2, ..Default::default() };
+        let a = p.gains_for_seed(1).unwrap();
+        assert_eq!(a, p.gains_for_seed(1).unwrap());
+        assert_ne!(a, p.gains_for_seed(2).unwrap());
+        let r = a.pitch_gain_deg_per_deg / PilotGains::pilot_like().pitch_gain_deg_per_deg;
+        assert!((0.8..=1.2).contains(&r));
+    }
+}
