@@ -74,3 +74,47 @@ fn coupling_evaluation_does_not_allocate() {
         std::hint::black_box(acc);
     });
 }
+
+fn run_allocations(with_m1: bool, seconds: f64) -> u64 {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let mut sc = squall_sim::scenario::load(&dir.join("downburst-sr1.toml")).unwrap();
+    sc.atmosphere.mean_wind = Some(Default::default());
+    sc.atmosphere.turbulence = with_m1.then_some(squall_sim::scenario::TurbulenceConfig {
+        model: squall_sim::scenario::TurbulenceKind::M1,
+        intensity: Default::default(),
+        sigma_m_s: 1.0,
+        length_scale_m: 300.0,
+        kurtosis: 5.0,
+        patch_time_constant_s: 60.0,
+        pitch_gust: Default::default(),
+        box_points: [16, 4, 4],
+        box_spacing_m: [10.0; 3],
+    });
+    sc.sim.max_time_s = seconds;
+    let sim = sc.build(1, &dir).unwrap();
+    let frames = (seconds / sc.sim.dt_s) as u64;
+    allocation_counter::measure(|| {
+        let r = sim.run().unwrap();
+        assert!(r.summary.frames + 1 >= frames);
+    })
+    .count_total
+}
+
+/// The simulation executive: a run's allocations (reserved history, summary) do not grow
+/// with its length, so the frame loop allocates nothing — mean wind, a downburst table,
+/// four-point sampling at every RK4 stage, pilot, task and metrics included.
+#[test]
+fn simulation_frames_do_not_allocate() {
+    let (short, long) = (run_allocations(false, 10.0), run_allocations(false, 60.0));
+    assert_eq!(short, long, "a 60 s run allocated {long} times, a 10 s run {short}: the frame loop allocates");
+}
+
+/// The same with M1 turbulence whose intensities follow the height: fails today because
+/// the filter retune (issue 3 follow-up) rebuilds the Van Loan discretisation with dynamic
+/// nalgebra matrices, about 5 allocations per frame on a descent.
+#[test]
+#[ignore = "known gap (issue 3 follow-up): FilterBank retune allocates; run with --ignored"]
+fn simulation_frames_with_height_varying_m1_do_not_allocate() {
+    let (short, long) = (run_allocations(true, 10.0), run_allocations(true, 60.0));
+    assert_eq!(short, long, "a 60 s run allocated {long} times, a 10 s run {short}: the frame loop allocates");
+}
