@@ -176,3 +176,102 @@ fn downburst_gives_the_papers_sequence_and_the_recovery_climbs_away() {
     assert!(g.rows.iter().filter(|r| r.t_s > t0 + 10.0).all(|r| r.throttle > 0.99), "full thrust held");
     assert!(gs.max_alpha_deg < AircraftData::default().stall_alpha_rad.to_degrees(), "no stall: {gs:?}");
 }
+
+#[test]
+fn autopilot_variant_tracks_tighter_than_the_pilot_variant() {
+    // Same moderate shear (the ring at 60 % strength): the tighter autopilot-like gains keep
+    // the glide-slope deviation and the airspeed excursion smaller.
+    let fly = |gains: PilotGains| {
+        let task = Task::new(TaskKind::Approach { start_distance_m: 9000.0 }, IlsGeometry::default(), 77.0).unwrap();
+        let recovery = Recovery { trigger: Trigger::Never, ..Default::default() };
+        let sim = Simulation::new(
+            aircraft(),
+            Atmosphere { field: Box::new(ring_cell(15_000.0)), gusts: None },
+            gains,
+            recovery,
+            task,
+            SimSettings::default(),
+        )
+        .unwrap();
+        sim.run().unwrap().summary
+    };
+    let p = fly(PilotGains::pilot_like());
+    let a = fly(PilotGains::autopilot_like());
+    let dev = |s: &squall_sim::sim::Summary| s.max_below_glide_slope_m.max(s.max_above_glide_slope_m);
+    assert!(dev(&a) < 0.8 * dev(&p), "autopilot {} m vs pilot {} m", dev(&a), dev(&p));
+    assert!(a.max_airspeed_m_s - a.min_airspeed_m_s < p.max_airspeed_m_s - p.min_airspeed_m_s);
+    assert_eq!(a.outcome, Outcome::Landed);
+}
+
+#[test]
+fn recovery_at_a_given_time_and_crosswind_localizer_tracking() {
+    // Recovery commanded at t = 40 s in still air: full thrust, pitch towards 15°, climb.
+    let task = Task::new(TaskKind::Approach { start_distance_m: 9000.0 }, IlsGeometry::default(), 77.0).unwrap();
+    let recovery = Recovery { trigger: Trigger::AtTime, at_time_s: 40.0, ..Default::default() };
+    let sim = Simulation::new(
+        aircraft(),
+        Atmosphere { field: Box::new(Calm), gusts: None },
+        PilotGains::pilot_like(),
+        recovery,
+        task,
+        SimSettings::default(),
+    )
+    .unwrap();
+    let r = sim.run().unwrap();
+    let t0 = r.summary.recovery_time_s.unwrap();
+    assert!((t0 - 40.0).abs() < 0.02, "{t0}");
+    let end = r.rows.last().unwrap();
+    let at = r.rows.iter().find(|x| x.t_s >= t0).unwrap();
+    assert!(end.height_m > at.height_m + 300.0, "climbed {} m", end.height_m - at.height_m);
+    let max_theta = r.rows.iter().map(|x| x.theta_deg).fold(f64::MIN, f64::max);
+    assert!(max_theta > 13.0 && max_theta < 18.0, "pitch {max_theta}");
+    assert_eq!(r.summary.outcome, Outcome::GoAround);
+
+    // 10 m/s steady crosswind from the right: the course law uses the ground track, so the
+    // aircraft crabs and lands on the centreline.
+    let task = Task::new(TaskKind::Approach { start_distance_m: 9000.0 }, IlsGeometry::default(), 77.0).unwrap();
+    let sim = Simulation::new(
+        aircraft(),
+        Atmosphere { field: Box::new(SteadyWind::new(Vec3::new(0.0, -10.0, 0.0))), gusts: None },
+        PilotGains::pilot_like(),
+        Recovery::default(),
+        task,
+        SimSettings::default(),
+    )
+    .unwrap();
+    let r = sim.run().unwrap();
+    let td = r.summary.touchdown.unwrap();
+    assert!(td.cross_m.abs() < 5.0 && td.in_touchdown_zone, "{td:?}");
+    let last = r.rows.iter().rev().find(|x| x.height_m > 30.0).unwrap();
+    assert!((last.psi_deg - 7.46).abs() < 1.0, "crab angle {} (atan(10/76.6) = 7.4°)", last.psi_deg);
+}
+
+#[test]
+fn full_task_flies_zones_1_to_7_in_order_and_lands() {
+    let task = Task::new(TaskKind::Full(Default::default()), IlsGeometry::default(), 77.0).unwrap();
+    let sim = Simulation::new(
+        aircraft(),
+        Atmosphere { field: Box::new(Calm), gusts: None },
+        PilotGains::pilot_like(),
+        Recovery { trigger: Trigger::Never, ..Default::default() },
+        task,
+        SimSettings::default(),
+    )
+    .unwrap();
+    let r = sim.run().unwrap();
+    let mut zones: Vec<u8> = r.rows.iter().map(|x| x.zone).collect();
+    zones.dedup();
+    assert_eq!(zones, vec![1, 2, 3, 4, 5, 6, 7], "zone sequence");
+    let s = &r.summary;
+    assert_eq!(s.outcome, Outcome::Landed);
+    let td = s.touchdown.unwrap();
+    assert!(td.in_touchdown_zone && td.cross_m.abs() < 5.0, "{td:?}");
+    assert_eq!(s.zones.len(), 7);
+    // zone 4 decelerates to V_A, zone 5 descends to the intercept height
+    let z = |n: u8| r.rows.iter().filter(move |x| x.zone == n);
+    assert!((z(4).last().unwrap().airspeed_m_s - 77.0).abs() < 1.5);
+    assert!((z(6).next().unwrap().height_m - 450.0).abs() < 10.0);
+    // the VOR radial is tracked before the sidestep, the localizer after it
+    assert!((z(5).last().unwrap().cross_m - 300.0).abs() < 10.0);
+    assert!(z(7).filter(|x| x.height_m < 300.0).all(|x| x.cross_m.abs() < 10.0));
+}
