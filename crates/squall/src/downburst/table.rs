@@ -38,7 +38,9 @@ pub struct CellTable {
     steady: bool,
     r_max: f64,
     z_max: f64,
-    /// Per node: [u, u_r, u_z, u_rz, w, w_r, w_z, w_rz] (u radial, w up; unit strength).
+    /// Per node: [u, u_z, w, w_z, u_r, u_rz, w_r, w_rz] (u radial, w up; unit strength):
+    /// the values and z-derivatives first, their r-derivatives after, so the r-Hermite runs
+    /// on two 4-vectors.
     nodes: Vec<[f64; 8]>,
     error_bound_m_s: f64,
     peak_speed_m_s: f64,
@@ -114,7 +116,7 @@ impl CellTable {
                     )
                 };
                 peak = peak.max(u.v.hypot(w.v));
-                nodes.push([u.v, u.d[0], u.d[1], urz, w.v, w.d[0], w.d[1], wrz]);
+                nodes.push([u.v, u.d[1], w.v, w.d[1], u.d[0], urz, w.d[0], wrz]);
             }
         }
         let steady = *cell.strength() == super::StrengthProfile::default() && cell.velocity_ned() == Vec3::zeros();
@@ -182,7 +184,9 @@ impl CellTable {
     }
 
     /// `(u_r, w_up, [∂u/∂r, ∂u/∂z, ∂w/∂r, ∂w/∂z])` at unit strength inside the table.
-    #[inline]
+    /// Separable evaluation: Hermite along r on the two node rows (value and ∂/∂z of each
+    /// component, with their r-derivatives), then Hermite along z.
+    #[inline(always)]
     fn interpolate(&self, r: f64, z: f64) -> (f64, f64, [f64; 4]) {
         let fi = (r * self.inv_dr).min((self.nr - 1) as f64 - 1e-12).max(0.0);
         let fj = (z * self.inv_dz).min((self.nz - 1) as f64 - 1e-12).max(0.0);
@@ -191,28 +195,40 @@ impl CellTable {
         let (ht, dt) = hermite(t);
         let (hs, ds) = hermite(s);
         let (dr, dz) = (self.dr, self.dz);
-        // Tensor-product weights per corner, shared by both components: for the value and
-        // the two derivatives, the weights of (f, f_r, f_z, f_rz).
-        let corners = [(0usize, 0usize), (1, 0), (0, 1), (1, 1)];
-        let mut out = [0.0; 6]; // u, u_t, u_s, w, w_t, w_s
-        for (ci, cj) in corners {
-            let n = &self.nodes[(j + cj) * self.nr + i + ci];
-            let (at, bt, dat, dbt) = (ht[2 * ci], ht[2 * ci + 1] * dr, dt[2 * ci], dt[2 * ci + 1] * dr);
-            let (as_, bs, das, dbs) = (hs[2 * cj], hs[2 * cj + 1] * dz, ds[2 * cj], ds[2 * cj + 1] * dz);
-            let wv = [at * as_, bt * as_, at * bs, bt * bs];
-            let wt = [dat * as_, dbt * as_, dat * bs, dbt * bs];
-            let ws = [at * das, bt * das, at * dbs, bt * dbs];
-            for (k, base) in [(0usize, 0usize), (3, 4)] {
-                let f = [n[base], n[base + 1], n[base + 2], n[base + 3]];
-                out[k] += f[0] * wv[0] + f[1] * wv[1] + f[2] * wv[2] + f[3] * wv[3];
-                out[k + 1] += f[0] * wt[0] + f[1] * wt[1] + f[2] * wt[2] + f[3] * wt[3];
-                out[k + 2] += f[0] * ws[0] + f[1] * ws[1] + f[2] * ws[2] + f[3] * ws[3];
-            }
-        }
-        // d/dr = (1/Δr) d/dt, d/dz = (1/Δz) d/ds, applied once
+        let (h1, h3, d1, d3) = (ht[1] * dr, ht[3] * dr, dt[1] * dr, dt[3] * dr);
+        // per row, along r at t: value-type V = [u, u_z, w, w_z] and t-derivative D
+        let wts = [ht[0], h1, ht[2], h3, dt[0], d1, dt[2], d3];
+        let row = |k: usize| row_hermite(&self.nodes, k * self.nr + i, &wts);
+        let ((v0, d0), (v1, d1r)) = (row(j), row(j + 1));
+        let (s0, s1, s2, s3) = (hs[0], hs[1] * dz, hs[2], hs[3] * dz);
+        let (e0, e1, e2, e3) = (ds[0], ds[1] * dz, ds[2], ds[3] * dz);
+        let comb = |q: usize| {
+            let v = s0 * v0[q] + s1 * v0[q + 1] + s2 * v1[q] + s3 * v1[q + 1];
+            let vt = s0 * d0[q] + s1 * d0[q + 1] + s2 * d1r[q] + s3 * d1r[q + 1];
+            let vs = e0 * v0[q] + e1 * v0[q + 1] + e2 * v1[q] + e3 * v1[q + 1];
+            (v, vt, vs)
+        };
+        let (u, ut, us) = comb(0);
+        let (w, wt, ws) = comb(2);
+        // d/dr = (1/Δr) d/dt, d/dz = (1/Δz) d/ds
         let (ir, iz) = (self.inv_dr, self.inv_dz);
-        (out[0], out[3], [out[1] * ir, out[2] * iz, out[4] * ir, out[5] * iz])
+        (u, w, [ut * ir, us * iz, wt * ir, ws * iz])
     }
+}
+
+/// Hermite along r between nodes `b` and `b + 1`: value-type `[u, u_z, w, w_z]` with
+/// weights `w[0..4]` and their t-derivatives with `w[4..8]`.
+#[inline(always)]
+fn row_hermite(nodes: &[[f64; 8]], b: usize, w: &[f64; 8]) -> ([f64; 4], [f64; 4]) {
+    let pair = &nodes[b..b + 2];
+    let (a, c) = (&pair[0], &pair[1]);
+    let mut v = [0.0; 4];
+    let mut d = [0.0; 4];
+    for q in 0..4 {
+        v[q] = w[0] * a[q] + w[1] * a[q + 4] + w[2] * c[q] + w[3] * c[q + 4];
+        d[q] = w[4] * a[q] + w[5] * a[q + 4] + w[6] * c[q] + w[7] * c[q + 4];
+    }
+    (v, d)
 }
 
 impl WindField for CellTable {
@@ -234,6 +250,9 @@ impl WindField for CellTable {
         for k in 0..2 {
             gn[(2, k)] = -gn[(2, k)];
             gn[(k, 2)] = -gn[(k, 2)];
+        }
+        if self.steady {
+            return WindSample { wind_ned_m_s: vn, gradient_ned_per_s: gn, time_rate_ned_m_s2: Vec3::zeros() };
         }
         let vel = self.cell.velocity_ned();
         WindSample { wind_ned_m_s: vn * s, gradient_ned_per_s: gn * s, time_rate_ned_m_s2: vn * ds - gn * vel * s }
