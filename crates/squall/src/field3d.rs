@@ -148,9 +148,68 @@ pub fn spectral_factor(k: [f64; 3], sigma_m_s: f64, length_scale_m: f64, compone
     g
 }
 
+/// [`spectral_factor`] with the spectrum's constants hoisted out of the mode loop:
+/// `√(E(k)/(4πk⁴)) = C (1 + c2 |k|²)^(−17/12)` with `C² = (110/9) σ² L (2πaL)⁴/(4π)` and
+/// `c2 = (2πaL)²` (Eq. 10), so one `powf` and no division by k⁴ per mode.
+#[derive(Debug, Clone, Copy)]
+struct FactorConstants {
+    c: f64,
+    c2: f64,
+    components: BoxComponents,
+}
+
+impl FactorConstants {
+    fn new(sigma_m_s: f64, length_scale_m: f64, components: BoxComponents) -> Self {
+        let t = 2.0 * PI * crate::spectra::VON_KARMAN_A * length_scale_m;
+        let c2 = t * t;
+        let c = ((110.0 / 9.0) * sigma_m_s * sigma_m_s * length_scale_m * c2 * c2 / (4.0 * PI)).sqrt();
+        Self { c, c2, components }
+    }
+
+    #[inline(always)]
+    fn factor(&self, k: [f64; 3]) -> [[f64; 3]; 3] {
+        let (k1, k2, k3) = (k[0], k[1], k[2]);
+        let kk2 = k1 * k1 + k2 * k2 + k3 * k3;
+        let mut g = [[0.0; 3]; 3];
+        if kk2 == 0.0 {
+            return g;
+        }
+        let s = self.c * (1.0 + self.c2 * kk2).powf(-17.0 / 12.0);
+        match self.components {
+            BoxComponents::Uncorrelated => {
+                for i in 0..3 {
+                    g[i][i] = s * (kk2 - k[i] * k[i]).max(0.0).sqrt();
+                }
+            }
+            BoxComponents::Correlated => {
+                let kk = kk2.sqrt();
+                let q = (k2 * k2 + k3 * k3).sqrt();
+                if q == 0.0 {
+                    g[1][1] = s * k1.abs();
+                    g[2][2] = s * k1.abs();
+                } else {
+                    let sq = s / q;
+                    g[0][0] = s * q;
+                    g[1][0] = -sq * k1 * k2;
+                    if k3 == 0.0 {
+                        g[2][1] = -s * kk;
+                    } else {
+                        g[1][1] = sq * k3.abs() * kk;
+                        g[2][0] = -sq * k1 * k3;
+                        g[2][1] = -sq * k2 * k3.signum() * kk;
+                    }
+                }
+            }
+        }
+        g
+    }
+}
+
 /// A synthesis plan: the grid, the spectrum and the FFT plans, built once.
 pub struct BoxPlan {
     spec: BoxSpec,
+    /// k2 of every i2, cycles/m.
+    k2_axis: Vec<f64>,
     fft1: Arc<dyn rustfft::Fft<f32>>,
     fft2: Arc<dyn rustfft::Fft<f32>>,
     c2r3: Arc<dyn realfft::ComplexToReal<f32>>,
@@ -162,11 +221,21 @@ impl std::fmt::Debug for BoxPlan {
     }
 }
 
+/// The master seed spread over all 64 bits (SplitMix64, a bijection) before it is combined
+/// with structured keys (row and mode indices): XOR-ing the raw seed with a small row index
+/// made seeds n and n ^ i share rows (seeds 0…23 reused each other's noise, found by the
+/// odd-grid covariance test).
+#[inline]
+fn mix_seed(seed: u64) -> u64 {
+    let mut s = seed;
+    crate::rng::splitmix64(&mut s)
+}
+
 /// Counter-based standard normal pair for (seed, stream, index): SplitMix64 → two 53-bit
 /// uniforms → Box–Muller.
 #[inline]
 fn normal_pair(seed: u64, stream: u64, index: u64) -> (f64, f64) {
-    let mut s = seed ^ stream.wrapping_mul(0xD1B5_4A32_D192_ED03) ^ index.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    let mut s = mix_seed(seed) ^ stream.wrapping_mul(0xD1B5_4A32_D192_ED03) ^ index.wrapping_mul(0x9E37_79B9_7F4A_7C15);
     let a = crate::rng::splitmix64(&mut s);
     let b = crate::rng::splitmix64(&mut s);
     let u1 = ((a >> 11) as f64 + 1.0) * (1.0 / (1u64 << 53) as f64); // (0, 1]
@@ -184,7 +253,8 @@ impl BoxPlan {
         let fft1 = p.plan_fft_inverse(spec.n[0]);
         let fft2 = p.plan_fft_inverse(spec.n[1]);
         let c2r3 = RealFftPlanner::<f32>::new().plan_fft_inverse(spec.n[2]);
-        Ok(Self { spec, fft1, fft2, c2r3 })
+        let k2_axis = (0..spec.n[1]).map(|i| freq(i, spec.n[1], spec.spacing_m[1])).collect();
+        Ok(Self { spec, k2_axis, fft1, fft2, c2r3 })
     }
 
     /// The specification.
@@ -192,10 +262,12 @@ impl BoxPlan {
         &self.spec
     }
 
-    /// Peak memory of [`BoxPlan::realise`], bytes (output plus one half-spectrum).
+    /// Planned peak memory of [`BoxPlan::realise`], bytes: the output (which holds the
+    /// spectrum in place), the side plane for the special k3 planes and the column batches.
     pub fn peak_bytes(spec: &BoxSpec) -> u64 {
         let [n1, n2, n3] = spec.n.map(|n| n as u64);
-        3 * 4 * n1 * n2 * n3 + 8 * n1 * n2 * (n3 / 2 + 1)
+        let batch = (n2 * n3 / 16).max(1);
+        3 * 4 * n1 * n2 * n3 + 8 * n1 * n2 + 8 * batch * n1
     }
 
     fn k_at(&self, i1: usize, i2: usize, i3: usize) -> [f64; 3] {
@@ -263,44 +335,6 @@ impl BoxPlan {
         if conj { u.conj() } else { u }
     }
 
-    /// Modes of an interior k3 plane (0 < i3 < N3/2, no Hermitian partners stored): noise
-    /// from one Xoshiro256++ stream per (noise index d, i3, i1) row, drawn along i2, so a
-    /// component pass re-draws exactly the same N̂_d as the others.
-    fn interior_plane(&self, seed: u64, c: usize, i3: usize, dk: f64, pl: &mut [Complex<f32>]) {
-        use rand::SeedableRng;
-        let s = &self.spec;
-        let (n1, n2) = (s.n[0], s.n[1]);
-        let ds: Vec<usize> = match s.components {
-            BoxComponents::Correlated => (0..=c).collect(),
-            BoxComponents::Uncorrelated => vec![c],
-        };
-        for i1 in 0..n1 {
-            let mut rngs: Vec<crate::rng::NoiseRng> = ds
-                .iter()
-                .map(|&d| {
-                    let mut st = seed ^ ((d as u64 + 1) << 56) ^ ((i3 as u64) << 28) ^ i1 as u64;
-                    let mut bytes = [0u8; 32];
-                    for ch in bytes.chunks_exact_mut(8) {
-                        ch.copy_from_slice(&crate::rng::splitmix64(&mut st).to_le_bytes());
-                    }
-                    crate::rng::NoiseRng::from_seed(bytes)
-                })
-                .collect();
-            for i2 in 0..n2 {
-                let k = self.k_at(i1, i2, i3);
-                let g = spectral_factor(k, s.sigma_m_s, s.length_scale_m, s.components);
-                let mut u = Complex::new(0.0, 0.0);
-                for (r, &d) in rngs.iter_mut().zip(&ds) {
-                    let a = crate::rng::standard_normal(r);
-                    let b = crate::rng::standard_normal(r);
-                    u += Complex::new(a, b) * (std::f64::consts::FRAC_1_SQRT_2 * g[c][d]);
-                }
-                let u = u * dk;
-                pl[i1 * n2 + i2] = Complex::new(u.re as f32, u.im as f32);
-            }
-        }
-    }
-
     /// Synthesise the box for `seed`; `progress` is called with the fraction done.
     pub fn realise_with_progress(&self, seed: u64, progress: &(dyn Fn(f64) + Sync)) -> TurbulenceBox {
         self.synthesise(Some(seed), progress)
@@ -313,73 +347,208 @@ impl BoxPlan {
         self.synthesise(None, &|_| {})
     }
 
+    /// Number of interior k3 planes (0 < i3 < N3/2) of the half spectrum.
+    fn interior_planes(&self) -> usize {
+        let n3 = self.spec.n[2];
+        if n3.is_multiple_of(2) { n3 / 2 - 1 } else { (n3 - 1) / 2 }
+    }
+
+    /// Interior modes of all three components for one x1 index `i1`, written into the three
+    /// components' blocks (complex `[i3 − 1][i2]` at the start of each block). Noise: one
+    /// Xoshiro256++ stream per (i3, i1) row, three complex normals per mode (one per noise
+    /// component d), so the spectral factor and the noise are computed once per k.
+    fn interior_modes(&self, seed: u64, i1: usize, dk: f64, blocks: [&mut [f32]; 3]) {
+        use rand::SeedableRng;
+        let s = &self.spec;
+        let n2 = s.n[1];
+        let fc = FactorConstants::new(s.sigma_m_s, s.length_scale_m, s.components);
+        let k1 = freq(i1, s.n[0], s.spacing_m[0]);
+        let k2s = &self.k2_axis;
+        let [b0, b1, b2] = blocks;
+        for i3 in 1..=self.interior_planes() {
+            let key = ((i3 as u64) << 32 | i1 as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+            let mut st = mix_seed(seed) ^ key ^ 0x6d34_0000_0000_0000;
+            let mut bytes = [0u8; 32];
+            for ch in bytes.chunks_exact_mut(8) {
+                ch.copy_from_slice(&crate::rng::splitmix64(&mut st).to_le_bytes());
+            }
+            let mut rng = crate::rng::NoiseRng::from_seed(bytes);
+            let k3 = i3 as f64 / (s.n[2] as f64 * s.spacing_m[2]);
+            for (i2, &k2) in k2s.iter().enumerate() {
+                let g = fc.factor([k1, k2, k3]);
+                let mut z = [Complex::new(0.0, 0.0); 3];
+                for zd in z.iter_mut() {
+                    let a = crate::rng::standard_normal(&mut rng);
+                    let b = crate::rng::standard_normal(&mut rng);
+                    *zd = Complex::new(a, b) * (std::f64::consts::FRAC_1_SQRT_2 * dk);
+                }
+                let f = 2 * ((i3 - 1) * n2 + i2);
+                for (c, blk) in [&mut *b0, &mut *b1, &mut *b2].into_iter().enumerate() {
+                    let u = z[0] * g[c][0] + z[1] * g[c][1] + z[2] * g[c][2];
+                    blk[f] = u.re as f32;
+                    blk[f + 1] = u.im as f32;
+                }
+            }
+        }
+    }
+
+    /// Inverse FFT along x1 of every complex column of `data` (n1 blocks of `block` floats;
+    /// column j of a block is the complex number at float `offset + 2 j`, j < `columns`),
+    /// in rounds of at most `batch` columns gathered into `buf`: gather and transform in
+    /// parallel over columns, scatter in parallel over blocks (no shared mutable state).
+    #[allow(clippy::too_many_arguments)]
+    fn fft_columns(
+        &self,
+        data: &mut [f32],
+        block: usize,
+        offset: usize,
+        columns: usize,
+        batch: usize,
+        buf: &mut Vec<Complex<f32>>,
+    ) {
+        let n1 = self.spec.n[0];
+        let scratch_len = self.fft1.get_inplace_scratch_len();
+        let mut start = 0;
+        while start < columns {
+            let nc = batch.min(columns - start);
+            buf.clear();
+            buf.resize(nc * n1, Complex::new(0.0, 0.0));
+            let src: &[f32] = data;
+            buf.par_chunks_mut(n1).enumerate().for_each_init(
+                || vec![Complex::new(0.0f32, 0.0); scratch_len],
+                |scratch, (j, col)| {
+                    let f = offset + 2 * (start + j);
+                    for (i1, v) in col.iter_mut().enumerate() {
+                        let at = i1 * block + f;
+                        *v = Complex::new(src[at], src[at + 1]);
+                    }
+                    self.fft1.process_with_scratch(col, scratch);
+                },
+            );
+            let b: &[Complex<f32>] = buf;
+            data.par_chunks_mut(block).enumerate().for_each(|(i1, blk)| {
+                for j in 0..nc {
+                    let v = b[j * n1 + i1];
+                    let f = offset + 2 * (start + j);
+                    blk[f] = v.re;
+                    blk[f + 1] = v.im;
+                }
+            });
+            start += nc;
+        }
+    }
+
+    /// Inverse FFT along x2 of complex rows of `n2` numbers at float offsets
+    /// `offset + 2 n2 r` (r < `rows`) in every block of `block` floats, in parallel.
+    fn fft_rows(&self, data: &mut [f32], block: usize, offset: usize, rows: usize) {
+        let n2 = self.spec.n[1];
+        let scratch_len = self.fft2.get_inplace_scratch_len();
+        data.par_chunks_mut(block).for_each_init(
+            || vec![Complex::new(0.0f32, 0.0); scratch_len],
+            |scratch, blk| {
+                let part = &mut blk[offset..offset + 2 * n2 * rows];
+                let cplx: &mut [Complex<f32>] = bytemuck::cast_slice_mut(part);
+                for row in cplx.chunks_exact_mut(n2) {
+                    self.fft2.process_with_scratch(row, scratch);
+                }
+            },
+        );
+    }
+
+    /// Synthesise (or, without a seed, run the same transforms on zeros: the floor).
+    ///
+    /// Memory: the output itself holds the spectrum. Each component's block for x1 index
+    /// i1 (N2·N3 floats) first holds that component's interior half-spectrum modes
+    /// (complex `[i3−1][i2]`, 0 < i3 < N3/2) followed by the k3 = 0 and (even N3) Nyquist
+    /// planes, which are real after the 2-D transforms because their modes are Hermitian in
+    /// (k1, k2); the two special planes are synthesised one at a time in a side plane of
+    /// N1·N2 complex numbers. The complex-to-real transform along x3 then overwrites each
+    /// block with its N2·N3 real values through an N2·N3 scratch per thread. Peak: 12 bytes
+    /// per point for the output, 8/N3 for the side plane, ≤ 0.5 for the column batches.
     fn synthesise(&self, seed: Option<u64>, progress: &(dyn Fn(f64) + Sync)) -> TurbulenceBox {
         let s = self.spec;
         let (n1, n2, n3) = (s.n[0], s.n[1], s.n[2]);
-        let n3h = n3 / 2 + 1;
+        let even = n3.is_multiple_of(2);
+        let m = self.interior_planes();
+        let block = n2 * n3;
+        let (dc_off, nyq_off) = (2 * m * n2, 2 * m * n2 + n2);
         let dk = (0..3).map(|a| 1.0 / (s.n[a] as f64 * s.spacing_m[a])).product::<f64>().sqrt();
-        let plane = n1 * n2;
-        let mut data = vec![0f32; 3 * n1 * n2 * n3];
-        let mut spec_buf = vec![Complex::<f32>::new(0.0, 0.0); n3h * plane];
+        let npts = n1 * n2 * n3;
+        let mut data = vec![0f32; 3 * npts];
+        // 1. interior modes of all three components in one pass (the floor writes its
+        //    zeros instead, so both touch the same pages in the same order)
+        match seed {
+            Some(seed) => {
+                let (r0, rest) = data.split_at_mut(npts);
+                let (r1, r2) = rest.split_at_mut(npts);
+                r0.par_chunks_mut(block)
+                    .zip(r1.par_chunks_mut(block))
+                    .zip(r2.par_chunks_mut(block))
+                    .enumerate()
+                    .for_each(|(i1, ((b0, b1), b2))| self.interior_modes(seed, i1, dk, [b0, b1, b2]));
+            }
+            None => data.par_chunks_mut(block).for_each(|b| b.fill(0.0)),
+        }
+        progress(0.25);
+        let batch = (block / 16).max(1);
+        let mut buf = Vec::new();
+        let mut side = vec![0f32; 2 * n1 * n2];
         for c in 0..3 {
-            // 1. modes, layout [i3][i1][i2], parallel over k3 planes
-            spec_buf.par_chunks_mut(plane).enumerate().for_each(|(i3, pl)| match seed {
-                Some(seed) if i3 == 0 || (n3 % 2 == 0 && i3 == n3 / 2) => {
-                    // Hermitian planes: random-access (counter-based) noise so that each mode
-                    // can take its partner's value.
-                    for i1 in 0..n1 {
+            let region = &mut data[c * npts..(c + 1) * npts];
+            // 2. interior planes: inverse FFT along x2, then x1
+            self.fft_rows(region, block, 0, m);
+            self.fft_columns(region, block, 0, m * n2, batch, &mut buf);
+            // 3. the special planes (k3 = 0, Nyquist) in the side plane, real parts into
+            //    the blocks
+            let specials: &[(usize, usize)] = if even { &[(0, dc_off), (n3 / 2, nyq_off)] } else { &[(0, dc_off)] };
+            for &(i3, off) in specials {
+                match seed {
+                    Some(seed) => side.par_chunks_mut(2 * n2).enumerate().for_each(|(i1, row)| {
                         for i2 in 0..n2 {
-                            let m = self.mode(seed, c, i1, i2, i3, dk);
-                            pl[i1 * n2 + i2] = Complex::new(m.re as f32, m.im as f32);
+                            let v = self.mode(seed, c, i1, i2, i3, dk);
+                            row[2 * i2] = v.re as f32;
+                            row[2 * i2 + 1] = v.im as f32;
                         }
-                    }
+                    }),
+                    None => side.fill(0.0),
                 }
-                Some(seed) => self.interior_plane(seed, c, i3, dk, pl),
-                None => pl.fill(Complex::new(0.0, 0.0)),
-            });
-            progress((c as f64 + 0.3) / 3.0);
-            // 2. inverse c2c along i2 (contiguous rows) and i1 (columns) in each k3 plane
-            spec_buf.par_chunks_mut(plane).for_each(|pl| {
-                let mut scratch = vec![
-                    Complex::new(0.0, 0.0);
-                    self.fft2.get_inplace_scratch_len().max(self.fft1.get_inplace_scratch_len())
-                ];
-                for row in pl.chunks_exact_mut(n2) {
-                    self.fft2.process_with_scratch(row, &mut scratch);
-                }
-                let mut col = vec![Complex::new(0.0, 0.0); n1];
-                for i2 in 0..n2 {
-                    for i1 in 0..n1 {
-                        col[i1] = pl[i1 * n2 + i2];
+                self.fft_rows(&mut side, 2 * n2, 0, 1);
+                self.fft_columns(&mut side, 2 * n2, 0, n2, batch, &mut buf);
+                let sd: &[f32] = &side;
+                region.par_chunks_mut(block).enumerate().for_each(|(i1, blk)| {
+                    for i2 in 0..n2 {
+                        blk[off + i2] = sd[2 * (i1 * n2 + i2)];
                     }
-                    self.fft1.process_with_scratch(&mut col, &mut scratch);
-                    for i1 in 0..n1 {
-                        pl[i1 * n2 + i2] = col[i1];
+                });
+            }
+            progress(0.25 + 0.75 * (c as f64 + 0.6) / 3.0);
+            // 4. complex-to-real along x3, block by block in place (through a scratch copy)
+            region.par_chunks_mut(block).for_each_init(
+                || {
+                    (
+                        vec![0f32; block],
+                        self.c2r3.make_input_vec(),
+                        self.c2r3.make_output_vec(),
+                        self.c2r3.make_scratch_vec(),
+                    )
+                },
+                |(tmp, line, res, scratch), blk| {
+                    tmp.copy_from_slice(blk);
+                    for i2 in 0..n2 {
+                        line[0] = Complex::new(tmp[dc_off + i2], 0.0);
+                        for i3 in 1..=m {
+                            let f = 2 * ((i3 - 1) * n2 + i2);
+                            line[i3] = Complex::new(tmp[f], tmp[f + 1]);
+                        }
+                        if even {
+                            line[n3 / 2] = Complex::new(tmp[nyq_off + i2], 0.0);
+                        }
+                        let _ = self.c2r3.process_with_scratch(line, res, scratch);
+                        blk[i2 * n3..(i2 + 1) * n3].copy_from_slice(res);
                     }
-                }
-            });
-            progress((c as f64 + 0.7) / 3.0);
-            // 3. complex-to-real along i3 into the output, parallel over x1 slabs
-            let out = &mut data[c * n1 * n2 * n3..(c + 1) * n1 * n2 * n3];
-            let sb = &spec_buf;
-            out.par_chunks_mut(n2 * n3).enumerate().for_each(|(i1, slab)| {
-                let mut line = self.c2r3.make_input_vec();
-                let mut res = self.c2r3.make_output_vec();
-                let mut scratch = self.c2r3.make_scratch_vec();
-                for i2 in 0..n2 {
-                    for i3 in 0..n3h {
-                        line[i3] = sb[i3 * plane + i1 * n2 + i2];
-                    }
-                    // DC and Nyquist bins are real by construction; realfft checks it
-                    line[0].im = 0.0;
-                    if n3 % 2 == 0 {
-                        line[n3h - 1].im = 0.0;
-                    }
-                    let _ = self.c2r3.process_with_scratch(&mut line, &mut res, &mut scratch);
-                    slab[i2 * n3..(i2 + 1) * n3].copy_from_slice(&res);
-                }
-            });
-            progress((c as f64 + 1.0) / 3.0);
+                },
+            );
+            progress(0.25 + 0.75 * (c as f64 + 1.0) / 3.0);
         }
         TurbulenceBox { n: s.n, spacing_m: s.spacing_m, sigma_m_s: s.sigma_m_s, data }
     }
@@ -688,6 +857,38 @@ impl<F: WindField> BoxGusts<F> {
             q_g_rad_s: g.q_g_rad_s * m,
             r1_g_rad_s: g.r1_g_rad_s * m,
             r2_g_rad_s: g.r2_g_rad_s * m,
+        }
+    }
+}
+
+#[cfg(test)]
+mod fast_factor_tests {
+    use super::*;
+
+    #[test]
+    fn hoisted_factor_equals_the_reference_factor() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = crate::rng::NoiseRng::seed_from_u64(5);
+        for comp in [BoxComponents::Correlated, BoxComponents::Uncorrelated] {
+            let fc = FactorConstants::new(1.7, 230.0, comp);
+            let mut ks: Vec<[f64; 3]> =
+                (0..2000).map(|_| [0, 1, 2].map(|_| (rng.random::<f64>() - 0.5) * 0.05)).collect();
+            ks.extend([[0.01, 0.0, 0.0], [0.0, 0.02, 0.0], [0.003, -0.01, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.04]]);
+            for k in ks {
+                let a = fc.factor(k);
+                let b = spectral_factor(k, 1.7, 230.0, comp);
+                let scale = b.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
+                for i in 0..3 {
+                    for j in 0..3 {
+                        assert!(
+                            (a[i][j] - b[i][j]).abs() <= 1e-12 * scale,
+                            "{comp:?} {k:?} [{i}][{j}]: {} vs {}",
+                            a[i][j],
+                            b[i][j]
+                        );
+                    }
+                }
+            }
         }
     }
 }

@@ -225,7 +225,9 @@ fn bad_specs_are_rejected() {
     assert!(BoxPlan::new(BoxSpec { length_scale_m: 0.0, ..ok }).is_err());
     assert_eq!(
         BoxPlan::peak_bytes(&spec([64, 64, 64], 1.0, 1.0, BoxComponents::Correlated)),
-        12 * 262_144 + 8 * 64 * 64 * 33
+        // output (12 B/point, holding the spectrum in place) + side plane (N1·N2 complex)
+        // + column batches (N2·N3/16 columns of N1 complex)
+        12 * 262_144 + 8 * 64 * 64 + 8 * 256 * 64
     );
 }
 
@@ -350,5 +352,53 @@ fn box_gusts_seven_series() {
         assert!((series[k].q_g_rad_s - want).abs() < 1e-9, "q_G at step {k}");
         let u = BoxField::new(b.clone(), Vec3::zeros()).sample(kin(k as f64 * 0.02).position_ned_m, 0.0).wind_ned_m_s.x;
         assert!((series[k].wind_body_m_s[0] - u).abs() < 1e-12);
+    }
+}
+
+/// Odd and degenerate grids (N3 odd: no Nyquist plane; N3 = 2: no interior planes; N2
+/// odd): the in-place half-spectrum layout must give each component its expected variance
+/// and lag-one covariance. L = 30 m on a 20 m grid spreads the energy over many modes, so
+/// the per-seed statistics are close to normal (with L = 100 m a few modes near k = 0
+/// carry most of w's energy, the per-seed variance is χ²-skewed — median 1.02 against a
+/// mean of 1.14 — and a 24-seed t statistic is badly calibrated: 3000 seeds there give
+/// z = 0.9). 24 seeds; each statistic within 4 standard errors of the 24-seed mean
+/// (t on 23 degrees of freedom, P(|t| > 4) ≈ 6e-4 per check, 36 checks).
+#[test]
+fn odd_and_degenerate_grids_have_the_expected_covariance() {
+    for n in [[32, 15, 9], [24, 16, 2], [16, 9, 7]] {
+        for comp in [BoxComponents::Correlated, BoxComponents::Uncorrelated] {
+            let s = BoxSpec { n, ..spec([8, 8, 8], 20.0, 30.0, comp) };
+            let plan = BoxPlan::new(s).unwrap();
+            for c in 0..3 {
+                let want_var = plan.expected_covariance(c, c, [0.0; 3]);
+                let want_lag = plan.expected_covariance(c, c, [20.0, 0.0, 0.0]);
+                let (mut vars, mut lags) = (Vec::new(), Vec::new());
+                for seed in 0..24 {
+                    let b = plan.realise(seed);
+                    let (mut v, mut l) = (0.0, 0.0);
+                    for i1 in 0..n[0] {
+                        for i2 in 0..n[1] {
+                            for i3 in 0..n[2] {
+                                let x = b.get(c, i1, i2, i3) as f64;
+                                v += x * x;
+                                l += x * b.get(c, (i1 + 1) % n[0], i2, i3) as f64;
+                            }
+                        }
+                    }
+                    let np = (n[0] * n[1] * n[2]) as f64;
+                    vars.push(v / np);
+                    lags.push(l / np);
+                }
+                for (name, xs, want) in [("variance", &vars, want_var), ("lag-1 covariance", &lags, want_lag)] {
+                    let mean = xs.iter().sum::<f64>() / xs.len() as f64;
+                    let sd = (xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (xs.len() - 1) as f64).sqrt();
+                    let se = sd / (xs.len() as f64).sqrt();
+                    assert!(
+                        (mean - want).abs() < 4.0 * se,
+                        "{n:?} {comp:?} component {c} {name}: {mean} vs expected {want} (SE {se})"
+                    );
+                }
+            }
+        }
     }
 }
