@@ -39,8 +39,9 @@ pub enum Command {
     /// Evaluation statistics: ANOVA, paired comparisons, Latin squares.
     #[command(subcommand)]
     Stats(StatsCommand),
-    /// Write the verification report (every model against its theory).
-    Verify(StubArgs),
+    /// Write the verification report (every model against its theory): DIR/verification.md
+    /// and plots.
+    Verify(VerifyArgs),
 }
 
 /// `squall run`.
@@ -87,6 +88,14 @@ pub struct CampaignMergeArgs {
     pub shards: Vec<std::path::PathBuf>,
     /// Merged results file (JSON).
     #[arg(long)]
+    pub out: std::path::PathBuf,
+}
+
+/// `squall verify`.
+#[derive(Debug, Args)]
+pub struct VerifyArgs {
+    /// Output directory (created).
+    #[arg(long, default_value = "squall-verify")]
     pub out: std::path::PathBuf,
 }
 
@@ -416,14 +425,6 @@ pub struct BoxArgs {
     /// Also draw the 1-D spectra along x over F11 and F22 (.png or .svg).
     #[arg(long)]
     pub plot: Option<std::path::PathBuf>,
-}
-
-/// Arguments of a command that is not implemented yet.
-#[derive(Debug, Args)]
-pub struct StubArgs {
-    /// (accepted and ignored until the command exists)
-    #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
-    pub rest: Vec<String>,
 }
 
 /// Which intensity/scale model.

@@ -69,10 +69,3 @@ fn bad_heights_are_rejected_with_exit_2() {
         &["--roughness-length-m"],
     );
 }
-
-#[test]
-fn unimplemented_commands_say_so() {
-    let o = squall(&["verify"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("not yet implemented"));
-}

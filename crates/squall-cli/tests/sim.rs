@@ -113,3 +113,16 @@ fn campaign_shards_merge_and_foreign_shards_are_refused() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--shard"), "{}", stderr(&o));
 }
+
+#[test]
+fn verify_writes_a_passing_report_and_its_plots() {
+    let d = scratch("verify");
+    let o = squall(&["verify", "--out", d.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let md = std::fs::read_to_string(d.join("verification.md")).unwrap();
+    assert!(md.contains("28 checks, 0 failed"), "{md}");
+    for f in ["psd-dryden.png", "psd-von.png", "psd-m1.png", "psd-m2.png", "box-spectra.png", "downburst-profiles.png"]
+    {
+        assert!(std::fs::metadata(d.join(f)).unwrap().len() > 10_000, "{f}");
+    }
+}

@@ -269,9 +269,9 @@ fn full_task_flies_zones_1_to_7_in_order_and_lands() {
     assert_eq!(s.zones.len(), 7);
     // zone 4 decelerates to V_A, zone 5 descends to the intercept height
     let z = |n: u8| r.rows.iter().filter(move |x| x.zone == n);
-    assert!((z(4).last().unwrap().airspeed_m_s - 77.0).abs() < 1.5);
+    assert!((z(4).next_back().unwrap().airspeed_m_s - 77.0).abs() < 1.5);
     assert!((z(6).next().unwrap().height_m - 450.0).abs() < 10.0);
     // the VOR radial is tracked before the sidestep, the localizer after it
-    assert!((z(5).last().unwrap().cross_m - 300.0).abs() < 10.0);
+    assert!((z(5).next_back().unwrap().cross_m - 300.0).abs() < 10.0);
     assert!(z(7).filter(|x| x.height_m < 300.0).all(|x| x.cross_m.abs() < 10.0));
 }

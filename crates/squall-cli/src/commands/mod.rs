@@ -6,9 +6,10 @@ mod profile;
 mod sim;
 mod stats;
 mod turbulence;
+mod verify;
 
 use crate::args::{Cli, Command};
-use crate::error::{CliResult, fail};
+use crate::error::CliResult;
 
 /// Dispatch a parsed command line.
 pub fn run(cli: &Cli) -> CliResult {
@@ -21,10 +22,6 @@ pub fn run(cli: &Cli) -> CliResult {
         Command::Campaign(c) => sim::campaign(c),
         Command::Demo(a) => sim::demo(a),
         Command::Stats(c) => stats::run(c, cli),
-        Command::Verify(_) => not_yet("verify", 3),
+        Command::Verify(a) => verify::run(a),
     }
-}
-
-fn not_yet(name: &str, issue: u32) -> CliResult {
-    fail(format!("squall {name} is not yet implemented (tracked in issue {issue})"))
 }

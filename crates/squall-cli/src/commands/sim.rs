@@ -260,10 +260,10 @@ pub fn demo(a: &DemoArgs) -> CliResult {
     for f in ["approach.png", "wind.png"] {
         std::fs::rename(a.out.join(f), a.out.join(format!("full-task-m1-{f}"))).map_err(|e| werr(&a.out.join(f), e))?;
     }
-    let dev = |rows: &[Row]| -> Vec<Row> { rows.iter().filter(|r| r.along_m > -9000.0).copied().collect() };
+    let dev = |rows: &[Row]| -> Vec<Row> { rows.iter().filter(|r| r.recovery == 0).copied().collect() };
     let panels = vec![
         panel(
-            "height above the glide slope (pilot 1)",
+            "height above the glide slope (pilot 1, up to a go-around)",
             "distance from threshold (m)",
             "m",
             hist.iter()

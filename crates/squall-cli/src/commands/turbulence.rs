@@ -191,7 +191,7 @@ fn intensity(a: &TurbulenceArgs) -> CliResult<(Intensity, f64)> {
 type Getter = fn(&GustSample) -> f64;
 
 #[allow(clippy::too_many_arguments)]
-fn psd_plot(
+pub(crate) fn psd_plot(
     path: &std::path::Path,
     r: &[GustSample],
     kind: TimeDomainKind,

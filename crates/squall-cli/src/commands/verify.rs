@@ -1,0 +1,399 @@
+//! `squall verify --out DIR`: every model against its theory, as a table (DIR/verification.md)
+//! and plots drawn by the tool. Statistical checks state their standard error, estimated by
+//! batch means (32 batches) so that it is honest for correlated and patchy records; a check
+//! passes within 4 standard errors. Closed forms are checked against reference values.
+
+use crate::args::{TurbulenceModelArg, VerifyArgs};
+use crate::commands::turbulence::psd_plot;
+use crate::error::{CliError, CliResult, fail};
+use crate::plot::{self, Panel, Series, Style};
+use squall::downburst::{CellTable, CoreModel, DownburstCell, triple_ring, triple_ring_strengths};
+use squall::field::{Vec3, WindField};
+use squall::field3d::{BoxComponents, BoxPlan, BoxSpec};
+use squall::profile::TurbulenceScales;
+use squall::turbulence::{
+    GustSample, Intensity, M1, MilTurbulence, StatisticalDiscreteGusts, TimeDomainKind, TimeDomainSettings,
+    TurbulenceModel,
+};
+use std::fmt::Write as _;
+
+struct Check {
+    area: &'static str,
+    what: String,
+    measured: f64,
+    expected: f64,
+    /// Allowed |measured − expected|.
+    tolerance: f64,
+    basis: String,
+}
+
+impl Check {
+    fn pass(&self) -> bool {
+        (self.measured - self.expected).abs() <= self.tolerance
+    }
+}
+
+fn time_domain(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
+    let scales = TurbulenceScales::isotropic(1.0, 300.0)?;
+    let (v, dt, n, n_long) = (77.0, 0.02, 1usize << 18, 1usize << 22);
+    for (arg, kind, kurt, label) in [
+        (TurbulenceModelArg::Dryden, TimeDomainKind::Dryden, 3.0, "Dryden"),
+        (TurbulenceModelArg::VonKarman, TimeDomainKind::VonKarman, 3.0, "von Kármán"),
+        (TurbulenceModelArg::M1, TimeDomainKind::M1, 5.0, "M1"),
+        (TurbulenceModelArg::Sdg, TimeDomainKind::Sdg, 5.0, "M2 (SDG)"),
+    ] {
+        let settings = TimeDomainSettings { kurtosis: kurt, ..Default::default() };
+        let i = Intensity::Fixed(scales);
+        let mut m: Box<dyn TurbulenceModel> = match arg {
+            TurbulenceModelArg::Dryden => Box::new(MilTurbulence::new(false, i, settings, v, 300.0, dt, 1)?),
+            TurbulenceModelArg::VonKarman => Box::new(MilTurbulence::new(true, i, settings, v, 300.0, dt, 1)?),
+            TurbulenceModelArg::M1 => Box::new(M1::new(i, settings, v, 300.0, dt, 1)?),
+            TurbulenceModelArg::Sdg => Box::new(StatisticalDiscreteGusts::new(i, settings, 300.0, 1)?),
+        };
+        // the first 2^18 samples are kept for the PSD plot; the moments use the whole
+        // 2^22-sample record (23 h of flight, ≈ 1400 patch time constants), accumulated in
+        // 32 batches for the batch-means standard errors
+        let mut rec: Vec<GustSample> = Vec::with_capacity(n);
+        let batches = 32usize;
+        let per = n_long / batches;
+        // per batch: Σu², Σv², Σw², Σw⁴
+        let mut acc = vec![[0.0f64; 4]; batches];
+        for k in 0..n_long {
+            let g = m.step(v, 300.0, dt);
+            if k < n {
+                rec.push(g);
+            }
+            let a = &mut acc[k / per];
+            a[0] += g.u_m_s * g.u_m_s;
+            a[1] += g.v_m_s * g.v_m_s;
+            a[2] += g.w_m_s * g.w_m_s;
+            a[3] += g.w_m_s.powi(4);
+        }
+        let stat = |f: &dyn Fn(&[f64; 4]) -> f64| {
+            let xs: Vec<f64> = acc.iter().map(|a| f(&a.map(|x| x / per as f64))).collect();
+            let m = xs.iter().sum::<f64>() / batches as f64;
+            let sd = (xs.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (batches - 1) as f64).sqrt();
+            (m, sd / (batches as f64).sqrt())
+        };
+        for (i, name) in ["u", "v", "w"].iter().enumerate() {
+            let (var, se) = stat(&|a| a[i]);
+            checks.push(Check {
+                area: "time-domain turbulence",
+                what: format!("{label}: variance of {name}_G (σ = 1 m/s)"),
+                measured: var,
+                expected: 1.0,
+                tolerance: 4.0 * se,
+                basis: format!("4 batch-means SE ({se:.3}); {n_long} samples at V = 77 m/s, L = 300 m"),
+            });
+        }
+        if kurt > 3.0 {
+            let (m2, _) = stat(&|a| a[2]);
+            let (m4, se4) = stat(&|a| a[3]);
+            checks.push(Check {
+                area: "time-domain turbulence",
+                what: format!("{label}: kurtosis of w_G (paper: 5)"),
+                measured: m4 / (m2 * m2),
+                expected: 5.0,
+                tolerance: 4.0 * se4 / (m2 * m2),
+                basis: format!("4 batch-means SE ({:.2}) of m4, over m2²", se4 / (m2 * m2)),
+            });
+        }
+        let file = dir.join(format!("psd-{}.png", label.split_whitespace().next().unwrap_or("m").to_lowercase()));
+        psd_plot(&file, &rec, kind, &scales, &settings, v, dt, arg)?;
+    }
+    Ok(())
+}
+
+fn boxes(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
+    let spec = BoxSpec {
+        n: [512, 32, 32],
+        spacing_m: [10.0; 3],
+        sigma_m_s: 1.0,
+        length_scale_m: 50.0,
+        components: BoxComponents::Correlated,
+    };
+    let plan = BoxPlan::new(spec)?;
+    let seeds = 8u64;
+    let boxes: Vec<_> = (1..=seeds).map(|s| plan.realise(s)).collect();
+    for (c, name) in ["u", "v", "w"].iter().enumerate() {
+        let want = plan.expected_covariance(c, c, [0.0; 3]);
+        let vars: Vec<f64> = boxes
+            .iter()
+            .map(|b| b.component(c).iter().map(|x| (*x as f64).powi(2)).sum::<f64>() / b.component(c).len() as f64)
+            .collect();
+        let m = vars.iter().sum::<f64>() / seeds as f64;
+        let se =
+            (vars.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (seeds - 1) as f64).sqrt() / (seeds as f64).sqrt();
+        checks.push(Check {
+            area: "3-D box (M4)",
+            what: format!("variance of {name} vs the box's exact expectation"),
+            measured: m,
+            expected: want,
+            tolerance: 4.0 * se,
+            basis: format!("4 SE ({se:.4}) over {seeds} seeds, 512×32×32, Δ = 10 m, L = 50 m"),
+        });
+    }
+    // u–w correlation of M4 at a separation (Eq. 13's correlated components)
+    let r = [10.0, 0.0, 10.0];
+    let want = plan.expected_covariance(0, 2, r);
+    let cov: Vec<f64> = boxes
+        .iter()
+        .map(|b| {
+            let [n1, n2, n3] = b.n;
+            let mut s = 0.0;
+            for i1 in 0..n1 {
+                for i2 in 0..n2 {
+                    for i3 in 0..n3 {
+                        s += b.get(0, i1, i2, i3) as f64 * b.get(2, (i1 + 1) % n1, i2, (i3 + 1) % n3) as f64;
+                    }
+                }
+            }
+            s / (n1 * n2 * n3) as f64
+        })
+        .collect();
+    let m = cov.iter().sum::<f64>() / seeds as f64;
+    let se = (cov.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (seeds - 1) as f64).sqrt() / (seeds as f64).sqrt();
+    checks.push(Check {
+        area: "3-D box (M4)",
+        what: "R_uw(10 m, 0, 10 m) vs the box's exact expectation".into(),
+        measured: m,
+        expected: want,
+        tolerance: 4.0 * se,
+        basis: format!("4 SE ({se:.4}) over {seeds} seeds"),
+    });
+    // spectra along x against F11 / F22 (averaged over the seeds)
+    let (k, s0) = boxes[0].spectra_along_x();
+    let mut s = s0;
+    for b in &boxes[1..] {
+        let (_, t) = b.spectra_along_x();
+        for c in 0..3 {
+            for (a, x) in s[c].iter_mut().zip(&t[c]) {
+                *a += x;
+            }
+        }
+    }
+    let l = spec.length_scale_m;
+    let ak = squall::spectra::VON_KARMAN_A;
+    let x = |k: f64| (2.0 * std::f64::consts::PI * ak * l * k).powi(2);
+    let f11: Vec<f64> = k.iter().map(|k| 2.0 * l / (1.0 + x(*k)).powf(5.0 / 6.0)).collect();
+    let f22: Vec<f64> = k.iter().map(|k| l * (1.0 + 8.0 / 3.0 * x(*k)) / (1.0 + x(*k)).powf(11.0 / 6.0)).collect();
+    let panel = |name: &str, est: &[f64], th: &[f64], th_name: &str| Panel {
+        title: name.into(),
+        x_label: "k1, cycles/m".into(),
+        y_label: "two-sided PSD, m²/s² per cycle/m".into(),
+        series: vec![
+            Series {
+                label: format!("box, mean of {seeds} seeds"),
+                x: k[1..].to_vec(),
+                y: est[1..].iter().map(|v| v / seeds as f64).collect(),
+                style: Style::Line(0),
+            },
+            Series { label: th_name.into(), x: k[1..].to_vec(), y: th[1..].to_vec(), style: Style::Theory },
+        ],
+        log_x: true,
+        log_y: true,
+    };
+    plot::draw(
+        &dir.join("box-spectra.png"),
+        "M4 box 512×32×32, Δ = 10 m, L = 50 m: 1-D spectra along x vs von Kármán F11, F22",
+        &[panel("u", &s[0], &f11, "F11"), panel("v", &s[1], &f22, "F22"), panel("w", &s[2], &f22, "F22")],
+        3,
+    )
+}
+
+fn downbursts(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
+    let st = triple_ring_strengths();
+    for ((f, g), want) in st.iter().zip([0.0761205, 0.2928932, 0.6173166]) {
+        checks.push(Check {
+            area: "downburst",
+            what: format!("Eq. 18 strength Γ_i/Γ_ref at r_i = {f} r0"),
+            measured: *g,
+            expected: want,
+            tolerance: 1e-7,
+            basis: "model-spec.md §5 check 19".into(),
+        });
+    }
+    let cell = DownburstCell::new(triple_ring(1000.0, 500.0, 28_000.0, CoreModel::LambOseen, 100.0)?, [0.0, 0.0])?;
+    let table = CellTable::build_default(&cell)?;
+    let mut worst: f64 = 0.0;
+    let mut s = 0x5eed_u64;
+    for _ in 0..20_000 {
+        let mut u = || {
+            let v = squall::rng::splitmix64(&mut s);
+            (v >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let p = Vec3::new(u() * 7000.0 - 3500.0, u() * 7000.0 - 3500.0, -u() * 1400.0);
+        let a = table.sample(p, 0.0).wind_ned_m_s;
+        let b = cell.sample(p, 0.0).wind_ned_m_s;
+        worst = worst.max((a - b).norm());
+    }
+    let bound = table.error_bound_m_s();
+    checks.push(Check {
+        area: "downburst",
+        what: "triple-ring table vs exact: largest |ΔW| at 20 000 random points (m/s), within the table's own bound"
+            .into(),
+        measured: worst,
+        expected: 0.0,
+        tolerance: bound,
+        basis: format!("the table's self-measured bound {bound:.4} m/s (peak speed {:.1} m/s)", table.peak_speed_m_s()),
+    });
+    // along the glide path of the built-in shears: the profiles the scenarios are tuned to
+    let mut panels = Vec::new();
+    let mut along = Vec::new();
+    let mut wx = Vec::new();
+    let mut wz = Vec::new();
+    for (name, text) in
+        crate::commands::sim::BUILT_IN.iter().filter(|(n, _)| n.starts_with("downburst-") && !n.ends_with("ns.toml"))
+    {
+        let sc = squall_sim::scenario::parse(text, name)?;
+        let atm = sc.atmosphere.build(
+            &sc.ils,
+            &sc.aircraft,
+            &sc.sim,
+            1,
+            Vec3::new(-9000.0, 0.0, -470.0),
+            77.0,
+            std::path::Path::new("."),
+        )?;
+        let pts: Vec<f64> = (0..=180).map(|i| -9000.0 + 50.0 * i as f64).collect();
+        let samples: Vec<Vec3> = pts
+            .iter()
+            .map(|x| {
+                let h = sc.ils.glide_slope_height_m(*x);
+                atm.field.sample(sc.ils.point(*x, 0.0, h), 0.0).wind_ned_m_s
+            })
+            .collect();
+        let label = sc.name.clone();
+        along.push(Series {
+            label: label.clone(),
+            x: pts.clone(),
+            y: samples.iter().map(|w| w.x).collect(),
+            style: Style::Line(along.len()),
+        });
+        wx.push(label.clone());
+        wz.push(Series { label, x: pts, y: samples.iter().map(|w| -w.z).collect(), style: Style::Line(wz.len()) });
+    }
+    panels.push(Panel {
+        title: "along-track wind on the 3° glide path (negative = headwind)".into(),
+        x_label: "distance from threshold (m)".into(),
+        y_label: "m/s".into(),
+        series: along,
+        log_x: false,
+        log_y: false,
+    });
+    panels.push(Panel {
+        title: "vertical wind on the glide path (positive = up)".into(),
+        x_label: "distance from threshold (m)".into(),
+        y_label: "m/s".into(),
+        series: wz,
+        log_x: false,
+        log_y: false,
+    });
+    plot::draw(&dir.join("downburst-profiles.png"), &format!("built-in shears {}", wx.join(", ")), &panels, 2)
+}
+
+fn aircraft(checks: &mut Vec<Check>) -> CliResult {
+    use squall_sim::aircraft::{Aircraft, AircraftData};
+    let ac = Aircraft::new(AircraftData { ground_effect: false, ..Default::default() })?;
+    let t = squall_sim::trim::trim(&ac, 77.0, -3f64.to_radians(), 0.0)?;
+    for (what, m, e, tol) in [
+        ("747 trim at 77 m/s, −3°, sea level: α (deg)", t.alpha_rad.to_degrees(), 3.1, 0.3),
+        ("747 trim: θ (deg)", t.theta_rad.to_degrees(), 0.1, 0.3),
+        ("747 trim: CL", t.cl, 1.20, 0.03),
+        ("747 trim: stabilizer (deg)", t.stabilizer_rad.to_degrees(), -1.7, 0.5),
+        ("747 trim: thrust (kN)", t.thrust_total_n / 1e3, 180.0, 15.0),
+    ] {
+        checks.push(Check {
+            area: "aircraft",
+            what: what.into(),
+            measured: m,
+            expected: e,
+            tolerance: tol,
+            basis: "aircraft-747.md §0.3 [derived from the same tables]".into(),
+        });
+    }
+    // FPDP sine test (model-spec.md §4.1): V = V_A + A sin ωt over whole periods → V± = ±2A/π
+    let samples: Vec<_> = (0..=40_000)
+        .map(|i| {
+            let t = i as f64 * 0.01;
+            squall_sim::metrics::ApproachSample {
+                t_s: t,
+                height_m: 100.0,
+                glide_slope_height_m: 100.0,
+                airspeed_m_s: 77.0 + 5.0 * (2.0 * std::f64::consts::PI * t / 40.0).sin(),
+                go_around: false,
+            }
+        })
+        .collect();
+    let f = squall_sim::metrics::fpdp(&samples, 77.0, Default::default());
+    checks.push(Check {
+        area: "metrics",
+        what: "FPDP V+ for V = 77 + 5 sin ωt (m/s)".into(),
+        measured: f.v_plus_m_s.unwrap_or(f64::NAN),
+        expected: 10.0 / std::f64::consts::PI,
+        tolerance: 1e-3,
+        basis: "model-spec.md §4.1: 2A/π".into(),
+    });
+    Ok(())
+}
+
+/// `squall verify`.
+pub fn run(a: &VerifyArgs) -> CliResult {
+    let start = std::time::Instant::now();
+    std::fs::create_dir_all(&a.out).map_err(|e| CliError(format!("cannot create {}: {e}", a.out.display())))?;
+    let mut checks = Vec::new();
+    let bar = indicatif::ProgressBar::new(4);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("verify [{bar:30}] {pos}/{len} {msg}").expect("valid template"),
+    );
+    bar.set_message("time-domain models");
+    time_domain(&a.out, &mut checks)?;
+    bar.inc(1);
+    bar.set_message("3-D boxes");
+    boxes(&a.out, &mut checks)?;
+    bar.inc(1);
+    bar.set_message("downbursts");
+    downbursts(&a.out, &mut checks)?;
+    bar.inc(1);
+    bar.set_message("aircraft and metrics");
+    aircraft(&mut checks)?;
+    bar.finish_and_clear();
+    let failed = checks.iter().filter(|c| !c.pass()).count();
+    let mut s = String::new();
+    let _ = writeln!(s, "# squall verification report\n");
+    let _ = writeln!(
+        s,
+        "{} checks, {} failed ({:.0} s). Statistical checks pass within 4 standard errors (batch means or across seeds, \
+         stated per row); closed forms against the reference values cited. Plots: `psd-*.png` (time-domain models' PSDs \
+         against their sampled theory), `box-spectra.png`, `downburst-profiles.png`. Reproduce with `squall verify --out {}`.\n",
+        checks.len(),
+        failed,
+        start.elapsed().as_secs_f64(),
+        a.out.display()
+    );
+    let _ = writeln!(s, "| area | check | measured | expected | tolerance | basis | |\n|---|---|---|---|---|---|---|");
+    for c in &checks {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.5} | {:.5} | ±{:.2e} | {} | {} |",
+            c.area,
+            c.what,
+            c.measured,
+            c.expected,
+            c.tolerance,
+            c.basis,
+            if c.pass() { "pass" } else { "**FAIL**" }
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n![Dryden](psd-dryden.png)\n\n![von Kármán](psd-von.png)\n\n![M1](psd-m1.png)\n\n![M2](psd-m2.png)\n\n![box](box-spectra.png)\n\n![shears](downburst-profiles.png)"
+    );
+    let p = a.out.join("verification.md");
+    std::fs::write(&p, s).map_err(|e| CliError(format!("cannot write {}: {e}", p.display())))?;
+    println!("squall verify: {} checks, {failed} failed; wrote {}", checks.len(), p.display());
+    if failed > 0 {
+        return fail(format!("{failed} verification checks failed; see {}", p.display()));
+    }
+    Ok(())
+}
