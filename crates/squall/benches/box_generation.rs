@@ -1,6 +1,7 @@
 //! Box generation time against the bare FFTs on the same grid, and peak memory.
 //! Run: `cargo bench -p squall --bench box_generation` (2 rayon threads; figures in
-//! BENCHMARKS.md). Median of 3 runs per size; peak memory is the process high-water mark
+//! BENCHMARKS.md). Median of 5 runs per size (the machine is a shared VM: single runs vary by
+//! ±15 %); peak memory is the process high-water mark
 //! (VmHWM) after each size, sizes ascending, so it is that size's peak.
 
 use squall::field3d::{BoxComponents, BoxPlan, BoxSpec};
@@ -39,7 +40,7 @@ fn main() {
         let plan = BoxPlan::new(spec).expect("valid spec");
         let time = |f: &dyn Fn()| {
             median(
-                (0..3)
+                (0..5)
                     .map(|_| {
                         let t = Instant::now();
                         f();

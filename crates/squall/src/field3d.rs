@@ -166,24 +166,47 @@ impl FactorConstants {
         Self { c, c2, components }
     }
 
+    /// The parts of G that depend on k only through k1², k2², k3²: `[s, |k|, q, √(|k|² − k1²),
+    /// √(|k|² − k2²), √(|k|² − k3²)]` with `s = C (1 + c2|k|²)^(−17/12)` and `q = √(k2² + k3²)`
+    /// (so a row shares them between ±k2).
     #[inline(always)]
-    fn factor(&self, k: [f64; 3]) -> [[f64; 3]; 3] {
-        let (k1, k2, k3) = (k[0], k[1], k[2]);
-        let kk2 = k1 * k1 + k2 * k2 + k3 * k3;
-        let mut g = [[0.0; 3]; 3];
+    fn radial(&self, k: [f64; 3]) -> [f64; 6] {
+        let sq = [k[0] * k[0], k[1] * k[1], k[2] * k[2]];
+        let kk2 = sq[0] + sq[1] + sq[2];
         if kk2 == 0.0 {
-            return g;
+            return [0.0; 6];
         }
         let s = self.c * (1.0 + self.c2 * kk2).powf(-17.0 / 12.0);
         match self.components {
+            BoxComponents::Uncorrelated => [
+                s,
+                0.0,
+                0.0,
+                (kk2 - sq[0]).max(0.0).sqrt(),
+                (kk2 - sq[1]).max(0.0).sqrt(),
+                (kk2 - sq[2]).max(0.0).sqrt(),
+            ],
+            BoxComponents::Correlated => [s, kk2.sqrt(), (sq[1] + sq[2]).sqrt(), 0.0, 0.0, 0.0],
+        }
+    }
+
+    /// G from k and its [`FactorConstants::radial`] parts.
+    #[inline(always)]
+    fn assemble(&self, k: [f64; 3], r: &[f64; 6]) -> [[f64; 3]; 3] {
+        let (k1, k2, k3) = (k[0], k[1], k[2]);
+        let mut g = [[0.0; 3]; 3];
+        let s = r[0];
+        if s == 0.0 {
+            return g;
+        }
+        match self.components {
             BoxComponents::Uncorrelated => {
                 for i in 0..3 {
-                    g[i][i] = s * (kk2 - k[i] * k[i]).max(0.0).sqrt();
+                    g[i][i] = s * r[3 + i];
                 }
             }
             BoxComponents::Correlated => {
-                let kk = kk2.sqrt();
-                let q = (k2 * k2 + k3 * k3).sqrt();
+                let (kk, q) = (r[1], r[2]);
                 if q == 0.0 {
                     g[1][1] = s * k1.abs();
                     g[2][2] = s * k1.abs();
@@ -202,6 +225,11 @@ impl FactorConstants {
             }
         }
         g
+    }
+
+    #[inline(always)]
+    fn factor(&self, k: [f64; 3]) -> [[f64; 3]; 3] {
+        self.assemble(k, &self.radial(k))
     }
 }
 
@@ -231,20 +259,6 @@ fn mix_seed(seed: u64) -> u64 {
     crate::rng::splitmix64(&mut s)
 }
 
-/// Counter-based standard normal pair for (seed, stream, index): SplitMix64 → two 53-bit
-/// uniforms → Box–Muller.
-#[inline]
-fn normal_pair(seed: u64, stream: u64, index: u64) -> (f64, f64) {
-    let mut s = mix_seed(seed) ^ stream.wrapping_mul(0xD1B5_4A32_D192_ED03) ^ index.wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    let a = crate::rng::splitmix64(&mut s);
-    let b = crate::rng::splitmix64(&mut s);
-    let u1 = ((a >> 11) as f64 + 1.0) * (1.0 / (1u64 << 53) as f64); // (0, 1]
-    let u2 = (b >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
-    let r = (-2.0 * u1.ln()).sqrt();
-    let (sn, cs) = (2.0 * PI * u2).sin_cos();
-    (r * cs, r * sn)
-}
-
 impl BoxPlan {
     /// Plan a box (FFT plans for the three axes).
     pub fn new(spec: BoxSpec) -> Result<Self> {
@@ -268,15 +282,6 @@ impl BoxPlan {
         let [n1, n2, n3] = spec.n.map(|n| n as u64);
         let batch = (n2 * n3 / 16).max(1);
         3 * 4 * n1 * n2 * n3 + 8 * n1 * n2 + 8 * batch * n1
-    }
-
-    fn k_at(&self, i1: usize, i2: usize, i3: usize) -> [f64; 3] {
-        let s = &self.spec;
-        [
-            freq(i1, s.n[0], s.spacing_m[0]),
-            freq(i2, s.n[1], s.spacing_m[1]),
-            i3 as f64 / (s.n[2] as f64 * s.spacing_m[2]),
-        ]
     }
 
     /// Exact expected covariance `E[u_i(x) u_j(x + r)] = Σ_k Φ_ij(k) cos(2πk·r) Δk³` of the
@@ -303,36 +308,62 @@ impl BoxPlan {
         sum * dk3
     }
 
-    /// The Hermitian-completed mode Û_c at (i1, i2, i3 ≤ N3/2) for noise `seed`.
-    #[inline]
-    fn mode(&self, seed: u64, c: usize, i1: usize, i2: usize, i3: usize, dk: f64) -> Complex<f64> {
+    /// Row `i1` of a special k3 plane (`i3` = 0 or the Nyquist index), component `c`,
+    /// Hermitian-completed: on these planes the mode at (−k1, −k2) is the conjugate of the
+    /// one at (k1, k2), the one with the larger linear index taking its partner's value, and
+    /// self-conjugate modes are real. Noise: one Xoshiro256++ stream per (plane, canonical
+    /// row) — a row and its partner row (−k1) draw the same numbers — three complex normals
+    /// per k2 index, so every component sees the same noise vector.
+    #[allow(clippy::too_many_arguments)]
+    fn special_row(
+        &self,
+        seed: u64,
+        c: usize,
+        i1: usize,
+        i3: usize,
+        dk: f64,
+        noise: &mut Vec<[(f64, f64); 3]>,
+        row: &mut [f32],
+    ) {
+        use rand::SeedableRng;
         let s = &self.spec;
         let (n1, n2, n3) = (s.n[0], s.n[1], s.n[2]);
-        let special = i3 == 0 || (n3 % 2 == 0 && i3 == n3 / 2);
-        let (p1, p2) = ((n1 - i1) % n1, (n2 - i2) % n2);
-        // On the special planes, the mode with the larger linear index is the conjugate of
-        // its partner's; self-conjugate modes are real.
-        let (j1, j2, conj, real) = if special {
-            let own = i1 * n2 + i2;
-            let partner = p1 * n2 + p2;
-            if partner < own { (p1, p2, true, false) } else { (i1, i2, false, partner == own) }
-        } else {
-            (i1, i2, false, false)
-        };
-        let k = self.k_at(j1, j2, i3);
-        let g = spectral_factor(k, s.sigma_m_s, s.length_scale_m, s.components);
-        let index = ((j1 * n2 + j2) * (n3 / 2 + 1) + i3) as u64;
-        let mut u = Complex::new(0.0, 0.0);
-        for d in 0..3 {
-            if g[c][d] == 0.0 {
-                continue;
-            }
-            let (a, b) = normal_pair(seed, d as u64 + 1, index);
-            let z = if real { Complex::new(a, 0.0) } else { Complex::new(a, b) * std::f64::consts::FRAC_1_SQRT_2 };
-            u += z * g[c][d];
+        let fc = FactorConstants::new(s.sigma_m_s, s.length_scale_m, s.components);
+        let p1 = (n1 - i1) % n1;
+        let canon = i1.min(p1);
+        let key = ((i3 as u64) << 32 | canon as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        let mut st = mix_seed(seed) ^ key ^ 0x5e1f_0000_0000_0000;
+        let mut bytes = [0u8; 32];
+        for ch in bytes.chunks_exact_mut(8) {
+            ch.copy_from_slice(&crate::rng::splitmix64(&mut st).to_le_bytes());
         }
-        let u = u * dk;
-        if conj { u.conj() } else { u }
+        let mut rng = crate::rng::NoiseRng::from_seed(bytes);
+        noise.clear();
+        for _ in 0..n2 {
+            let mut z = [(0.0, 0.0); 3];
+            for zd in z.iter_mut() {
+                *zd = (crate::rng::standard_normal(&mut rng), crate::rng::standard_normal(&mut rng));
+            }
+            noise.push(z);
+        }
+        let k1 = freq(canon, n1, s.spacing_m[0]);
+        let k3 = i3 as f64 / (n3 as f64 * s.spacing_m[2]);
+        for i2 in 0..n2 {
+            let p2 = (n2 - i2) % n2;
+            let (own, partner) = (i1 * n2 + i2, p1 * n2 + p2);
+            // (j1, j2): the canonical mode; j1 is always `canon`
+            let (j2, conj, real) = if partner < own { (p2, true, false) } else { (i2, false, partner == own) };
+            let g = fc.factor([k1, self.k2_axis[j2], k3]);
+            let mut u = Complex::new(0.0, 0.0);
+            for (d, &(a, b)) in noise[j2].iter().enumerate() {
+                let z = if real { Complex::new(a, 0.0) } else { Complex::new(a, b) * std::f64::consts::FRAC_1_SQRT_2 };
+                u += z * g[c][d];
+            }
+            let u = u * dk;
+            let u = if conj { u.conj() } else { u };
+            row[2 * i2] = u.re as f32;
+            row[2 * i2 + 1] = u.im as f32;
+        }
     }
 
     /// Synthesise the box for `seed`; `progress` is called with the fraction done.
@@ -365,6 +396,8 @@ impl BoxPlan {
         let k1 = freq(i1, s.n[0], s.spacing_m[0]);
         let k2s = &self.k2_axis;
         let [b0, b1, b2] = blocks;
+        // radial parts for |k2| of index j = min(i2, N2 − i2), shared by ±k2
+        let mut radial = vec![[0.0; 6]; n2 / 2 + 1];
         for i3 in 1..=self.interior_planes() {
             let key = ((i3 as u64) << 32 | i1 as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
             let mut st = mix_seed(seed) ^ key ^ 0x6d34_0000_0000_0000;
@@ -374,8 +407,11 @@ impl BoxPlan {
             }
             let mut rng = crate::rng::NoiseRng::from_seed(bytes);
             let k3 = i3 as f64 / (s.n[2] as f64 * s.spacing_m[2]);
+            for (j, r) in radial.iter_mut().enumerate() {
+                *r = fc.radial([k1, k2s[j], k3]);
+            }
             for (i2, &k2) in k2s.iter().enumerate() {
-                let g = fc.factor([k1, k2, k3]);
+                let g = fc.assemble([k1, k2, k3], &radial[i2.min(n2 - i2)]);
                 let mut z = [Complex::new(0.0, 0.0); 3];
                 for zd in z.iter_mut() {
                     let a = crate::rng::standard_normal(&mut rng);
@@ -503,13 +539,10 @@ impl BoxPlan {
             let specials: &[(usize, usize)] = if even { &[(0, dc_off), (n3 / 2, nyq_off)] } else { &[(0, dc_off)] };
             for &(i3, off) in specials {
                 match seed {
-                    Some(seed) => side.par_chunks_mut(2 * n2).enumerate().for_each(|(i1, row)| {
-                        for i2 in 0..n2 {
-                            let v = self.mode(seed, c, i1, i2, i3, dk);
-                            row[2 * i2] = v.re as f32;
-                            row[2 * i2 + 1] = v.im as f32;
-                        }
-                    }),
+                    Some(seed) => side.par_chunks_mut(2 * n2).enumerate().for_each_init(
+                        || Vec::with_capacity(n2),
+                        |noise, (i1, row)| self.special_row(seed, c, i1, i3, dk, noise, row),
+                    ),
                     None => side.fill(0.0),
                 }
                 self.fft_rows(&mut side, 2 * n2, 0, 1);
