@@ -37,10 +37,11 @@ fn vertical_section_playback_reproduces_the_ring_approach() {
     );
     let d = |x: Option<f64>, y: Option<f64>| (x.unwrap() - y.unwrap()).abs();
     assert_eq!(a.outcome, b.outcome);
-    assert!(d(a.gs_plus, b.gs_plus) < 0.005 && d(a.gs_minus, b.gs_minus) < 0.005, "{a:?}\n{b:?}");
-    assert!(d(a.v_plus_m_s, b.v_plus_m_s) < 0.2 && d(a.v_minus_m_s, b.v_minus_m_s) < 0.2, "{a:?}\n{b:?}");
-    assert!((a.min_airspeed_m_s - b.min_airspeed_m_s).abs() < 0.3);
-    assert!((a.max_f_factor_1km - b.max_f_factor_1km).abs() < 0.01);
+    // measured: 5.5e-6 and 5e-7 in GS±, 4.5e-4 and 4.2e-4 m/s in V± (25 m × 10 m grid)
+    assert!(d(a.gs_plus, b.gs_plus) < 5e-5 && d(a.gs_minus, b.gs_minus) < 5e-5, "{a:?}\n{b:?}");
+    assert!(d(a.v_plus_m_s, b.v_plus_m_s) < 5e-3 && d(a.v_minus_m_s, b.v_minus_m_s) < 5e-3, "{a:?}\n{b:?}");
+    assert!((a.min_airspeed_m_s - b.min_airspeed_m_s).abs() < 0.02);
+    assert!((a.max_f_factor_1km - b.max_f_factor_1km).abs() < 0.002);
     // and the gridded flight is not trivially the calm one
     assert!(b.v_minus_m_s.unwrap() < -1.0 && b.max_f_factor_1km > 0.05);
 }
