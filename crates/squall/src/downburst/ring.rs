@@ -117,7 +117,7 @@ pub(crate) fn axisymmetric_local(p: Vec3, length: f64, f: impl Fn(Dual2, Dual2) 
 
 /// Velocity and gradient in Cartesian (x, y, z up) from `(u_r, u_z)` and their partials
 /// `[∂u_r/∂r, ∂u_r/∂z, ∂u_z/∂r, ∂u_z/∂z]` at the point `p` with `r = √(x² + y²)`.
-#[inline]
+#[inline(always)]
 pub(crate) fn cylindrical_to_cartesian(p: Vec3, r: f64, length: f64, u: [f64; 2], d: [f64; 4]) -> (Vec3, Mat3) {
     let on_axis = r <= 1e-12 * length;
     let inv_r = if on_axis { 0.0 } else { 1.0 / r };

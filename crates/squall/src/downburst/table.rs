@@ -31,29 +31,31 @@ pub struct CellTable {
     nr: usize,
     nz: usize,
     dr: f64,
-    dz: f64,
     inv_dr: f64,
     inv_dz: f64,
     /// The strength never changes (skip the profile per sample).
     steady: bool,
     r_max: f64,
     z_max: f64,
-    /// Per node: [u, u_z, w, w_z, u_r, u_rz, w_r, w_rz] (u radial, w up; unit strength):
-    /// the values and z-derivatives first, their r-derivatives after, so the r-Hermite runs
-    /// on two 4-vectors.
+    /// Per node: [u, u_s, w, w_s, u_t, u_ts, w_t, w_ts] (u radial, w up; derivatives with
+    /// respect to the unit cell coordinates t = r/Δr, s = z/Δz): the values and
+    /// s-derivatives first, their t-derivatives after, so the r-Hermite runs on two
+    /// 4-vectors.
     nodes: Vec<[f64; 8]>,
     error_bound_m_s: f64,
     peak_speed_m_s: f64,
 }
 
-#[inline]
+/// Cubic Hermite basis (h00, h10, h01, h11) at t and its derivative, with h01 = 1 − h00
+/// and h01' = −h00'.
+#[inline(always)]
 fn hermite(t: f64) -> ([f64; 4], [f64; 4]) {
     let t2 = t * t;
-    let t3 = t2 * t;
-    (
-        [2.0 * t3 - 3.0 * t2 + 1.0, t3 - 2.0 * t2 + t, -2.0 * t3 + 3.0 * t2, t3 - t2],
-        [6.0 * t2 - 6.0 * t, 3.0 * t2 - 4.0 * t + 1.0, -6.0 * t2 + 6.0 * t, 3.0 * t2 - 2.0 * t],
-    )
+    let h01 = t2 * (3.0 - 2.0 * t);
+    let h11 = t2 * (t - 1.0);
+    let d01 = 6.0 * t * (1.0 - t);
+    let d11 = t * (3.0 * t - 2.0);
+    ([1.0 - h01, t - t2 + h11, h01, h11], [-d01, 1.0 - 4.0 * t + 3.0 * t2, d01, d11])
 }
 
 impl CellTable {
@@ -116,7 +118,18 @@ impl CellTable {
                     )
                 };
                 peak = peak.max(u.v.hypot(w.v));
-                nodes.push([u.v, u.d[1], w.v, w.d[1], u.d[0], urz, w.d[0], wrz]);
+                // derivatives stored pre-scaled to the cell's unit coordinates (t = r/Δr,
+                // s = z/Δz), so the interpolation needs no Δ factors
+                nodes.push([
+                    u.v,
+                    u.d[1] * dz,
+                    w.v,
+                    w.d[1] * dz,
+                    u.d[0] * dr,
+                    urz * dr * dz,
+                    w.d[0] * dr,
+                    wrz * dr * dz,
+                ]);
             }
         }
         let steady = *cell.strength() == super::StrengthProfile::default() && cell.velocity_ned() == Vec3::zeros();
@@ -125,7 +138,6 @@ impl CellTable {
             nr,
             nz,
             dr,
-            dz,
             inv_dr: 1.0 / dr,
             inv_dz: 1.0 / dz,
             steady,
@@ -188,20 +200,19 @@ impl CellTable {
     /// component, with their r-derivatives), then Hermite along z.
     #[inline(always)]
     fn interpolate(&self, r: f64, z: f64) -> (f64, f64, [f64; 4]) {
-        let fi = (r * self.inv_dr).min((self.nr - 1) as f64 - 1e-12).max(0.0);
-        let fj = (z * self.inv_dz).min((self.nz - 1) as f64 - 1e-12).max(0.0);
-        let (i, j) = (fi as usize, fj as usize);
+        // callers guarantee 0 ≤ r ≤ r_max, 0 ≤ z ≤ z_max; the last cell takes t = 1 at the edge
+        let (fi, fj) = (r * self.inv_dr, z * self.inv_dz);
+        let i = (fi as usize).min(self.nr - 2);
+        let j = (fj as usize).min(self.nz - 2);
         let (t, s) = (fi - i as f64, fj - j as f64);
         let (ht, dt) = hermite(t);
         let (hs, ds) = hermite(s);
-        let (dr, dz) = (self.dr, self.dz);
-        let (h1, h3, d1, d3) = (ht[1] * dr, ht[3] * dr, dt[1] * dr, dt[3] * dr);
-        // per row, along r at t: value-type V = [u, u_z, w, w_z] and t-derivative D
-        let wts = [ht[0], h1, ht[2], h3, dt[0], d1, dt[2], d3];
+        // per row, along r at t: value-type V = [u, u_s, w, w_s] and t-derivative D
+        let wts = [ht[0], ht[1], ht[2], ht[3], dt[0], dt[1], dt[2], dt[3]];
         let row = |k: usize| row_hermite(&self.nodes, k * self.nr + i, &wts);
         let ((v0, d0), (v1, d1r)) = (row(j), row(j + 1));
-        let (s0, s1, s2, s3) = (hs[0], hs[1] * dz, hs[2], hs[3] * dz);
-        let (e0, e1, e2, e3) = (ds[0], ds[1] * dz, ds[2], ds[3] * dz);
+        let [s0, s1, s2, s3] = hs;
+        let [e0, e1, e2, e3] = ds;
         let comb = |q: usize| {
             let v = s0 * v0[q] + s1 * v0[q + 1] + s2 * v1[q] + s3 * v1[q + 1];
             let vt = s0 * d0[q] + s1 * d0[q + 1] + s2 * d1r[q] + s3 * d1r[q + 1];
