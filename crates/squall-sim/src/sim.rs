@@ -311,6 +311,10 @@ pub struct Summary {
     pub max_f_factor_1km: f64,
     /// Recovery start, s.
     pub recovery_time_s: Option<f64>,
+    /// 14 CFR Part 60 windshear cues (largest airspeed, vertical-speed and pitch changes
+    /// within 60 s, against 15 kt, 500 ft/min, 5°), over the logged history above the FPDP
+    /// window's height (the flare alone changes the sink rate by ≈ 500 ft/min).
+    pub part60_cues: squall::downburst::hazard::CueSummary,
     /// Per-zone means and SDs.
     pub zones: Vec<ZoneStats>,
 }
@@ -676,6 +680,14 @@ impl Simulation {
             max_f_factor: max_f,
             max_f_factor_1km: max_f1,
             recovery_time_s: self.pilot.recovery_time_s(),
+            part60_cues: {
+                let above: Vec<&Row> = rows.iter().filter(|r| r.height_m >= st.fpdp_min_glide_slope_height_m).collect();
+                let t: Vec<f64> = above.iter().map(|r| r.t_s).collect();
+                let v: Vec<f64> = above.iter().map(|r| r.airspeed_m_s).collect();
+                let h: Vec<f64> = above.iter().map(|r| r.vertical_speed_m_s).collect();
+                let th: Vec<f64> = above.iter().map(|r| r.theta_deg.to_radians()).collect();
+                squall::downburst::hazard::CueSummary::from_history(&t, &v, &h, Some(&th), 60.0)
+            },
             zones,
         };
         Ok(RunResult { summary, rows })

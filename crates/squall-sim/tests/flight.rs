@@ -128,6 +128,7 @@ fn no_shear_approach_lands_in_the_touchdown_zone() {
     assert!(td.sink_rate_m_s > 0.3 && td.sink_rate_m_s < 3.0, "sink rate {}", td.sink_rate_m_s);
     assert!(s.max_below_glide_slope_m < 1.0 && s.max_above_glide_slope_m < 1.0, "{s:?}");
     assert_eq!(s.recovery_time_s, None);
+    assert!(!s.part60_cues.airspeed_cue && !s.part60_cues.vertical_speed_cue, "{:?}", s.part60_cues);
 }
 
 #[test]
@@ -163,6 +164,9 @@ fn downburst_gives_the_papers_sequence_and_the_recovery_climbs_away() {
     assert!(t_above < t_below, "above ({t_above} s) before below ({t_below} s)");
     assert!(s.gs_plus.unwrap() > 1.0 && s.gs_minus.unwrap() < 1.0 && s.v_minus_m_s.unwrap() < 0.0, "{s:?}");
     assert!(s.max_f_factor_1km > 0.1, "a hazardous shear: 1-km F {}", s.max_f_factor_1km);
+    // 14 CFR Part 60: the shear produces the airspeed (≥ 15 kt) and vertical-speed
+    // (≥ 500 ft/min) cues within 60 s
+    assert!(s.part60_cues.airspeed_cue && s.part60_cues.vertical_speed_cue, "{:?}", s.part60_cues);
 
     // With the recovery law: it triggers, reaches full thrust, and climbs away.
     let g = approach(Box::new(ring_cell(25_000.0)), EomForm::Inertial, Trigger::Rule);

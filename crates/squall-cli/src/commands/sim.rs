@@ -348,7 +348,7 @@ fn report(a: &DemoArgs, rt: &ShardResult, rd: &ShardResult, secs: f64) -> String
         let landed = runs.iter().filter(|r| r.outcome == squall_sim::sim::Outcome::Landed).count();
         let _ = writeln!(
             s,
-            "| {name} | {} | {} | {} | {} | {ga}/{} | {landed}/{} | {} | {} | {} |",
+            "| {name} | {} | {} | {} | {} | {ga}/{} | {landed}/{} | {} | {} | {} | {} |",
             cell(&col(&|r| r.gs_plus), 3),
             cell(&col(&|r| r.gs_minus), 3),
             cell(&col(&|r| r.v_plus_m_s), 2),
@@ -358,6 +358,7 @@ fn report(a: &DemoArgs, rt: &ShardResult, rd: &ShardResult, secs: f64) -> String
             cell(&col(&|r| Some(r.min_airspeed_m_s)), 1),
             cell(&col(&|r| Some(r.max_alpha_deg)), 1),
             cell(&col(&|r| Some(r.max_f_factor_1km)), 3),
+            cell(&col(&|r| Some(r.part60_cues.airspeed_change_m_s / squall::units::KNOT_M_S)), 1),
         );
     }
     let _ = writeln!(s, "\n![approaches](downburst-approaches.png)\n");

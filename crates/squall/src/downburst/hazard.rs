@@ -94,7 +94,7 @@ impl FFactorAverage {
 }
 
 /// Largest changes within a time window of a history, against the Part 60 cue thresholds.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 pub struct CueSummary {
     /// Window, s.
     pub window_s: f64,
