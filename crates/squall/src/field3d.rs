@@ -259,6 +259,20 @@ fn mix_seed(seed: u64) -> u64 {
     crate::rng::splitmix64(&mut s)
 }
 
+/// The noise stream of row (`i3`, `i1`) of the spectrum, `tag` telling the interior
+/// planes from the Hermitian ones: Xoshiro256++ seeded by SplitMix64 from the mixed master
+/// seed XOR the hashed row key.
+fn row_stream(seed: u64, tag: u64, i3: usize, i1: usize) -> crate::rng::NoiseRng {
+    use rand::SeedableRng;
+    let key = ((i3 as u64) << 32 | i1 as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    let mut st = mix_seed(seed) ^ key ^ (tag << 48);
+    let mut bytes = [0u8; 32];
+    for ch in bytes.chunks_exact_mut(8) {
+        ch.copy_from_slice(&crate::rng::splitmix64(&mut st).to_le_bytes());
+    }
+    crate::rng::NoiseRng::from_seed(bytes)
+}
+
 impl BoxPlan {
     /// Plan a box (FFT plans for the three axes).
     pub fn new(spec: BoxSpec) -> Result<Self> {
@@ -325,19 +339,12 @@ impl BoxPlan {
         noise: &mut Vec<[(f64, f64); 3]>,
         row: &mut [f32],
     ) {
-        use rand::SeedableRng;
         let s = &self.spec;
         let (n1, n2, n3) = (s.n[0], s.n[1], s.n[2]);
         let fc = FactorConstants::new(s.sigma_m_s, s.length_scale_m, s.components);
         let p1 = (n1 - i1) % n1;
         let canon = i1.min(p1);
-        let key = ((i3 as u64) << 32 | canon as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-        let mut st = mix_seed(seed) ^ key ^ 0x5e1f_0000_0000_0000;
-        let mut bytes = [0u8; 32];
-        for ch in bytes.chunks_exact_mut(8) {
-            ch.copy_from_slice(&crate::rng::splitmix64(&mut st).to_le_bytes());
-        }
-        let mut rng = crate::rng::NoiseRng::from_seed(bytes);
+        let mut rng = row_stream(seed, 0x5e1f, i3, canon);
         noise.clear();
         for _ in 0..n2 {
             let mut z = [(0.0, 0.0); 3];
@@ -389,7 +396,6 @@ impl BoxPlan {
     /// Xoshiro256++ stream per (i3, i1) row, three complex normals per mode (one per noise
     /// component d), so the spectral factor and the noise are computed once per k.
     fn interior_modes(&self, seed: u64, i1: usize, dk: f64, blocks: [&mut [f32]; 3]) {
-        use rand::SeedableRng;
         let s = &self.spec;
         let n2 = s.n[1];
         let fc = FactorConstants::new(s.sigma_m_s, s.length_scale_m, s.components);
@@ -399,13 +405,7 @@ impl BoxPlan {
         // radial parts for |k2| of index j = min(i2, N2 − i2), shared by ±k2
         let mut radial = vec![[0.0; 6]; n2 / 2 + 1];
         for i3 in 1..=self.interior_planes() {
-            let key = ((i3 as u64) << 32 | i1 as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-            let mut st = mix_seed(seed) ^ key ^ 0x6d34_0000_0000_0000;
-            let mut bytes = [0u8; 32];
-            for ch in bytes.chunks_exact_mut(8) {
-                ch.copy_from_slice(&crate::rng::splitmix64(&mut st).to_le_bytes());
-            }
-            let mut rng = crate::rng::NoiseRng::from_seed(bytes);
+            let mut rng = row_stream(seed, 0x6d34, i3, i1);
             let k3 = i3 as f64 / (s.n[2] as f64 * s.spacing_m[2]);
             for (j, r) in radial.iter_mut().enumerate() {
                 *r = fc.radial([k1, k2s[j], k3]);
