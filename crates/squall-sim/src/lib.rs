@@ -1,9 +1,37 @@
 //! # squall-sim — the aircraft that flies through squall's atmosphere
 //!
-//! The 747-class 6-DOF model ([`aircraft`], [`eom`], [`trim`]) of Robinson & Reid (1990),
-//! pilot models, approach tasks and the evaluation metrics of the paper's study
-//! ([`metrics`]: flight-path deterioration parameters, Eqs. 19–22). The wind enters only
-//! through [`squall::coupling`].
+//! The 747-class 6-DOF model of Robinson & Reid (1990) and its study: [`aircraft`] (Hanke &
+//! Nordwall tables, Roskam derivatives, engines, ground effect), [`eom`] (rigid body, RK4,
+//! the two correct forms of Eq. 5), [`trim`], [`pilot`] (ILS coupler, flare, windshear
+//! recovery law), [`task`] (zones 1–7 and the zone-7 approach), [`sim`] (the executive and
+//! the run summary), [`metrics`] (flight-path deterioration parameters, Eqs. 19–22),
+//! [`scenario`] (TOML files) and [`campaign`] (seeds × scenarios in parallel, in shards).
+//! The wind enters only through [`squall::coupling`].
+//!
+//! Fly a scenario from text and read its summary:
+//!
+//! ```
+//! let text = r#"
+//! name = "SR-like"
+//! [task]
+//! kind = "approach"
+//! start_distance_m = 6000.0
+//! [pilot.recovery]
+//! trigger = "never"
+//! [[atmosphere.downburst]]
+//! model = "single-ring"
+//! radius_m = 1000.0
+//! height_m = 600.0
+//! circulation_m2_s = 20000.0
+//! centre_along_m = -3000.0
+//! "#;
+//! let scenario = squall_sim::scenario::parse(text, "example")?;
+//! let run = scenario.build(1, std::path::Path::new(".")).map_err(|e| e.to_string())?.run().map_err(|e| e.to_string())?;
+//! let s = &run.summary;
+//! assert!(s.v_minus_m_s.unwrap() < 0.0); // the tailwind costs airspeed (Eq. 22)
+//! println!("GS+ {:?}, GS− {:?}, touchdown {:?}", s.gs_plus, s.gs_minus, s.touchdown);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 #![forbid(unsafe_code)]
 
 pub mod aircraft;
