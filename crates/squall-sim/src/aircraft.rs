@@ -11,7 +11,7 @@
 //!   condition 1 "power approach" (§1.4), applied in stability axes.
 //! * **Ground effect**: Hanke's flaps-30 increments ΔC_GE(α) times the height factors K_A
 //!   (drag) and K_B (lift, moment) of the main-gear height (§1.3); the factors are
-//!   piecewise linear through Hanke's quoted points [assume: shape between the points].
+//!   piecewise linear through Hanke's quoted points \[assume: shape between the points\].
 //! * **Engines**: four, at the JSBSim B747 positions, thrust line 2.5° nose up (Etkin &
 //!   Reid App. E), each a first-order lag on the throttle demand (§1.5).
 //!
@@ -96,7 +96,7 @@ fn interp(grid: &[f64], values: &[f64], x: f64) -> f64 {
 
 /// Ground-effect height factors of Hanke & Nordwall against main-gear height, (K_A, K_B):
 /// K_B (lift, moment) 1 on the ground, 0.5 at 34 ft, 0 at 90 ft; K_A (drag) reaches 0 at
-/// 82 ft (aircraft-747.md §1.3), piecewise linear between those points [assume].
+/// 82 ft (aircraft-747.md §1.3), piecewise linear between those points \[assume\].
 pub fn ground_effect_factors(gear_height_m: f64) -> (f64, f64) {
     let h = gear_height_m.max(0.0);
     let kb = interp(&[0.0, 10.36, 27.43], &[1.0, 0.5, 0.0], h);
@@ -192,7 +192,7 @@ pub struct AircraftData {
     pub tail_arm_m: f64,
     /// Flap setting of the basic tables.
     pub flaps: Flaps,
-    /// Landing-gear drag increment ΔCD (Hanke's basic CD is taken without gear [assume]).
+    /// Landing-gear drag increment ΔCD (Hanke's basic CD is taken without gear \[assume\]).
     pub gear_drag_coefficient: f64,
     /// Gear down (drag increment, ground contact).
     pub gear_down: bool,
@@ -213,7 +213,7 @@ pub struct AircraftData {
     pub max_thrust_per_engine_n: f64,
     /// Flight-idle thrust per engine, N (JSBSim normalised idle 0.05 × 193.5 kN).
     pub idle_thrust_per_engine_n: f64,
-    /// Spool-up time constant, s (FAR 33.73 spool-up within 5 s; first order [assume]).
+    /// Spool-up time constant, s (FAR 33.73 spool-up within 5 s; first order \[assume\]).
     pub spool_up_time_constant_s: f64,
     /// Spool-down time constant, s.
     pub spool_down_time_constant_s: f64,

@@ -14,7 +14,7 @@ use squall::coupling::RelativeRates;
 use squall::error::{Error, Result};
 use squall::field::Vec3;
 
-/// Stabilizer travel allowed to the trim, rad (±15° [assume]).
+/// Stabilizer travel allowed to the trim, rad (±15° \[assume\]).
 pub const STABILIZER_LIMIT_RAD: f64 = 0.26;
 
 /// A trimmed condition.

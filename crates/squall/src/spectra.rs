@@ -14,7 +14,7 @@
 //! Formulas, provenance and reference values: model-spec.md §2.1, §2.3, §2.6.
 //!
 //! Rotary gusts (Dryden form for both models, MIL-F-8785C; the von Kármán variants use the
-//! same p filter shape and the von Kármán w, v spectra inside q and r [R]):
+//! same p filter shape and the von Kármán w, v spectra inside q and r \[R\]):
 //! `Φp = (σw²/Lw) 0.8 (πLw/(4b))^{1/3}/(1 + (4bΩ/π)²)`,
 //! `Φq = Ω²/(1 + (4bΩ/π)²) Φw`, `Φr = Ω²/(1 + (3bΩ/π)²) Φv`.
 

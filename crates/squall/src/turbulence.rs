@@ -14,7 +14,7 @@
 //!   Dryden u, v, w; roll and yaw gust filters; pitch gust by the tail delay of Eq. 17; noise
 //!   shared as stated (u_G with r1_G, w_G with p_G, v_G alone); all outputs multiplied by the
 //!   same σ(t). Van de Moesdijk's p and r filters were not available: p is MIL-F-8785C's,
-//!   r1 the analogous first-order filter on the u source (model-spec.md §2.3 [A]). The
+//!   r1 the analogous first-order filter on the u source (model-spec.md §2.3 \[A\]). The
 //!   paper found delay-based pitch gusts unrealistic; [`PitchGust::MilFilter`] switches to
 //!   the MIL q filter.
 //! * **M2** (paper: RAE statistical discrete gusts, Tomlinson TM FS-46 — not available):
@@ -251,7 +251,7 @@ enum Out {
     VonKarmanW,
     /// MIL p on σw, L_w.
     Roll,
-    /// r1 [A]: first-order filter on the u source, scale L_u, σu.
+    /// r1 \[A\]: first-order filter on the u source, scale L_u, σu.
     YawFromU,
     /// MIL q from w (family from the flag).
     PitchFromW(bool),
@@ -718,7 +718,7 @@ impl<P: TurbulenceProfile> TurbulenceModel for M1<P> {
 // ---------------------------------------------------------------------------------------
 
 /// Gust lengths of the SDG bands as multiples of the component's length scale L:
-/// octaves from L/32 to 2L [A].
+/// octaves from L/32 to 2L \[A\].
 pub const SDG_BAND_LENGTHS_OVER_L: [f64; 7] = [1.0 / 32.0, 1.0 / 16.0, 1.0 / 8.0, 0.25, 0.5, 1.0, 2.0];
 
 /// The ramp-and-washout element per unit amplitude, over distance s (m) from its start,
@@ -1050,7 +1050,7 @@ pub fn sdg_unit_psd(cal: &SdgCalibration, l: f64, omega_rad_m: f64) -> f64 {
 
 /// The theoretical one-sided temporal PSD per Hz of component `c` of a model at airspeed
 /// `airspeed_m_s` (continuous process, no aliasing): the target spectra (exact von Kármán
-/// for the von Kármán model, so plots show the rational filters' error), the [A] r1 filter
+/// for the von Kármán model, so plots show the rational filters' error), the \[A\] r1 filter
 /// and the Eq. 17 delay for M1 (`|1 − e^{−iωτ}|² Φ_w / l_h²`, τ = l_h/V), Campbell's PSD
 /// for the discrete gusts. σ(t) modulation leaves these unchanged (Eq. 15).
 pub fn model_psd_per_hz(

@@ -10,7 +10,7 @@
 //! `u_r ≈ (3/4)ΓR² z r/(R² + z²)^{5/2}` replaces the cancelling closed form.
 //!
 //! The filament (B → 0) is singular (~Γ/(2πd)); a core model multiplies the ring's
-//! velocity by `f_c(d/r_c)`, `d² = (r − R)² + z²` [A]: Rankine `min(1, (d/r_c)²)`,
+//! velocity by `f_c(d/r_c)`, `d² = (r − R)² + z²` \[A\]: Rankine `min(1, (d/r_c)²)`,
 //! Lamb–Oseen `1 − exp(−1.25643 (d/r_c)²)`, Scully `d²/(d² + r_c²)` (with the axis-smooth
 //! `d² → AB/(4R²)`, see `ring_velocity`); with no core model
 //! the velocity at d < 1e-9 R is returned as zero (documented, never NaN); with a core
