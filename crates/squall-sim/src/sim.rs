@@ -681,7 +681,9 @@ impl Simulation {
             max_f_factor_1km: max_f1,
             recovery_time_s: self.pilot.recovery_time_s(),
             part60_cues: {
-                let above: Vec<&Row> = rows.iter().filter(|r| r.height_m >= st.fpdp_min_glide_slope_height_m).collect();
+                // sized up front: a run allocates the same number of times whatever its length
+                let mut above: Vec<&Row> = Vec::with_capacity(rows.len());
+                above.extend(rows.iter().filter(|r| r.height_m >= st.fpdp_min_glide_slope_height_m));
                 let t: Vec<f64> = above.iter().map(|r| r.t_s).collect();
                 let v: Vec<f64> = above.iter().map(|r| r.airspeed_m_s).collect();
                 let h: Vec<f64> = above.iter().map(|r| r.vertical_speed_m_s).collect();
