@@ -301,6 +301,8 @@ pub struct Pilot {
     int_h: f64,
     int_v: f64,
     int_flare: f64,
+    /// Elevator trim the pilot adds during the recovery (∫ pitch error), deg.
+    recovery_trim_deg: f64,
     lever: f64,
     washout: f64,
     f_filtered: f64,
@@ -344,6 +346,7 @@ impl Pilot {
             int_h: 0.0,
             int_v: 0.0,
             int_flare: 0.0,
+            recovery_trim_deg: 0.0,
             lever: throttle_trim,
             washout: 0.0,
             f_filtered: 0.0,
@@ -451,8 +454,18 @@ impl Pilot {
             (lever_target - self.lever).clamp(-g.throttle_rate_limit_per_s * dt_s, g.throttle_rate_limit_per_s * dt_s);
         self.lever = (self.lever + dl).clamp(0.0, 1.0);
         let [p, q, r] = ins.rates_rad_s;
-        let de_deg =
-            g.pitch_gain_deg_per_deg * (theta_deg - theta_c_deg) + g.pitch_rate_gain_deg_per_deg_s * q.to_degrees();
+        // In the recovery the pilot also trims out the pitch error (full thrust below the c.g.
+        // needs a large steady elevator that the proportional loop alone leaves as a ≈ 1–2°
+        // overshoot of the 15° target): 0.3 deg of elevator per deg·s, within ±10°.
+        // Integrates only near the target (|error| < 1°), so the rotation itself does not wind
+        // it up.
+        if self.mode == Mode::Recovery && (theta_deg - theta_c_deg).abs() < 1.0 {
+            self.recovery_trim_deg =
+                (self.recovery_trim_deg + 0.3 * (theta_deg - theta_c_deg) * dt_s).clamp(-10.0, 10.0);
+        }
+        let de_deg = g.pitch_gain_deg_per_deg * (theta_deg - theta_c_deg)
+            + g.pitch_rate_gain_deg_per_deg_s * q.to_degrees()
+            + self.recovery_trim_deg;
         let da_deg = g.bank_gain_deg_per_deg * (phi_c_deg - ins.phi_rad.to_degrees())
             - g.roll_rate_gain_deg_per_deg_s * p.to_degrees();
         // washout: x follows r with τ; the damper acts on r − x

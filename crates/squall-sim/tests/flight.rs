@@ -229,6 +229,10 @@ fn recovery_at_a_given_time_and_crosswind_localizer_tracking() {
     assert!(end.height_m > at.height_m + 300.0, "climbed {} m", end.height_m - at.height_m);
     let max_theta = r.rows.iter().map(|x| x.theta_deg).fold(f64::MIN, f64::max);
     assert!(max_theta > 13.0 && max_theta < 18.0, "pitch {max_theta}");
+    // the pilot trims out the pitch error: the climb-out settles on the 15° target
+    let tail: Vec<f64> = r.rows.iter().filter(|x| x.t_s > end.t_s - 10.0).map(|x| x.theta_deg).collect();
+    let settled = tail.iter().sum::<f64>() / tail.len() as f64;
+    assert!((settled - 15.0).abs() < 0.3, "settled pitch {settled}");
     assert_eq!(r.summary.outcome, Outcome::GoAround);
 
     // 10 m/s steady crosswind from the right: the course law uses the ground track, so the
