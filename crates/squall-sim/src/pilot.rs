@@ -315,7 +315,8 @@ pub struct Pilot {
     head: usize,
 }
 
-fn wrap(a: f64) -> f64 {
+/// An angle wrapped into [−π, π), rad.
+pub(crate) fn wrap(a: f64) -> f64 {
     let t = std::f64::consts::TAU;
     a - t * ((a + std::f64::consts::PI) / t).floor()
 }

@@ -39,7 +39,7 @@ use squall::error::{Error, Result, require_positive, require_within};
 use squall::field::{FieldSum, Vec3, WindField};
 use squall::field3d::{BoxComponents, BoxField, BoxGusts, BoxPlan, BoxSpec, HeightScaledBox};
 use squall::profile::{Esdu85020, MeanWindLaw, MeanWindProfile, MilF8785c, Severity, SpectrumForm, TurbulenceScales};
-use squall::turbulence::{Intensity, M1, MilTurbulence, PitchGust, StatisticalDiscreteGusts, TimeDomainSettings};
+use squall::turbulence::{Intensity, PitchGust, TimeDomainKind, TimeDomainSettings};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -480,15 +480,14 @@ fn turbulence_source(
     let h = (-start.z).max(1.0);
     let dt = sim.dt_s;
     Ok(match t.model {
-        TurbulenceKind::M1 => Box::new(TimeDomainGusts(Box::new(M1::new(intensity, settings, v0, h, dt, seed)?))),
-        TurbulenceKind::M2 => {
-            Box::new(TimeDomainGusts(Box::new(StatisticalDiscreteGusts::new(intensity, settings, h, seed)?)))
-        }
-        TurbulenceKind::Dryden => {
-            Box::new(TimeDomainGusts(Box::new(MilTurbulence::new(false, intensity, settings, v0, h, dt, seed)?)))
-        }
-        TurbulenceKind::VonKarman => {
-            Box::new(TimeDomainGusts(Box::new(MilTurbulence::new(true, intensity, settings, v0, h, dt, seed)?)))
+        TurbulenceKind::M1 | TurbulenceKind::M2 | TurbulenceKind::Dryden | TurbulenceKind::VonKarman => {
+            let kind = match t.model {
+                TurbulenceKind::M1 => TimeDomainKind::M1,
+                TurbulenceKind::M2 => TimeDomainKind::Sdg,
+                TurbulenceKind::Dryden => TimeDomainKind::Dryden,
+                _ => TimeDomainKind::VonKarman,
+            };
+            Box::new(TimeDomainGusts(kind.build(intensity, settings, v0, h, dt, seed)?))
         }
         TurbulenceKind::M3 | TurbulenceKind::M4 => {
             let spec = BoxSpec {

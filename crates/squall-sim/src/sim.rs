@@ -18,7 +18,7 @@
 use crate::aircraft::{Aircraft, G_M_S2};
 use crate::eom::{Commands, Dynamics, EomForm, FrameGusts, Outputs, State};
 use crate::metrics::{ApproachSample, Fpdp, FpdpWindow, fpdp};
-use crate::pilot::{Instruments, Mode, Pilot, PilotGains, Recovery};
+use crate::pilot::{Instruments, Mode, Pilot, PilotGains, Recovery, wrap};
 use crate::task::{Guidance, Lateral, Nav, Task};
 use crate::trim::{Trim, trim};
 use nalgebra::UnitQuaternion;
@@ -694,9 +694,4 @@ impl Simulation {
         };
         Ok(RunResult { summary, rows })
     }
-}
-
-fn wrap(a: f64) -> f64 {
-    let t = std::f64::consts::TAU;
-    a - t * ((a + std::f64::consts::PI) / t).floor()
 }

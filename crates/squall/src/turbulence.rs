@@ -1020,6 +1020,29 @@ pub enum TimeDomainKind {
     Sdg,
 }
 
+impl TimeDomainKind {
+    /// The model of this kind with intensities from `profile`, started at `airspeed_m_s`,
+    /// `height_m` with step `dt_s` and master seed `seed` (the one place that maps a kind to
+    /// its constructor, for the CLI, scenarios and reports).
+    pub fn build<P: TurbulenceProfile + 'static>(
+        self,
+        profile: P,
+        settings: TimeDomainSettings,
+        airspeed_m_s: f64,
+        height_m: f64,
+        dt_s: f64,
+        seed: u64,
+    ) -> Result<Box<dyn TurbulenceModel>> {
+        let (v, h) = (airspeed_m_s, height_m);
+        Ok(match self {
+            TimeDomainKind::Dryden => Box::new(MilTurbulence::new(false, profile, settings, v, h, dt_s, seed)?),
+            TimeDomainKind::VonKarman => Box::new(MilTurbulence::new(true, profile, settings, v, h, dt_s, seed)?),
+            TimeDomainKind::M1 => Box::new(M1::new(profile, settings, v, h, dt_s, seed)?),
+            TimeDomainKind::Sdg => Box::new(StatisticalDiscreteGusts::new(profile, settings, h, seed)?),
+        })
+    }
+}
+
 /// Fourier transform of the unit SDG element of length H at wavenumber Ω (rad/m):
 /// `ĝ = [e^{−iΩH}(1 + iΩH) − 1]/(HΩ²) + H e^{−iΩH}/(1 + iΩH)` (ĝ(0) = 1.5 H).
 pub fn sdg_element_transform(omega_rad_m: f64, gust_length_m: f64) -> realfft::num_complex::Complex<f64> {

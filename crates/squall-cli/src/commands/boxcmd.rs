@@ -125,36 +125,47 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
     );
     if let Some(p) = &a.plot {
         let (k, s) = b.spectra_along_x();
-        let l = a.length_scale_m;
-        let s2 = a.sigma_m_s.powi(2);
-        let ak = squall::spectra::VON_KARMAN_A;
-        let x = |k: f64| (2.0 * std::f64::consts::PI * ak * l * k).powi(2);
-        let f11: Vec<f64> = k.iter().map(|k| 2.0 * s2 * l / (1.0 + x(*k)).powf(5.0 / 6.0)).collect();
-        let f22: Vec<f64> =
-            k.iter().map(|k| s2 * l * (1.0 + 8.0 / 3.0 * x(*k)) / (1.0 + x(*k)).powf(11.0 / 6.0)).collect();
-        let panel = |name: &str, est: &[f64], th: &[f64], th_name: &str| Panel {
-            title: name.into(),
-            x_label: "k1, cycles/m".into(),
-            y_label: "two-sided PSD, m²/s² per cycle/m".into(),
-            series: vec![
-                Series { label: "box".into(), x: k[1..].to_vec(), y: est[1..].to_vec(), style: Style::Line(0) },
-                Series { label: th_name.into(), x: k[1..].to_vec(), y: th[1..].to_vec(), style: Style::Theory },
-            ],
-            log_x: true,
-            log_y: true,
-        };
-        let panels = [
-            panel("u (longitudinal)", &s[0], &f11, "F11"),
-            panel("v (lateral)", &s[1], &f22, "F22"),
-            panel("w (lateral)", &s[2], &f22, "F22"),
-        ];
         let title = format!(
-            "squall box {}×{}×{}, Δ = {} m, L = {l} m, {:?}: spectra along x",
-            n[0], n[1], n[2], d[0], a.components
-        )
-        .to_string();
-        plot::draw(p, &title, &panels, 3)?;
+            "squall box {}×{}×{}, Δ = {} m, L = {} m, {:?}: spectra along x",
+            n[0], n[1], n[2], d[0], a.length_scale_m, a.components
+        );
+        spectra_plot(p, &title, &k, &s, a.sigma_m_s, a.length_scale_m, "box")?;
         eprintln!("wrote {}", p.display());
     }
     Ok(())
+}
+
+/// A box's two-sided 1-D spectra along x (`k`, cycles/m; `s`, per component) against the
+/// von Kármán F11 (u) and F22 (v, w) of σ and L (Eqs. 9–10 integrated over k2, k3).
+pub(crate) fn spectra_plot(
+    path: &std::path::Path,
+    title: &str,
+    k: &[f64],
+    s: &[Vec<f64>; 3],
+    sigma_m_s: f64,
+    length_scale_m: f64,
+    label: &str,
+) -> CliResult {
+    let s2 = sigma_m_s * sigma_m_s;
+    let l = length_scale_m;
+    let x = |k: f64| (2.0 * std::f64::consts::PI * squall::spectra::VON_KARMAN_A * l * k).powi(2);
+    let f11: Vec<f64> = k.iter().map(|k| 2.0 * s2 * l / (1.0 + x(*k)).powf(5.0 / 6.0)).collect();
+    let f22: Vec<f64> = k.iter().map(|k| s2 * l * (1.0 + 8.0 / 3.0 * x(*k)) / (1.0 + x(*k)).powf(11.0 / 6.0)).collect();
+    let panel = |name: &str, est: &[f64], th: &[f64], th_name: &str| Panel {
+        title: name.into(),
+        x_label: "k1, cycles/m".into(),
+        y_label: "two-sided PSD, m²/s² per cycle/m".into(),
+        series: vec![
+            Series { label: label.into(), x: k[1..].to_vec(), y: est[1..].to_vec(), style: Style::Line(0) },
+            Series { label: th_name.into(), x: k[1..].to_vec(), y: th[1..].to_vec(), style: Style::Theory },
+        ],
+        log_x: true,
+        log_y: true,
+    };
+    let panels = [
+        panel("u (longitudinal)", &s[0], &f11, "F11"),
+        panel("v (lateral)", &s[1], &f22, "F22"),
+        panel("w (lateral)", &s[2], &f22, "F22"),
+    ];
+    plot::draw(path, title, &panels, 3)
 }

@@ -8,8 +8,7 @@ use squall::profile::{Esdu85020, MilF8785c, Severity, SpectrumForm, TurbulencePr
 use squall::spectra::Component;
 use squall::stats::{Window, welch_psd};
 use squall::turbulence::{
-    GustSample, Intensity, M1, MilTurbulence, PitchGust, SdgCalibration, StatisticalDiscreteGusts, TimeDomainKind,
-    TimeDomainSettings, TurbulenceModel, sampled_model_psd_per_hz,
+    GustSample, Intensity, PitchGust, SdgCalibration, TimeDomainKind, TimeDomainSettings, sampled_model_psd_per_hz,
 };
 use std::io::Write;
 
@@ -93,16 +92,13 @@ pub fn run(a: &TurbulenceArgs, seed: u64) -> CliResult {
         ..TimeDomainSettings::default()
     };
     let v = a.airspeed_m_s;
-    let mut model: Box<dyn TurbulenceModel> = match a.model {
-        TurbulenceModelArg::Dryden => {
-            Box::new(MilTurbulence::new(false, intensity, settings, v, height, a.dt_s, seed)?)
-        }
-        TurbulenceModelArg::VonKarman => {
-            Box::new(MilTurbulence::new(true, intensity, settings, v, height, a.dt_s, seed)?)
-        }
-        TurbulenceModelArg::M1 => Box::new(M1::new(intensity, settings, v, height, a.dt_s, seed)?),
-        TurbulenceModelArg::Sdg => Box::new(StatisticalDiscreteGusts::new(intensity, settings, height, seed)?),
+    let kind = match a.model {
+        TurbulenceModelArg::Dryden => TimeDomainKind::Dryden,
+        TurbulenceModelArg::VonKarman => TimeDomainKind::VonKarman,
+        TurbulenceModelArg::M1 => TimeDomainKind::M1,
+        TurbulenceModelArg::Sdg => TimeDomainKind::Sdg,
     };
+    let mut model = kind.build(intensity, settings, v, height, a.dt_s, seed)?;
 
     let file =
         std::fs::File::create(&a.out).map_err(|e| CliError(format!("cannot create {}: {e}", a.out.display())))?;
@@ -123,12 +119,6 @@ pub fn run(a: &TurbulenceArgs, seed: u64) -> CliResult {
     eprintln!("wrote {steps} samples to {}", a.out.display());
 
     if let Some(p) = &a.plot {
-        let kind = match a.model {
-            TurbulenceModelArg::Dryden => TimeDomainKind::Dryden,
-            TurbulenceModelArg::VonKarman => TimeDomainKind::VonKarman,
-            TurbulenceModelArg::M1 => TimeDomainKind::M1,
-            TurbulenceModelArg::Sdg => TimeDomainKind::Sdg,
-        };
         psd_plot(p, &kept, kind, &intensity.at_height(height), &settings, v, a.dt_s, a.model)?;
         eprintln!("wrote {}", p.display());
     }

@@ -11,10 +11,7 @@ use squall::downburst::{CellTable, CoreModel, DownburstCell, triple_ring, triple
 use squall::field::{Vec3, WindField};
 use squall::field3d::{BoxComponents, BoxPlan, BoxSpec};
 use squall::profile::TurbulenceScales;
-use squall::turbulence::{
-    GustSample, Intensity, M1, MilTurbulence, StatisticalDiscreteGusts, TimeDomainKind, TimeDomainSettings,
-    TurbulenceModel,
-};
+use squall::turbulence::{GustSample, Intensity, TimeDomainKind, TimeDomainSettings};
 use std::fmt::Write as _;
 
 struct Check {
@@ -43,13 +40,7 @@ fn time_domain(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
         (TurbulenceModelArg::Sdg, TimeDomainKind::Sdg, 5.0, "M2 (SDG)"),
     ] {
         let settings = TimeDomainSettings { kurtosis: kurt, ..Default::default() };
-        let i = Intensity::Fixed(scales);
-        let mut m: Box<dyn TurbulenceModel> = match arg {
-            TurbulenceModelArg::Dryden => Box::new(MilTurbulence::new(false, i, settings, v, 300.0, dt, 1)?),
-            TurbulenceModelArg::VonKarman => Box::new(MilTurbulence::new(true, i, settings, v, 300.0, dt, 1)?),
-            TurbulenceModelArg::M1 => Box::new(M1::new(i, settings, v, 300.0, dt, 1)?),
-            TurbulenceModelArg::Sdg => Box::new(StatisticalDiscreteGusts::new(i, settings, 300.0, 1)?),
-        };
+        let mut m = kind.build(Intensity::Fixed(scales), settings, v, 300.0, dt, 1)?;
         // the first 2^18 samples are kept for the PSD plot; the moments use the whole
         // 2^22-sample record (23 h of flight, ≈ 1400 patch time constants), accumulated in
         // 32 batches for the batch-means standard errors
@@ -172,32 +163,17 @@ fn boxes(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
             }
         }
     }
-    let l = spec.length_scale_m;
-    let ak = squall::spectra::VON_KARMAN_A;
-    let x = |k: f64| (2.0 * std::f64::consts::PI * ak * l * k).powi(2);
-    let f11: Vec<f64> = k.iter().map(|k| 2.0 * l / (1.0 + x(*k)).powf(5.0 / 6.0)).collect();
-    let f22: Vec<f64> = k.iter().map(|k| l * (1.0 + 8.0 / 3.0 * x(*k)) / (1.0 + x(*k)).powf(11.0 / 6.0)).collect();
-    let panel = |name: &str, est: &[f64], th: &[f64], th_name: &str| Panel {
-        title: name.into(),
-        x_label: "k1, cycles/m".into(),
-        y_label: "two-sided PSD, m²/s² per cycle/m".into(),
-        series: vec![
-            Series {
-                label: format!("box, mean of {seeds} seeds"),
-                x: k[1..].to_vec(),
-                y: est[1..].iter().map(|v| v / seeds as f64).collect(),
-                style: Style::Line(0),
-            },
-            Series { label: th_name.into(), x: k[1..].to_vec(), y: th[1..].to_vec(), style: Style::Theory },
-        ],
-        log_x: true,
-        log_y: true,
-    };
-    plot::draw(
+    for comp in s.iter_mut() {
+        comp.iter_mut().for_each(|v| *v /= seeds as f64);
+    }
+    crate::commands::boxcmd::spectra_plot(
         &dir.join("box-spectra.png"),
         "M4 box 512×32×32, Δ = 10 m, L = 50 m: 1-D spectra along x vs von Kármán F11, F22",
-        &[panel("u", &s[0], &f11, "F11"), panel("v", &s[1], &f22, "F22"), panel("w", &s[2], &f22, "F22")],
-        3,
+        &k,
+        &s,
+        spec.sigma_m_s,
+        spec.length_scale_m,
+        &format!("box, mean of {seeds} seeds"),
     )
 }
 
