@@ -416,6 +416,7 @@ fn tables_match_the_exact_field_within_their_bound() {
         let cell = DownburstCell::new(rings, [200.0, -300.0]).unwrap();
         let table = CellTable::build_default(&cell).unwrap();
         let bound = table.error_bound_m_s();
+        let r_max = 4.0 * cell.rings().iter().map(|r| r.radius_m).fold(0.0, f64::max); // build_default's extent
         let rel = bound / table.peak_speed_m_s();
         eprintln!(
             "{name}: {:?} nodes, bound {bound:.2e} m/s = {rel:.2e} of peak {:.2} m/s",
@@ -436,10 +437,33 @@ fn tables_match_the_exact_field_within_their_bound() {
             worst = worst.max(d);
         }
         assert!(worst <= 1.5 * bound, "{name}: error {worst} beyond the reported bound {bound}");
+        // the sample's gradient is the interpolant's own (central differences of the table,
+        // h = 1 mm inside cells of tens of metres; a cubic's truncation error is ~1e-9 of it)
+        for _ in 0..500 {
+            let (r, th, z) =
+                (50.0 + rng.random::<f64>() * 3800.0, rng.random::<f64>() * 6.3, 5.0 + rng.random::<f64>() * 1390.0);
+            let p = Vec3::new(200.0 + r * th.cos(), -300.0 + r * th.sin(), -z);
+            let (a, n) = (table.sample(p, 0.0).gradient_ned_per_s, central_difference(&table, p, 0.0, 1e-3, 1e-3));
+            let scale = 1e-6 + a.abs().max();
+            assert!(
+                (a - n.gradient_ned_per_s).abs().max() < 1e-5 * scale,
+                "{name}: table gradient {a} vs central differences {} at r {r}, z {z}",
+                n.gradient_ned_per_s
+            );
+        }
+        // at a node the interpolant is the exact field (off the axis, where the Cartesian
+        // transform is regular)
+        let (nr, nz) = table.shape();
+        let (dr, dz) = (r_max / (nr - 1) as f64, 1500.0 / (nz - 1) as f64);
+        for (i, j) in [(3, 2), (17, 9), (nr - 2, nz - 2)] {
+            let p = Vec3::new(200.0 + i as f64 * dr, -300.0, -(j as f64) * dz);
+            let (a, e) = (table.sample(p, 0.0).wind_ned_m_s, cell.sample(p, 0.0).wind_ned_m_s);
+            assert!((a - e).norm() < 1e-9 * (1.0 + e.norm()), "{name}: node ({i}, {j}) {a} vs {e}");
+        }
         // gradient continuity across a cell edge (C¹ Hermite), away from Rankine's kink
         if !name.contains("Rankine") {
             let (nr, _) = table.shape();
-            let edge = 4000.0 / (nr - 1) as f64 * 37.0;
+            let edge = r_max / (nr - 1) as f64 * 37.0;
             let a = table.sample(Vec3::new(200.0 + edge - 1e-7, -300.0, -400.0), 0.0).gradient_ned_per_s;
             let b = table.sample(Vec3::new(200.0 + edge + 1e-7, -300.0, -400.0), 0.0).gradient_ned_per_s;
             assert!((a - b).abs().max() < 1e-7, "{name}: gradient jumps at a cell edge");

@@ -37,31 +37,57 @@ pub struct CellTable {
     steady: bool,
     r_max: f64,
     z_max: f64,
-    /// Per node: [u, u_s, w, w_s, u_t, u_ts, w_t, w_ts] (u radial, w up; derivatives with
-    /// respect to the unit cell coordinates t = r/Δr, s = z/Δz): the values and
-    /// s-derivatives first, their t-derivatives after, so the r-Hermite runs on two
-    /// 4-vectors.
-    nodes: Vec<[f64; 8]>,
+    /// Per cell (row-major, `j · (nr − 1) + i`): the bicubic Hermite interpolant of the
+    /// cell written as a polynomial in the unit cell coordinates t = (r − r_i)/Δr,
+    /// s = (z − z_j)/Δz, `c[4 a + b] = [u_ab, w_ab]` the coefficient of tᵃ sᵇ for u (radial)
+    /// and w (up). Sampling is then two interleaved Horner schemes (value and both
+    /// derivatives) on 256 contiguous bytes: the same four cache lines the four corner
+    /// nodes would occupy, half the arithmetic of evaluating the Hermite basis.
+    cells: Vec<[[f64; 2]; 16]>,
     error_bound_m_s: f64,
     peak_speed_m_s: f64,
 }
 
-/// Cubic Hermite basis (h00, h10, h01, h11) at t and its derivative, with h01 = 1 − h00
-/// and h01' = −h00'.
-#[inline(always)]
-fn hermite(t: f64) -> ([f64; 4], [f64; 4]) {
-    let t2 = t * t;
-    let h01 = t2 * (3.0 - 2.0 * t);
-    let h11 = t2 * (t - 1.0);
-    let d01 = 6.0 * t * (1.0 - t);
-    let d11 = t * (3.0 * t - 2.0);
-    ([1.0 - h01, t - t2 + h11, h01, h11], [-d01, 1.0 - 4.0 * t + 3.0 * t2, d01, d11])
+/// Monomial coefficients of the cubic Hermite basis on [0, 1]: row α is (h00, h10, h01,
+/// h11)[α] = Σᵢ `HERMITE[α][i]` tⁱ (h00 = 1 − 3t² + 2t³, h10 = t − 2t² + t³,
+/// h01 = 3t² − 2t³, h11 = t³ − t²).
+const HERMITE: [[f64; 4]; 4] =
+    [[1.0, 0.0, -3.0, 2.0], [0.0, 1.0, -2.0, 1.0], [0.0, 0.0, 3.0, -2.0], [0.0, 0.0, -1.0, 1.0]];
+
+/// The polynomial coefficients of one cell's bicubic Hermite interpolant, `a = Mᵀ F M` with
+/// M = [`HERMITE`] and F the Hermite data of the corner nodes in unit cell coordinates:
+/// `F[α][β]`, α over (value at t = 0, ∂/∂t at 0, value at 1, ∂/∂t at 1) and β the same in s.
+/// `corner(a, b)` gives `[f, f_t, f_s, f_ts]` at corner (t, s) = (a, b) for one component.
+fn cell_coefficients(corner: impl Fn(usize, usize) -> [f64; 4]) -> [f64; 16] {
+    let mut f = [[0.0; 4]; 4];
+    for (ta, tb) in [(0, 0), (1, 2)] {
+        for (sa, sb) in [(0, 0), (1, 2)] {
+            let [v, vt, vs, vts] = corner(ta, sa);
+            f[tb][sb] = v;
+            f[tb + 1][sb] = vt;
+            f[tb][sb + 1] = vs;
+            f[tb + 1][sb + 1] = vts;
+        }
+    }
+    let mut a = [0.0; 16];
+    for i in 0..4 {
+        for j in 0..4 {
+            let mut sum = 0.0;
+            for (al, row) in f.iter().enumerate() {
+                for (be, &fab) in row.iter().enumerate() {
+                    sum += HERMITE[al][i] * HERMITE[be][j] * fab;
+                }
+            }
+            a[4 * i + j] = sum;
+        }
+    }
+    a
 }
 
 impl CellTable {
     /// Tabulate `cell` (untilted, every ring with a core model) with node spacing
     /// `spacing_m` out to `r_max_m` from the axis and `z_max_m` above ground. Memory:
-    /// 64 bytes per node.
+    /// 256 bytes per cell (at most 4e6 cells).
     pub fn build(cell: &DownburstCell, spacing_m: f64, r_max_m: f64, z_max_m: f64) -> Result<Self> {
         if cell.is_tilted() {
             return Err(Error::Invalid(
@@ -78,9 +104,11 @@ impl CellTable {
         require_positive("z_max_m", z_max_m, "finite and > 0 m")?;
         let nr = (r_max_m / spacing_m).ceil() as usize + 1;
         let nz = (z_max_m / spacing_m).ceil() as usize + 1;
-        if nr * nz > 20_000_000 {
+        if (nr - 1) * (nz - 1) > 4_000_000 {
             return Err(Error::Invalid(format!(
-                "a table of {nr} × {nz} nodes is too large (at most 2e7); use a coarser spacing_m"
+                "a table of {} × {} cells is too large (at most 4e6 cells, 256 bytes each); use a coarser spacing_m",
+                nr - 1,
+                nz - 1
             )));
         }
         let (dr, dz) = (r_max_m / (nr - 1) as f64, z_max_m / (nz - 1) as f64);
@@ -118,20 +146,23 @@ impl CellTable {
                     )
                 };
                 peak = peak.max(u.v.hypot(w.v));
-                // derivatives stored pre-scaled to the cell's unit coordinates (t = r/Δr,
-                // s = z/Δz), so the interpolation needs no Δ factors
+                // Hermite data [f, f_t, f_s, f_ts] in the cell's unit coordinates
+                // (t = r/Δr, s = z/Δz), per component
                 nodes.push([
-                    u.v,
-                    u.d[1] * dz,
-                    w.v,
-                    w.d[1] * dz,
-                    u.d[0] * dr,
-                    urz * dr * dz,
-                    w.d[0] * dr,
-                    wrz * dr * dz,
+                    [u.v, u.d[0] * dr, u.d[1] * dz, urz * dr * dz],
+                    [w.v, w.d[0] * dr, w.d[1] * dz, wrz * dr * dz],
                 ]);
             }
         }
+        let mut cells = Vec::with_capacity((nr - 1) * (nz - 1));
+        for j in 0..nz - 1 {
+            for i in 0..nr - 1 {
+                let per = |q: usize| cell_coefficients(|a, b| nodes[(j + b) * nr + i + a][q]);
+                let (cu, cw) = (per(0), per(1));
+                cells.push(std::array::from_fn(|k| [cu[k], cw[k]]));
+            }
+        }
+        drop(nodes);
         let steady = *cell.strength() == super::StrengthProfile::default() && cell.velocity_ned() == Vec3::zeros();
         let mut t = Self {
             cell: cell.clone(),
@@ -143,7 +174,7 @@ impl CellTable {
             steady,
             r_max: r_max_m,
             z_max: z_max_m,
-            nodes,
+            cells,
             error_bound_m_s: 0.0,
             peak_speed_m_s: peak,
         };
@@ -195,9 +226,9 @@ impl CellTable {
         (self.nr, self.nz)
     }
 
-    /// `(u_r, w_up, [∂u/∂r, ∂u/∂z, ∂w/∂r, ∂w/∂z])` at unit strength inside the table.
-    /// Separable evaluation: Hermite along r on the two node rows (value and ∂/∂z of each
-    /// component, with their r-derivatives), then Hermite along z.
+    /// `(u_r, w_up, [∂u/∂r, ∂u/∂z, ∂w/∂r, ∂w/∂z])` at unit strength inside the table:
+    /// Horner in s for each power of t (with the s-derivative), then Horner in t, the two
+    /// components side by side.
     #[inline(always)]
     fn interpolate(&self, r: f64, z: f64) -> (f64, f64, [f64; 4]) {
         // callers guarantee 0 ≤ r ≤ r_max, 0 ≤ z ≤ z_max; the last cell takes t = 1 at the edge
@@ -205,41 +236,29 @@ impl CellTable {
         let i = (fi as usize).min(self.nr - 2);
         let j = (fj as usize).min(self.nz - 2);
         let (t, s) = (fi - i as f64, fj - j as f64);
-        let (ht, dt) = hermite(t);
-        let (hs, ds) = hermite(s);
-        // per row, along r at t: value-type V = [u, u_s, w, w_s] and t-derivative D
-        let wts = [ht[0], ht[1], ht[2], ht[3], dt[0], dt[1], dt[2], dt[3]];
-        let row = |k: usize| row_hermite(&self.nodes, k * self.nr + i, &wts);
-        let ((v0, d0), (v1, d1r)) = (row(j), row(j + 1));
-        let [s0, s1, s2, s3] = hs;
-        let [e0, e1, e2, e3] = ds;
-        let comb = |q: usize| {
-            let v = s0 * v0[q] + s1 * v0[q + 1] + s2 * v1[q] + s3 * v1[q + 1];
-            let vt = s0 * d0[q] + s1 * d0[q + 1] + s2 * d1r[q] + s3 * d1r[q + 1];
-            let vs = e0 * v0[q] + e1 * v0[q + 1] + e2 * v1[q] + e3 * v1[q + 1];
-            (v, vt, vs)
-        };
-        let (u, ut, us) = comb(0);
-        let (w, wt, ws) = comb(2);
+        let c = &self.cells[j * (self.nr - 1) + i];
+        // b_a(s) = Σ_b c_ab s^b and b_a'(s), for a = 0..3, both components
+        let mut b = [[0.0; 2]; 4];
+        let mut bs = [[0.0; 2]; 4];
+        for a in 0..4 {
+            for q in 0..2 {
+                let (c0, c1, c2, c3) = (c[4 * a][q], c[4 * a + 1][q], c[4 * a + 2][q], c[4 * a + 3][q]);
+                b[a][q] = ((c3 * s + c2) * s + c1) * s + c0;
+                bs[a][q] = (3.0 * c3 * s + 2.0 * c2) * s + c1;
+            }
+        }
+        let mut v = [0.0; 2];
+        let mut vt = [0.0; 2];
+        let mut vs = [0.0; 2];
+        for q in 0..2 {
+            v[q] = ((b[3][q] * t + b[2][q]) * t + b[1][q]) * t + b[0][q];
+            vt[q] = (3.0 * b[3][q] * t + 2.0 * b[2][q]) * t + b[1][q];
+            vs[q] = ((bs[3][q] * t + bs[2][q]) * t + bs[1][q]) * t + bs[0][q];
+        }
         // d/dr = (1/Δr) d/dt, d/dz = (1/Δz) d/ds
         let (ir, iz) = (self.inv_dr, self.inv_dz);
-        (u, w, [ut * ir, us * iz, wt * ir, ws * iz])
+        (v[0], v[1], [vt[0] * ir, vs[0] * iz, vt[1] * ir, vs[1] * iz])
     }
-}
-
-/// Hermite along r between nodes `b` and `b + 1`: value-type `[u, u_z, w, w_z]` with
-/// weights `w[0..4]` and their t-derivatives with `w[4..8]`.
-#[inline(always)]
-fn row_hermite(nodes: &[[f64; 8]], b: usize, w: &[f64; 8]) -> ([f64; 4], [f64; 4]) {
-    let pair = &nodes[b..b + 2];
-    let (a, c) = (&pair[0], &pair[1]);
-    let mut v = [0.0; 4];
-    let mut d = [0.0; 4];
-    for q in 0..4 {
-        v[q] = w[0] * a[q] + w[1] * a[q + 4] + w[2] * c[q] + w[3] * c[q + 4];
-        d[q] = w[4] * a[q] + w[5] * a[q + 4] + w[6] * c[q] + w[7] * c[q + 4];
-    }
-    (v, d)
 }
 
 impl WindField for CellTable {
