@@ -36,6 +36,10 @@ pub trait Real:
     fn powf(self, p: f64) -> Self;
     /// Sine.
     fn sin(self) -> Self;
+    /// `f(self)` from the value `f = f(x)` and the derivative `df = f'(x)` computed by
+    /// the caller in `f64` (the chain rule: the partials become `df · ∂x`), for functions
+    /// whose derivative has a closed form cheaper than differentiating their algorithm.
+    fn chain(self, f: f64, df: f64) -> Self;
 }
 
 impl Real for f64 {
@@ -71,6 +75,10 @@ impl Real for f64 {
     fn sin(self) -> Self {
         f64::sin(self)
     }
+    #[inline]
+    fn chain(self, f: f64, _df: f64) -> Self {
+        f
+    }
 }
 
 /// A value with two partial derivatives: `v + d[0] ε₀ + d[1] ε₁`.
@@ -90,10 +98,6 @@ impl Dual2 {
     /// The second independent variable (∂/∂x₁ = 1).
     pub fn var1(v: f64) -> Self {
         Self { v, d: [0.0, 1.0] }
-    }
-    #[inline]
-    fn chain(self, f: f64, df: f64) -> Self {
-        Self { v: f, d: [df * self.d[0], df * self.d[1]] }
     }
 }
 
@@ -187,7 +191,9 @@ impl Real for Dual2 {
     }
     #[inline]
     fn exp_m1(self) -> Self {
-        self.chain(self.v.exp_m1(), self.v.exp())
+        // (eˣ − 1)' = eˣ = (eˣ − 1) + 1: one transcendental call
+        let em1 = self.v.exp_m1();
+        self.chain(em1, em1 + 1.0)
     }
     #[inline]
     fn ln(self) -> Self {
@@ -202,6 +208,10 @@ impl Real for Dual2 {
     fn sin(self) -> Self {
         let (s, c) = self.v.sin_cos();
         self.chain(s, c)
+    }
+    #[inline]
+    fn chain(self, f: f64, df: f64) -> Self {
+        Self { v: f, d: [df * self.d[0], df * self.d[1]] }
     }
 }
 

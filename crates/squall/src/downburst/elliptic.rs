@@ -4,17 +4,96 @@
 //! m → 1 (a ring's filament), where `m1 = B/A` comes straight from the geometry.
 //!
 //! `K = π/(2 AGM(1, √m1))`, `E = K (1 − Σ_{n≥0} 2^{n−1} c_n²)` with `c₀² = m`,
-//! `c_{n+1} = (a_n − b_n)/2`. Generic over [`Real`] so the derivatives come with it.
+//! `c_{n+1} = (a_n − b_n)/2`. Generic over [`Real`]: the derivatives come from the closed
+//! forms of dK/dm and dE/dm.
 
 use crate::autodiff::Real;
 use std::f64::consts::PI;
 
-/// `(K(m), E(m))` for `m = 1 − m1`, `0 < m1 ≤ 1` (K is infinite at m1 = 0).
+/// `(K(m), E(m))` for `m = 1 − m1`, `0 < m1 ≤ 1` (K is infinite at m1 = 0), with their
+/// derivatives carried by `T`: the AGM runs in `f64` and the partials come from the closed
+/// forms (DLMF 19.4.1, rewritten for the parameter m = k²)
+/// `dK/dm = (E − m1 K)/(2 m m1)`, `dE/dm = (E − K)/(2m)` (so `d/dm1 = −d/dm`), with the
+/// Maclaurin series of both below m = 10⁻³, where the closed forms cancel (and are 0/0 at
+/// m = 0, the axis): differentiating the iteration itself would cost a dual square root
+/// and division per step.
 #[inline]
 pub fn complete_ke<T: Real>(m1: T) -> (T, T) {
-    let mut a = T::cst(1.0);
+    lift(m1, complete_ke_f64(m1.value()))
+}
+
+/// [`complete_ke`] for two parameters at once: the two AGMs run in the two lanes of one
+/// SSE2 register (a ring and its image cost little more than the ring alone); each lane
+/// stops changing once it has converged, so the values equal two [`complete_ke`] calls to
+/// the last bit or two.
+#[inline]
+pub fn complete_ke_pair<T: Real>(m1: [T; 2]) -> [(T, T); 2] {
+    let q = [m1[0].value(), m1[1].value()];
+    let ke = complete_ke_f64x2(q);
+    [lift(m1[0], ke[0]), lift(m1[1], ke[1])]
+}
+
+/// `(K, E)` with their derivatives, from the f64 values at `m1`.
+#[inline]
+fn lift<T: Real>(m1: T, (k, e): (f64, f64)) -> (T, T) {
+    let (dk_dm, de_dm) = dke_dm(m1.value(), k, e);
+    (m1.chain(k, -dk_dm), m1.chain(e, -de_dm))
+}
+
+/// `(dK/dm, dE/dm)` at `m = 1 − m1` from `K(m)`, `E(m)`; `m1` itself enters the closed
+/// form (near the filament `1 − m` rounds to 1 and m1 would be lost).
+#[inline]
+fn dke_dm(m1: f64, k: f64, e: f64) -> (f64, f64) {
+    let m = 1.0 - m1;
+    if m < 1e-3 {
+        // K = π/2 (1 + m/4 + 9m²/64 + 25m³/256 + 1225m⁴/16384 + …),
+        // E = π/2 (1 − m/4 − 3m²/64 − 5m³/256 − 175m⁴/16384 − …), differentiated; the
+        // first term left out is below 1e-12 relative at m = 10⁻³.
+        let h = PI / 2.0;
+        (
+            h * (0.25 + m * (9.0 / 32.0 + m * (75.0 / 256.0 + m * (1225.0 / 4096.0)))),
+            -h * (0.25 + m * (3.0 / 32.0 + m * (15.0 / 256.0 + m * (175.0 / 4096.0)))),
+        )
+    } else {
+        ((e - m1 * k) / (2.0 * m * m1), (e - k) / (2.0 * m))
+    }
+}
+
+/// Two AGMs side by side (lane-wise arithmetic on `[f64; 2]`, which the compiler keeps in
+/// one register: `sqrtpd`, `mulpd`).
+#[inline]
+fn complete_ke_f64x2(m1: [f64; 2]) -> [(f64, f64); 2] {
+    let mut a = [1.0; 2];
+    let mut b = [m1[0].sqrt(), m1[1].sqrt()];
+    let mut sum = [(1.0 - m1[0]) * 0.5, (1.0 - m1[1]) * 0.5];
+    let mut weight = 0.5;
+    for _ in 0..32 {
+        let mut done = true;
+        weight *= 2.0;
+        for l in 0..2 {
+            let c = (a[l] - b[l]) * 0.5;
+            let an = (a[l] + b[l]) * 0.5;
+            b[l] = (a[l] * b[l]).sqrt();
+            a[l] = an;
+            sum[l] += c * c * weight;
+            done &= c.abs() <= 1e-9 * a[l];
+        }
+        if done {
+            break;
+        }
+    }
+    std::array::from_fn(|l| {
+        let k = (PI / 2.0) / a[l];
+        (k, k * (1.0 - sum[l]))
+    })
+}
+
+/// `(K(m), E(m))` for `m = 1 − m1` in `f64` by the AGM.
+#[inline]
+pub fn complete_ke_f64(m1: f64) -> (f64, f64) {
+    let mut a = 1.0;
     let mut b = m1.sqrt();
-    let mut sum = (T::cst(1.0) - m1) * 0.5;
+    let mut sum = (1.0 - m1) * 0.5;
     let mut weight = 0.5;
     for _ in 0..32 {
         let c = (a - b) * 0.5;
@@ -22,16 +101,16 @@ pub fn complete_ke<T: Real>(m1: T) -> (T, T) {
         b = (a * b).sqrt();
         a = an;
         weight *= 2.0;
-        sum = sum + c * c * weight;
+        sum += c * c * weight;
         // Quadratic convergence: once |c| ≤ 1e-9 a, the next c is ≈ c²/(4a) ≤ 1e-18 a, so
         // a has converged to double precision and the remaining terms of the sum
-        // (∝ c⁴) vanish; the derivative parts converge at the same rate.
-        if c.value().abs() <= 1e-9 * a.value() {
+        // (∝ c⁴) vanish.
+        if c.abs() <= 1e-9 * a {
             break;
         }
     }
-    let k = T::cst(PI / 2.0) / a;
-    (k, k * (T::cst(1.0) - sum))
+    let k = (PI / 2.0) / a;
+    (k, k * (1.0 - sum))
 }
 
 #[cfg(test)]
@@ -65,16 +144,45 @@ mod tests {
         assert!((k - (4.0 / 1e-10f64).ln()).abs() < 1e-9 && (e - 1.0).abs() < 1e-9);
     }
 
-    /// dK/dm = (E − m1 K)/(2 m m1), dE/dm = (E − K)/(2m): the dual parts agree.
+    /// The dual parts equal central differences of the f64 values (which do not use the
+    /// derivative formulas), across the range: the axis (m = 0), the series region
+    /// (m < 1e-3), its join, mid-range and near the filament.
     #[test]
     fn derivatives() {
-        let m = 0.37;
-        let (k, e) = complete_ke(Dual2::var0(1.0 - m));
-        let m1 = 1.0 - m;
-        // derivative w.r.t. m1 is minus the derivative w.r.t. m
-        let dk_dm = (e.v - m1 * k.v) / (2.0 * m * m1);
-        let de_dm = (e.v - k.v) / (2.0 * m);
-        assert!((-k.d[0] - dk_dm).abs() < 1e-12);
-        assert!((-e.d[0] - de_dm).abs() < 1e-12);
+        let (k0, e0) = complete_ke(Dual2::var0(1.0));
+        assert!((k0.d[0] + PI / 8.0).abs() < 1e-15 && (e0.d[0] - PI / 8.0).abs() < 1e-15);
+        for m in [1e-7, 5e-4, 0.999e-3, 1.001e-3, 0.05, 0.37, 0.9, 0.999] {
+            let (k, e) = complete_ke(Dual2::var0(1.0 - m));
+            let h = (0.5 * m).min(1e-5).min(1e-4 * (1.0 - m));
+            let (kp, ep) = complete_ke_f64(1.0 - m + h);
+            let (km, em) = complete_ke_f64(1.0 - m - h);
+            let (dk, de) = ((kp - km) / (2.0 * h), (ep - em) / (2.0 * h));
+            assert!((k.d[0] - dk).abs() < 1e-7 * dk.abs(), "dK/dm1 at m = {m}: {} vs {dk}", k.d[0]);
+            assert!((e.d[0] - de).abs() < 1e-7 * de.abs(), "dE/dm1 at m = {m}: {} vs {de}", e.d[0]);
+            assert_eq!((k.v, e.v), complete_ke_f64(1.0 - m));
+        }
+        // at a core-regularised filament m1 ~ 1e-18 and 1 − m1 rounds to 1: the derivative
+        // must still come from m1 (dK/dm1 → −1/(2 m1), dE/dm1 → (K − 1)/2 ≈ ln(4/√m1)/2)
+        let (k, e) = complete_ke(Dual2::var0(1e-18));
+        assert!((k.d[0] * 2e-18 + 1.0).abs() < 1e-12, "dK/dm1 = {}", k.d[0]);
+        assert!((e.d[0] - (k.v - 1.0) / 2.0).abs() < 1e-12, "dE/dm1 = {}", e.d[0]);
+    }
+
+    /// Two AGMs side by side give what two single calls give (to a couple of ulps: a lane
+    /// that has converged may run one more, inert, iteration), values and derivatives.
+    #[test]
+    fn pair_equals_singles() {
+        for (p, q) in [(0.0556, 0.136), (1e-18, 0.999), (1.0, 1e-6), (0.3, 0.3)] {
+            let pair = complete_ke_pair([Dual2::var0(p), Dual2::var1(q)]);
+            for (got, want) in pair.iter().zip([complete_ke(Dual2::var0(p)), complete_ke(Dual2::var1(q))]) {
+                for (g, w) in [(got.0, want.0), (got.1, want.1)] {
+                    let tol = 4.0 * f64::EPSILON * w.v.abs().max(w.d[0].abs()).max(w.d[1].abs());
+                    assert!(
+                        (g.v - w.v).abs() <= tol && (g.d[0] - w.d[0]).abs() <= tol && (g.d[1] - w.d[1]).abs() <= tol,
+                        "m1 = ({p}, {q}): {g:?} vs {w:?}"
+                    );
+                }
+            }
+        }
     }
 }

@@ -24,6 +24,7 @@ pub use analytic::{OsegueraBowles, Vicroy};
 pub use ring::CoreModel;
 pub use table::CellTable;
 
+use crate::autodiff::Dual2;
 use crate::error::{Error, Result, require_positive, require_within};
 use crate::field::{Mat3, Vec3, WindField, WindSample};
 use serde::{Deserialize, Serialize};
@@ -189,6 +190,9 @@ pub struct DownburstCell {
     /// Rows e1, e2, a: local ring coordinates (z up the axis) = q (p − c).
     q: Mat3,
     image: bool,
+    /// The smallest ring radius: below 1e-12 of it from the axis a point counts as on the
+    /// axis (where u_r/r → ∂u_r/∂r).
+    axis_length_m: f64,
 }
 
 impl DownburstCell {
@@ -203,13 +207,14 @@ impl DownburstCell {
         require_within("centre x_m", centre_ned_m[0], -1e8, 1e8, "finite (m)")?;
         require_within("centre y_m", centre_ned_m[1], -1e8, 1e8, "finite (m)")?;
         Ok(Self {
-            rings,
             centre_ned_m,
             velocity_ned_m_s: [0.0, 0.0],
             reference_time_s: 0.0,
             strength: StrengthProfile::default(),
             q: Mat3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, -1.0),
             image: true,
+            axis_length_m: rings.iter().map(|r| r.radius_m).fold(f64::INFINITY, f64::min),
+            rings,
         })
     }
 
@@ -284,21 +289,45 @@ impl DownburstCell {
         let mut uz = T::cst(0.0);
         for ring in &self.rings {
             let g = -ring.circulation_m2_s;
-            let (a, b) = ring::ring_velocity(r, z - ring.height_m, ring.radius_m, g, ring.core, ring.core_radius_m);
-            ur = ur + a;
-            uz = uz + b;
+            let (h, rr, core, rc) = (ring.height_m, ring.radius_m, ring.core, ring.core_radius_m);
             if self.image {
-                let (a, b) =
-                    ring::ring_velocity(r, -z - ring.height_m, ring.radius_m, g, ring.core, ring.core_radius_m);
+                // the ring and its image seen from the same point, side by side; the image
+                // is the mirrored point's velocity with w reversed
+                let [(a, b), (ai, bi)] = ring::ring_velocity_pair(r, [z - h, -z - h], rr, g, core, rc);
+                ur = ur + a + ai;
+                uz = uz + b - bi;
+            } else {
+                let (a, b) = ring::ring_velocity(r, z - h, rr, g, core, rc);
                 ur = ur + a;
-                uz = uz - b;
+                uz = uz + b;
             }
         }
         (ur, uz)
     }
 
-    /// Field of the rings (and image) at unit strength, relative to a centre `c`.
+    /// Field of the rings (and image) at unit strength, relative to a centre `c`: an
+    /// untilted cell is axisymmetric about one vertical axis, so its rings and images are
+    /// summed in (r, z) with dual numbers and transformed to Cartesian once; a tilted cell
+    /// transforms each ring from its own frame.
     fn unit_field(&self, p: Vec3, c: [f64; 2]) -> (Vec3, Mat3) {
+        if !self.is_tilted() {
+            let local = Vec3::new(p.x - c[0], p.y - c[1], -p.z);
+            let r = (local.x * local.x + local.y * local.y).sqrt();
+            let (ur, uz) = self.cylindrical_unit(Dual2::var0(r), Dual2::var1(local.z));
+            let (v, mut g) = ring::cylindrical_to_cartesian(
+                local,
+                r,
+                self.axis_length_m,
+                [ur.v, uz.v],
+                [ur.d[0], ur.d[1], uz.d[0], uz.d[1]],
+            );
+            // z up → NED: M v and M g M with M = diag(1, 1, −1)
+            for k in 0..2 {
+                g[(2, k)] = -g[(2, k)];
+                g[(k, 2)] = -g[(k, 2)];
+            }
+            return (Vec3::new(v.x, v.y, -v.z), g);
+        }
         let mut v = Vec3::zeros();
         let mut g = Mat3::zeros();
         // Mirror images: u_img(p) = M u(M p), ∇u_img = M ∇u M, M = diag(1, 1, −1): flip the

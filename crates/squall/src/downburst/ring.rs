@@ -16,7 +16,7 @@
 //! the velocity at d < 1e-9 R is returned as zero (documented, never NaN); with a core
 //! model the field there is evaluated 2e-9 R off the filament (finite value and gradient).
 
-use super::elliptic::complete_ke;
+use super::elliptic::{complete_ke, complete_ke_pair};
 use crate::autodiff::{Dual2, Real};
 use crate::field::{Mat3, Vec3};
 use serde::{Deserialize, Serialize};
@@ -61,41 +61,96 @@ impl CoreModel {
 /// (spec sign: > 0 upward through the centre) at `(r, z)` in the ring frame.
 #[inline]
 pub(crate) fn ring_velocity<T: Real>(r: T, z: T, radius: f64, gamma: f64, core: CoreModel, core_radius: f64) -> (T, T) {
-    let rr = radius;
-    let rm = r - rr;
-    let b = rm * rm + z * z;
-    let eps = 1e-9 * rr;
-    if b.value() < eps * eps {
-        if core == CoreModel::None {
-            return (T::cst(0.0), T::cst(0.0));
-        }
-        // On the filament a core model makes the field finite with a finite gradient
-        // (solid-body-like swirl): evaluate a nanometre-scale step away (error ~1e-9 R
-        // times the gradient).
-        return ring_velocity(r + 2.0 * eps, z, radius, gamma, core, core_radius);
-    }
-    let rp = r + rr;
-    let a = rp * rp + z * z;
-    let (k, e) = complete_ke(b / a);
-    let sqrt_a = a.sqrt();
-    let r2 = r * r;
-    let z2 = z * z;
-    let g2pi = gamma / (2.0 * PI);
-    let uz = (k + (r2 * -1.0 - z2 + rr * rr) / b * e) / sqrt_a * g2pi;
-    let ur = if r.value() < 1e-5 * rr {
-        let s = z2 + rr * rr;
-        z * r * (0.75 * gamma * rr * rr) / (s * s * s.sqrt())
-    } else {
-        z * (-k + (r2 + z2 + rr * rr) / b * e) / (r * sqrt_a) * g2pi
+    let Some(g) = Geometry::new(r, z, radius, core) else {
+        return (T::cst(0.0), T::cst(0.0));
     };
-    let rc2 = (core_radius * core_radius).max(f64::MIN_POSITIVE);
-    // Scully's algebraic tail reaches the axis, where d = √((r−R)² + z²) has a conical
-    // kink (it depends on |r|): use d_eff² = A B/(4R²), which equals d² to O(d/R) at the
-    // filament and depends on r² only (smooth on the axis). The other cores are exactly 1
-    // (Rankine) or 1 − e^{−1.26 d²/r_c²} (Lamb–Oseen) there.
-    let q = if core == CoreModel::Scully { a * b / (4.0 * rr * rr * rc2) } else { b / rc2 };
-    let f = core.factor(q);
-    (ur * f, uz * f)
+    let (k, e) = complete_ke(g.m1);
+    g.velocity(k, e, radius, gamma, core, core_radius)
+}
+
+/// The velocities of one ring at `(r, z[0])` and `(r, z[1])` — a ring and its ground
+/// image seen from the same point — with the two elliptic-integral evaluations run side by
+/// side ([`complete_ke_pair`]): the same values as two [`ring_velocity`] calls.
+#[inline]
+pub(crate) fn ring_velocity_pair<T: Real>(
+    r: T,
+    z: [T; 2],
+    radius: f64,
+    gamma: f64,
+    core: CoreModel,
+    core_radius: f64,
+) -> [(T, T); 2] {
+    let geo = [Geometry::new(r, z[0], radius, core), Geometry::new(r, z[1], radius, core)];
+    // a point on a bare filament (no geometry) takes m1 = 1 in its lane, result unused
+    let m1 = [geo[0].map_or(T::cst(1.0), |g| g.m1), geo[1].map_or(T::cst(1.0), |g| g.m1)];
+    let ke = complete_ke_pair(m1);
+    let zero = (T::cst(0.0), T::cst(0.0));
+    [
+        geo[0].map_or(zero, |g| g.velocity(ke[0].0, ke[0].1, radius, gamma, core, core_radius)),
+        geo[1].map_or(zero, |g| g.velocity(ke[1].0, ke[1].1, radius, gamma, core, core_radius)),
+    ]
+}
+
+/// Where a point is relative to the ring: `A = (r+R)² + z²`, `B = (r−R)² + z²`,
+/// `m1 = B/A`.
+#[derive(Clone, Copy)]
+struct Geometry<T> {
+    r: T,
+    z: T,
+    a: T,
+    b: T,
+    m1: T,
+}
+
+impl<T: Real> Geometry<T> {
+    /// `None` on a bare filament (no core model, d < 1e-9 R: the velocity is defined as
+    /// zero there). On the filament a core model makes the field finite with a finite
+    /// gradient (solid-body-like swirl): the point is moved a nanometre-scale step outward
+    /// (error ~1e-9 R times the gradient).
+    #[inline]
+    fn new(r: T, z: T, radius: f64, core: CoreModel) -> Option<Self> {
+        let eps = 1e-9 * radius;
+        let mut r = r;
+        let rm = r - radius;
+        let mut b = rm * rm + z * z;
+        if b.value() < eps * eps {
+            if core == CoreModel::None {
+                return None;
+            }
+            r = r + 2.0 * eps;
+            let rm = r - radius;
+            b = rm * rm + z * z;
+        }
+        let rp = r + radius;
+        let a = rp * rp + z * z;
+        Some(Self { r, z, a, b, m1: b / a })
+    }
+
+    /// The closed form with `K(m)`, `E(m)` at this point's `m1`, times the core factor.
+    #[inline]
+    fn velocity(self, k: T, e: T, radius: f64, gamma: f64, core: CoreModel, core_radius: f64) -> (T, T) {
+        let Self { r, z, a, b, .. } = self;
+        let rr = radius;
+        let sqrt_a = a.sqrt();
+        let r2 = r * r;
+        let z2 = z * z;
+        let g2pi = gamma / (2.0 * PI);
+        let uz = (k + (r2 * -1.0 - z2 + rr * rr) / b * e) / sqrt_a * g2pi;
+        let ur = if r.value() < 1e-5 * rr {
+            let s = z2 + rr * rr;
+            z * r * (0.75 * gamma * rr * rr) / (s * s * s.sqrt())
+        } else {
+            z * (-k + (r2 + z2 + rr * rr) / b * e) / (r * sqrt_a) * g2pi
+        };
+        let rc2 = (core_radius * core_radius).max(f64::MIN_POSITIVE);
+        // Scully's algebraic tail reaches the axis, where d = √((r−R)² + z²) has a conical
+        // kink (it depends on |r|): use d_eff² = A B/(4R²), which equals d² to O(d/R) at the
+        // filament and depends on r² only (smooth on the axis). The other cores are exactly 1
+        // (Rankine) or 1 − e^{−1.26 d²/r_c²} (Lamb–Oseen) there.
+        let q = if core == CoreModel::Scully { a * b / (4.0 * rr * rr * rc2) } else { b / rc2 };
+        let f = core.factor(q);
+        (ur * f, uz * f)
+    }
 }
 
 /// Velocity and gradient in the ring's local Cartesian frame (x, y in the ring plane, z up
