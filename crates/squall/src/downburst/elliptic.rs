@@ -70,16 +70,23 @@ fn complete_ke_f64x2(m1: [f64; 2]) -> [(f64, f64); 2] {
     for _ in 0..32 {
         let mut done = true;
         weight *= 2.0;
+        let mut c = [0.0; 2];
         for l in 0..2 {
-            let c = (a[l] - b[l]) * 0.5;
-            let an = (a[l] + b[l]) * 0.5;
-            b[l] = (a[l] * b[l]).sqrt();
-            a[l] = an;
-            sum[l] += c * c * weight;
-            done &= c.abs() <= 1e-9 * a[l];
+            c[l] = (a[l] - b[l]) * 0.5;
+            sum[l] += c[l] * c[l] * weight;
+            done &= c[l].abs() <= 1e-9 * a[l];
         }
         if done {
+            // the last step needs only the arithmetic mean (see `complete_ke_f64`)
+            for l in 0..2 {
+                a[l] -= c[l];
+            }
             break;
+        }
+        for l in 0..2 {
+            let an = a[l] - c[l];
+            b[l] = (a[l] * b[l]).sqrt();
+            a[l] = an;
         }
     }
     std::array::from_fn(|l| {
@@ -97,17 +104,19 @@ pub fn complete_ke_f64(m1: f64) -> (f64, f64) {
     let mut weight = 0.5;
     for _ in 0..32 {
         let c = (a - b) * 0.5;
-        let an = (a + b) * 0.5;
-        b = (a * b).sqrt();
-        a = an;
         weight *= 2.0;
         sum += c * c * weight;
         // Quadratic convergence: once |c| ≤ 1e-9 a, the next c is ≈ c²/(4a) ≤ 1e-18 a, so
-        // a has converged to double precision and the remaining terms of the sum
-        // (∝ c⁴) vanish.
+        // the arithmetic mean (a + b)/2 = a − c has converged to double precision (its
+        // geometric partner is not needed) and the remaining terms of the sum (∝ c⁴)
+        // vanish.
         if c.abs() <= 1e-9 * a {
+            a -= c;
             break;
         }
+        let an = a - c;
+        b = (a * b).sqrt();
+        a = an;
     }
     let k = (PI / 2.0) / a;
     (k, k * (1.0 - sum))
