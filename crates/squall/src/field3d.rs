@@ -20,18 +20,22 @@
 //! what makes a peer generator's variances drift with N3.
 //!
 //! ## Noise, determinism and parallelism
-//! On the interior k3 planes ẑ comes from one Xoshiro256++ stream per (noise index, k3
-//! plane, x1 row), seeded by SplitMix64 from the seed and those indices; on the two
-//! Hermitian planes it is counter-based (a SplitMix64 hash of seed, noise index and mode
-//! feeding a Box–Muller pair) so a mode can take its partner's value. Either way every
-//! mode's noise is fixed independently of evaluation order, and the box is bit-identical
-//! for any thread count (rayon over k3 planes and x1 slabs).
+//! ẑ comes from one Xoshiro256++ stream per (k3 plane, x1 row), seeded by SplitMix64 from
+//! the mixed seed and those indices. On the interior planes a mode draws one complex normal
+//! per noise component it uses (two for M4, whose factor has rank 2 there; three for M3);
+//! on the two Hermitian planes a row and its partner row (−k1) share one stream, so a mode
+//! can take its partner's conjugate. Every mode's noise is fixed independently of
+//! evaluation order, and the box is bit-identical for any thread count (rayon over x1
+//! slabs and FFT lanes).
 //!
 //! ## Memory
-//! Components are synthesised one at a time: the f32 output (12 bytes per point) plus one
-//! complex f32 half-spectrum (8 · (N3/2 + 1)/N3 ≈ 4.1 bytes per point) — about 16.1 bytes
-//! per grid point at peak ([`BoxPlan::peak_bytes`]); the FFTs are single precision, the
-//! spectral factor and the bookkeeping double.
+//! The f32 output (12 bytes per point) holds the spectrum in place: each x1 slab of a
+//! component first holds its interior half-spectrum, transformed along x2 and x1 in place,
+//! then along x3 complex-to-real slab by slab. The k3 = 0 and Nyquist planes, real after
+//! the 2-D transforms, are synthesised in three side planes (24/N3 bytes per point), and
+//! the column FFTs gather at most N2·N3/16 columns at a time: about 12.9 bytes per point at
+//! peak for N3 = 64 ([`BoxPlan::peak_bytes`]). The FFTs are single precision, the spectral
+//! factor double (its fractional power single: see `FactorConstants::radial`).
 
 use crate::error::{Error, Result, require_positive};
 use crate::field::{Mat3, Vec3, WindField, WindSample};
@@ -166,9 +170,11 @@ impl FactorConstants {
         Self { c, c2, components }
     }
 
-    /// The parts of G that depend on k only through k1², k2², k3²: `[s, |k|, q, √(|k|² − k1²),
-    /// √(|k|² − k2²), √(|k|² − k3²)]` with `s = C (1 + c2|k|²)^(−17/12)` and `q = √(k2² + k3²)`
-    /// (so a row shares them between ±k2).
+    /// The parts of G that depend on k only through k1², k2², k3² (so a row shares them
+    /// between ±k2), with `s = C (1 + c2|k|²)^(−17/12)` and `q = √(k2² + k3²)`: correlated
+    /// `[s, |k|, q, s/q, 0, 0]`, uncorrelated `[s, 0, 0, √(|k|² − k1²), √(|k|² − k2²),
+    /// √(|k|² − k3²)]`. The fractional power is taken in f32: its relative error (≤ 2e-7) is
+    /// that of the f32 box it feeds, and f32 `powf` costs half the f64 one.
     #[inline(always)]
     fn radial(&self, k: [f64; 3]) -> [f64; 6] {
         let sq = [k[0] * k[0], k[1] * k[1], k[2] * k[2]];
@@ -176,7 +182,10 @@ impl FactorConstants {
         if kk2 == 0.0 {
             return [0.0; 6];
         }
-        let s = self.c * (1.0 + self.c2 * kk2).powf(-17.0 / 12.0);
+        // x^(−17/12) = x^(1/12) / (x √x): the fractional power in f32 (1/12 is nearly exact
+        // in f32, so ln x times the exponent's rounding stays at 3e-8 even for x ~ 1e6)
+        let x = 1.0 + self.c2 * kk2;
+        let s = self.c * f64::from((x as f32).powf(1.0 / 12.0)) / (x * x.sqrt());
         match self.components {
             BoxComponents::Uncorrelated => [
                 s,
@@ -186,7 +195,10 @@ impl FactorConstants {
                 (kk2 - sq[1]).max(0.0).sqrt(),
                 (kk2 - sq[2]).max(0.0).sqrt(),
             ],
-            BoxComponents::Correlated => [s, kk2.sqrt(), (sq[1] + sq[2]).sqrt(), 0.0, 0.0, 0.0],
+            BoxComponents::Correlated => {
+                let q = (sq[1] + sq[2]).sqrt();
+                [s, kk2.sqrt(), q, if q > 0.0 { s / q } else { 0.0 }, 0.0, 0.0]
+            }
         }
     }
 
@@ -211,7 +223,7 @@ impl FactorConstants {
                     g[1][1] = s * k1.abs();
                     g[2][2] = s * k1.abs();
                 } else {
-                    let sq = s / q;
+                    let sq = r[3];
                     g[0][0] = s * q;
                     g[1][0] = -sq * k1 * k2;
                     if k3 == 0.0 {
@@ -230,6 +242,12 @@ impl FactorConstants {
     #[inline(always)]
     fn factor(&self, k: [f64; 3]) -> [[f64; 3]; 3] {
         self.assemble(k, &self.radial(k))
+    }
+
+    /// The same spectrum with G multiplied by `factor` (the noise normalisation folded into
+    /// the factor once per radial part instead of once per mode).
+    fn scaled(self, factor: f64) -> Self {
+        Self { c: self.c * factor, ..self }
     }
 }
 
@@ -291,11 +309,12 @@ impl BoxPlan {
     }
 
     /// Planned peak memory of [`BoxPlan::realise`], bytes: the output (which holds the
-    /// spectrum in place), the side plane for the special k3 planes and the column batches.
+    /// spectrum in place), the three side planes for the special k3 planes (one per
+    /// component) and the column batches.
     pub fn peak_bytes(spec: &BoxSpec) -> u64 {
         let [n1, n2, n3] = spec.n.map(|n| n as u64);
         let batch = (n2 * n3 / 16).max(1);
-        3 * 4 * n1 * n2 * n3 + 8 * n1 * n2 + 8 * batch * n1
+        3 * 4 * n1 * n2 * n3 + 3 * 8 * n1 * n2 + 8 * batch * n1
     }
 
     /// Exact expected covariance `E[u_i(x) u_j(x + r)] = Σ_k Φ_ij(k) cos(2πk·r) Δk³` of the
@@ -322,22 +341,20 @@ impl BoxPlan {
         sum * dk3
     }
 
-    /// Row `i1` of a special k3 plane (`i3` = 0 or the Nyquist index), component `c`,
-    /// Hermitian-completed: on these planes the mode at (−k1, −k2) is the conjugate of the
-    /// one at (k1, k2), the one with the larger linear index taking its partner's value, and
-    /// self-conjugate modes are real. Noise: one Xoshiro256++ stream per (plane, canonical
-    /// row) — a row and its partner row (−k1) draw the same numbers — three complex normals
-    /// per k2 index, so every component sees the same noise vector.
-    #[allow(clippy::too_many_arguments)]
+    /// Row `i1` of a special k3 plane (`i3` = 0 or the Nyquist index), all three
+    /// components (`rows[c]`), Hermitian-completed: on these planes the mode at (−k1, −k2)
+    /// is the conjugate of the one at (k1, k2), the one with the larger linear index taking
+    /// its partner's value, and self-conjugate modes are real. Noise: one Xoshiro256++
+    /// stream per (plane, canonical row) — a row and its partner row (−k1) draw the same
+    /// numbers — three complex normals per k2 index, shared by the three components.
     fn special_row(
         &self,
         seed: u64,
-        c: usize,
         i1: usize,
         i3: usize,
         dk: f64,
         noise: &mut Vec<[(f64, f64); 3]>,
-        row: &mut [f32],
+        rows: [&mut [f32]; 3],
     ) {
         let s = &self.spec;
         let (n1, n2, n3) = (s.n[0], s.n[1], s.n[2]);
@@ -355,21 +372,22 @@ impl BoxPlan {
         }
         let k1 = freq(canon, n1, s.spacing_m[0]);
         let k3 = i3 as f64 / (n3 as f64 * s.spacing_m[2]);
+        let [r0, r1, r2] = rows;
         for i2 in 0..n2 {
             let p2 = (n2 - i2) % n2;
             let (own, partner) = (i1 * n2 + i2, p1 * n2 + p2);
             // (j1, j2): the canonical mode; j1 is always `canon`
             let (j2, conj, real) = if partner < own { (p2, true, false) } else { (i2, false, partner == own) };
             let g = fc.factor([k1, self.k2_axis[j2], k3]);
-            let mut u = Complex::new(0.0, 0.0);
-            for (d, &(a, b)) in noise[j2].iter().enumerate() {
-                let z = if real { Complex::new(a, 0.0) } else { Complex::new(a, b) * std::f64::consts::FRAC_1_SQRT_2 };
-                u += z * g[c][d];
+            let z = noise[j2].map(|(a, b)| {
+                if real { Complex::new(a, 0.0) } else { Complex::new(a, b) * std::f64::consts::FRAC_1_SQRT_2 }
+            });
+            for (c, row) in [&mut *r0, &mut *r1, &mut *r2].into_iter().enumerate() {
+                let u = (z[0] * g[c][0] + z[1] * g[c][1] + z[2] * g[c][2]) * dk;
+                let u = if conj { u.conj() } else { u };
+                row[2 * i2] = u.re as f32;
+                row[2 * i2 + 1] = u.im as f32;
             }
-            let u = u * dk;
-            let u = if conj { u.conj() } else { u };
-            row[2 * i2] = u.re as f32;
-            row[2 * i2 + 1] = u.im as f32;
         }
     }
 
@@ -393,12 +411,21 @@ impl BoxPlan {
 
     /// Interior modes of all three components for one x1 index `i1`, written into the three
     /// components' blocks (complex `[i3 − 1][i2]` at the start of each block). Noise: one
-    /// Xoshiro256++ stream per (i3, i1) row, three complex normals per mode (one per noise
-    /// component d), so the spectral factor and the noise are computed once per k.
+    /// Xoshiro256++ stream per (i3, i1) row, one complex normal per noise component d and
+    /// mode, so the spectral factor and the noise are computed once per k. G is lower
+    /// triangular; for M4 its last column is zero wherever k2² + k3² > 0 (the field is
+    /// divergence-free, Φ has rank 2), which holds on every interior plane (k3 ≠ 0), so a
+    /// correlated mode draws two complex normals, an uncorrelated one three.
     fn interior_modes(&self, seed: u64, i1: usize, dk: f64, blocks: [&mut [f32]; 3]) {
         let s = &self.spec;
         let n2 = s.n[1];
-        let fc = FactorConstants::new(s.sigma_m_s, s.length_scale_m, s.components);
+        // z = (a + i b)/√2 · dk with a, b ~ N(0, 1): the constant goes into G
+        let fc = FactorConstants::new(s.sigma_m_s, s.length_scale_m, s.components)
+            .scaled(std::f64::consts::FRAC_1_SQRT_2 * dk);
+        let draws = match s.components {
+            BoxComponents::Correlated => 2,
+            BoxComponents::Uncorrelated => 3,
+        };
         let k1 = freq(i1, s.n[0], s.spacing_m[0]);
         let k2s = &self.k2_axis;
         let [b0, b1, b2] = blocks;
@@ -413,14 +440,17 @@ impl BoxPlan {
             for (i2, &k2) in k2s.iter().enumerate() {
                 let g = fc.assemble([k1, k2, k3], &radial[i2.min(n2 - i2)]);
                 let mut z = [Complex::new(0.0, 0.0); 3];
-                for zd in z.iter_mut() {
+                for zd in z.iter_mut().take(draws) {
                     let a = crate::rng::standard_normal(&mut rng);
                     let b = crate::rng::standard_normal(&mut rng);
-                    *zd = Complex::new(a, b) * (std::f64::consts::FRAC_1_SQRT_2 * dk);
+                    *zd = Complex::new(a, b);
                 }
+                debug_assert!(draws == 3 || (g[0][2] == 0.0 && g[1][2] == 0.0 && g[2][2] == 0.0));
+                // lower-triangular G
+                let u =
+                    [z[0] * g[0][0], z[0] * g[1][0] + z[1] * g[1][1], z[0] * g[2][0] + z[1] * g[2][1] + z[2] * g[2][2]];
                 let f = 2 * ((i3 - 1) * n2 + i2);
-                for (c, blk) in [&mut *b0, &mut *b1, &mut *b2].into_iter().enumerate() {
-                    let u = z[0] * g[c][0] + z[1] * g[c][1] + z[2] * g[c][2];
+                for (blk, u) in [&mut *b0, &mut *b1, &mut *b2].into_iter().zip(u) {
                     blk[f] = u.re as f32;
                     blk[f + 1] = u.im as f32;
                 }
@@ -497,10 +527,10 @@ impl BoxPlan {
     /// i1 (N2·N3 floats) first holds that component's interior half-spectrum modes
     /// (complex `[i3−1][i2]`, 0 < i3 < N3/2) followed by the k3 = 0 and (even N3) Nyquist
     /// planes, which are real after the 2-D transforms because their modes are Hermitian in
-    /// (k1, k2); the two special planes are synthesised one at a time in a side plane of
-    /// N1·N2 complex numbers. The complex-to-real transform along x3 then overwrites each
+    /// (k1, k2); the special planes are synthesised one at a time, the three components
+    /// together in three side planes of N1·N2 complex numbers. The complex-to-real transform along x3 then overwrites each
     /// block with its N2·N3 real values through an N2·N3 scratch per thread. Peak: 12 bytes
-    /// per point for the output, 8/N3 for the side plane, ≤ 0.5 for the column batches.
+    /// per point for the output, 24/N3 for the side planes, ≤ 0.5 for the column batches.
     fn synthesise(&self, seed: Option<u64>, progress: &(dyn Fn(f64) + Sync)) -> TurbulenceBox {
         let s = self.spec;
         let (n1, n2, n3) = (s.n[0], s.n[1], s.n[2]);
@@ -525,35 +555,45 @@ impl BoxPlan {
             }
             None => data.par_chunks_mut(block).for_each(|b| b.fill(0.0)),
         }
-        progress(0.25);
         let batch = (block / 16).max(1);
         let mut buf = Vec::new();
-        let mut side = vec![0f32; 2 * n1 * n2];
-        for c in 0..3 {
-            let region = &mut data[c * npts..(c + 1) * npts];
-            // 2. interior planes: inverse FFT along x2, then x1
-            self.fft_rows(region, block, 0, m);
-            self.fft_columns(region, block, 0, m * n2, batch, &mut buf);
-            // 3. the special planes (k3 = 0, Nyquist) in the side plane, real parts into
-            //    the blocks
-            let specials: &[(usize, usize)] = if even { &[(0, dc_off), (n3 / 2, nyq_off)] } else { &[(0, dc_off)] };
-            for &(i3, off) in specials {
-                match seed {
-                    Some(seed) => side.par_chunks_mut(2 * n2).enumerate().for_each_init(
+        // 2. the special planes (k3 = 0, Nyquist), one at a time, all three components at
+        //    once (one noise draw and one factor per mode) in three side planes; their real
+        //    parts go into the blocks' slots after the interior half-spectrum
+        let specials: &[(usize, usize)] = if even { &[(0, dc_off), (n3 / 2, nyq_off)] } else { &[(0, dc_off)] };
+        let mut sides = [vec![0f32; 2 * n1 * n2], vec![0f32; 2 * n1 * n2], vec![0f32; 2 * n1 * n2]];
+        for &(i3, off) in specials {
+            let [p0, p1, p2] = &mut sides;
+            match seed {
+                Some(seed) => p0
+                    .par_chunks_mut(2 * n2)
+                    .zip(p1.par_chunks_mut(2 * n2))
+                    .zip(p2.par_chunks_mut(2 * n2))
+                    .enumerate()
+                    .for_each_init(
                         || Vec::with_capacity(n2),
-                        |noise, (i1, row)| self.special_row(seed, c, i1, i3, dk, noise, row),
+                        |noise, (i1, ((r0, r1), r2))| self.special_row(seed, i1, i3, dk, noise, [r0, r1, r2]),
                     ),
-                    None => side.fill(0.0),
-                }
-                self.fft_rows(&mut side, 2 * n2, 0, 1);
-                self.fft_columns(&mut side, 2 * n2, 0, n2, batch, &mut buf);
-                let sd: &[f32] = &side;
-                region.par_chunks_mut(block).enumerate().for_each(|(i1, blk)| {
+                None => sides.iter_mut().for_each(|p| p.fill(0.0)),
+            }
+            for (c, side) in sides.iter_mut().enumerate() {
+                self.fft_rows(side, 2 * n2, 0, 1);
+                self.fft_columns(side, 2 * n2, 0, n2, batch, &mut buf);
+                let sd: &[f32] = side;
+                data[c * npts..(c + 1) * npts].par_chunks_mut(block).enumerate().for_each(|(i1, blk)| {
                     for i2 in 0..n2 {
                         blk[off + i2] = sd[2 * (i1 * n2 + i2)];
                     }
                 });
             }
+        }
+        drop(sides);
+        progress(0.25);
+        for c in 0..3 {
+            let region = &mut data[c * npts..(c + 1) * npts];
+            // 3. interior planes: inverse FFT along x2, then x1
+            self.fft_rows(region, block, 0, m);
+            self.fft_columns(region, block, 0, m * n2, batch, &mut buf);
             progress(0.25 + 0.75 * (c as f64 + 0.6) / 3.0);
             // 4. complex-to-real along x3, block by block in place (through a scratch copy)
             region.par_chunks_mut(block).for_each_init(
@@ -913,8 +953,11 @@ mod fast_factor_tests {
                 let scale = b.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
                 for i in 0..3 {
                     for j in 0..3 {
+                        // the fractional power is an f32 powf (≤ 1 ulp = 1.2e-7) of an
+                        // f32-rounded argument (5e-9 after the 1/12 power) with the f32
+                        // exponent 1/12 (ln x · 2.5e-9 ≤ 2.2e-8 here): ≤ 1.5e-7 relative
                         assert!(
-                            (a[i][j] - b[i][j]).abs() <= 1e-12 * scale,
+                            (a[i][j] - b[i][j]).abs() <= 2e-7 * scale,
                             "{comp:?} {k:?} [{i}][{j}]: {} vs {}",
                             a[i][j],
                             b[i][j]

@@ -225,9 +225,9 @@ fn bad_specs_are_rejected() {
     assert!(BoxPlan::new(BoxSpec { length_scale_m: 0.0, ..ok }).is_err());
     assert_eq!(
         BoxPlan::peak_bytes(&spec([64, 64, 64], 1.0, 1.0, BoxComponents::Correlated)),
-        // output (12 B/point, holding the spectrum in place) + side plane (N1·N2 complex)
-        // + column batches (N2·N3/16 columns of N1 complex)
-        12 * 262_144 + 8 * 64 * 64 + 8 * 256 * 64
+        // output (12 B/point, holding the spectrum in place) + three side planes (N1·N2
+        // complex each) + column batches (N2·N3/16 columns of N1 complex)
+        12 * 262_144 + 3 * 8 * 64 * 64 + 8 * 256 * 64
     );
 }
 

@@ -55,11 +55,12 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
     {
         {
             return fail(format!(
-                "a {}×{}×{} box needs {:.2} GiB of memory (16 bytes per point), but only {:.2} GiB is available",
+                "a {}×{}×{} box needs {:.2} GiB of memory ({:.1} bytes per point), but only {:.2} GiB is available",
                 n[0],
                 n[1],
                 n[2],
                 need as f64 / (1u64 << 30) as f64,
+                need as f64 / spec.points() as f64,
                 avail as f64 / (1u64 << 30) as f64
             ));
         }
