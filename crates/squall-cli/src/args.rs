@@ -379,7 +379,16 @@ pub struct DownburstFitArgs {
     pub json: bool,
 }
 
-/// Box component model.
+/// Box energy spectrum.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BoxSpectrumArg {
+    /// von Kármán (Eq. 10).
+    VonKarman,
+    /// Dryden (isotropic tensor with the Dryden 1-D spectra).
+    Dryden,
+}
+
+/// M3 or M4.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum BoxComponentsArg {
     /// M4: lower-triangular factor, the cross-correlations of isotropic turbulence.
@@ -407,7 +416,7 @@ pub struct BoxArgs {
     /// Spacings D1 D2 D3, m.
     #[arg(long, num_args = 3, value_names = ["D1", "D2", "D3"], allow_negative_numbers = true)]
     pub spacing_m: Vec<f64>,
-    /// σ of the von Kármán spectrum, m/s.
+    /// σ of the spectrum (of the continuum; the box captures a fraction), m/s.
     #[arg(long, allow_negative_numbers = true)]
     pub sigma_m_s: f64,
     /// Length scale L, m.
@@ -416,6 +425,13 @@ pub struct BoxArgs {
     /// Correlated (M4) or uncorrelated (M3) components.
     #[arg(long, value_enum, default_value_t = BoxComponentsArg::Correlated)]
     pub components: BoxComponentsArg,
+    /// Energy spectrum of the isotropic tensor.
+    #[arg(long, value_enum, default_value_t = BoxSpectrumArg::VonKarman)]
+    pub spectrum: BoxSpectrumArg,
+    /// Average the tensor over each wavenumber cell near the origin (for boxes narrow
+    /// across, width ~ L; see `squall::field3d::BoxPlan`).
+    #[arg(long)]
+    pub low_wavenumber_correction: bool,
     /// Output file (.npy), or the prefix of the HAWC2 files.
     #[arg(long)]
     pub out: std::path::PathBuf,

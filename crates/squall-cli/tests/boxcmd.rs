@@ -51,6 +51,18 @@ fn writes_npy_hawc2_and_a_plot() {
     assert_eq!(u.len(), 4 * 32 * 16 * 16);
     // HAWC2 u equals the npy's first component (same seed)
     assert_eq!(&u[..], &bytes[10 + hl..10 + hl + u.len()]);
+    // the Dryden tensor with the low-wavenumber correction: another box, reported as such
+    let d = tmp("d.npy");
+    let mut a: Vec<&str> = base.to_vec();
+    a.extend(["--out", d.to_str().unwrap(), "--spectrum", "dryden", "--low-wavenumber-correction"]);
+    let o = squall(&a);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let other = std::fs::read(&d).unwrap();
+    assert_eq!(other.len(), bytes.len());
+    assert_ne!(other[10 + hl..], bytes[10 + hl..]);
+    let o = squall(&[&base[..], &["--out", d.to_str().unwrap(), "--spectrum", "kolmogorov"]].concat());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("von-karman"));
 }
 
 #[test]

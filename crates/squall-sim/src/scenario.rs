@@ -241,6 +241,13 @@ pub struct TurbulenceConfig {
     /// M3/M4 box spacing, m.
     #[serde(default = "box_spacing")]
     pub box_spacing_m: [f64; 3],
+    /// M3/M4 box energy spectrum: "von-karman" (default, the paper's) or "dryden".
+    #[serde(default)]
+    pub box_spectrum: squall::field3d::BoxSpectrum,
+    /// M3/M4: average the tensor over the wavenumber cells near the origin (boxes narrow
+    /// across, width ~ L). Default false.
+    #[serde(default)]
+    pub box_low_wavenumber_correction: bool,
 }
 
 fn one() -> f64 {
@@ -500,6 +507,8 @@ fn turbulence_source(
                 } else {
                     BoxComponents::Correlated
                 },
+                spectrum: t.box_spectrum,
+                low_wavenumber_correction: t.box_low_wavenumber_correction,
             };
             let b = BoxPlan::new(spec).map_err(|e| Error::Invalid(format!("atmosphere.turbulence box: {e}")))?;
             let realised = Arc::new(b.realise(squall::rng::child_seed(seed, "box/field")));

@@ -36,6 +36,8 @@ fn main() {
             sigma_m_s: 1.0,
             length_scale_m: 100.0,
             components: BoxComponents::Correlated,
+            spectrum: squall::field3d::BoxSpectrum::VonKarman,
+            low_wavenumber_correction: false,
         };
         let plan = BoxPlan::new(spec).expect("valid spec");
         let time = |f: &dyn Fn()| {

@@ -95,6 +95,8 @@ fn box_sampler(c: &mut Criterion) {
         sigma_m_s: 1.0,
         length_scale_m: 100.0,
         components: BoxComponents::Correlated,
+        spectrum: squall::field3d::BoxSpectrum::VonKarman,
+        low_wavenumber_correction: false,
     };
     let b = std::sync::Arc::new(BoxPlan::new(spec).unwrap().realise(1));
     let f = BoxField::new(b, Vec3::zeros());

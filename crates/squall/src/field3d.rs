@@ -58,6 +58,57 @@ pub enum BoxComponents {
     Uncorrelated,
 }
 
+/// The energy spectrum E(k) of the isotropic tensor `Φ_ij = E(k)/(4πk⁴)(k²δ_ij − k_i k_j)`
+/// (Eq. 9).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BoxSpectrum {
+    /// von Kármán, Eq. 10 (the paper's M3/M4).
+    #[default]
+    VonKarman,
+    /// Dryden: `E(k) = 16 σ² L x⁴/(1 + x²)³`, `x = 2πLk` (k in cycles/m), the isotropic
+    /// energy spectrum whose 1-D longitudinal spectrum is the Dryden form
+    /// `F11 = 2σ²L/(1 + (2πLk1)²)` (from `E = ½ k³ d/dk(k⁻¹ dE11/dk)`, the isotropic
+    /// relation between E and the one-sided longitudinal spectrum E11; `∫₀^∞ E dk = 1.5 σ²`).
+    Dryden,
+}
+
+/// E(k) of `spectrum` for the wavenumber magnitude `k_cyc_m` (cycles/m), σ (m/s) and L (m),
+/// in m³/s² per (cycle/m); `∫₀^∞ E dk = 1.5 σ²` for both.
+pub fn energy_spectrum(spectrum: BoxSpectrum, k_cyc_m: f64, sigma_m_s: f64, length_scale_m: f64) -> f64 {
+    match spectrum {
+        BoxSpectrum::VonKarman => von_karman_energy(k_cyc_m, sigma_m_s, length_scale_m),
+        BoxSpectrum::Dryden => {
+            let x2 = (2.0 * PI * length_scale_m * k_cyc_m).powi(2);
+            16.0 * sigma_m_s * sigma_m_s * length_scale_m * x2 * x2 / (1.0 + x2).powi(3)
+        }
+    }
+}
+
+/// The 1-D spectra along x of the continuum, `(F11(k1), F22(k1))` (= F33), two-sided, in
+/// m²/s² per (cycle/m), k1 in cycles/m: Φ_11 and Φ_22 integrated over k2 and k3.
+/// von Kármán (model-spec.md §2.1): `F11 = 2σ²L/(1 + y²)^{5/6}`,
+/// `F22 = σ²L(1 + (8/3)y²)/(1 + y²)^{11/6}`, `y = 2πaLk1`; Dryden: `F11 = 2σ²L/(1 + y²)`,
+/// `F22 = σ²L(1 + 3y²)/(1 + y²)²`, `y = 2πLk1`.
+pub fn one_dimensional_spectra(
+    spectrum: BoxSpectrum,
+    k1_cyc_m: f64,
+    sigma_m_s: f64,
+    length_scale_m: f64,
+) -> (f64, f64) {
+    let (s2, l) = (sigma_m_s * sigma_m_s, length_scale_m);
+    match spectrum {
+        BoxSpectrum::VonKarman => {
+            let y2 = (2.0 * PI * crate::spectra::VON_KARMAN_A * l * k1_cyc_m).powi(2);
+            (2.0 * s2 * l / (1.0 + y2).powf(5.0 / 6.0), s2 * l * (1.0 + 8.0 / 3.0 * y2) / (1.0 + y2).powf(11.0 / 6.0))
+        }
+        BoxSpectrum::Dryden => {
+            let y2 = (2.0 * PI * l * k1_cyc_m).powi(2);
+            (2.0 * s2 * l / (1.0 + y2), s2 * l * (1.0 + 3.0 * y2) / (1.0 + y2).powi(2))
+        }
+    }
+}
+
 /// What to synthesise.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -72,6 +123,14 @@ pub struct BoxSpec {
     pub length_scale_m: f64,
     /// M3 or M4.
     pub components: BoxComponents,
+    /// The energy spectrum (von Kármán unless set).
+    #[serde(default)]
+    pub spectrum: BoxSpectrum,
+    /// Average the spectral tensor over each wavenumber cell near the origin instead of
+    /// sampling it at the cell centre (see [`BoxPlan`], "Low-wavenumber correction"): for
+    /// boxes narrow across (width ~ L). Off unless set.
+    #[serde(default)]
+    pub low_wavenumber_correction: bool,
 }
 
 impl BoxSpec {
@@ -113,15 +172,22 @@ fn freq(i: usize, n: usize, d: f64) -> f64 {
     m / (n as f64 * d)
 }
 
-/// The spectral factor G(k) (k in cycles/m) with `G Gᵀ = Φ(k)`.
-pub fn spectral_factor(k: [f64; 3], sigma_m_s: f64, length_scale_m: f64, components: BoxComponents) -> [[f64; 3]; 3] {
+/// The spectral factor G(k) (k in cycles/m) with `G Gᵀ = Φ(k)` (the closed form of
+/// model-spec.md §2.1 for M4, the diagonal of Eq. 14 for M3).
+pub fn spectral_factor(
+    k: [f64; 3],
+    sigma_m_s: f64,
+    length_scale_m: f64,
+    components: BoxComponents,
+    spectrum: BoxSpectrum,
+) -> [[f64; 3]; 3] {
     let (k1, k2, k3) = (k[0], k[1], k[2]);
     let kk2 = k1 * k1 + k2 * k2 + k3 * k3;
     let mut g = [[0.0; 3]; 3];
     if kk2 == 0.0 {
         return g;
     }
-    let f = von_karman_energy(kk2.sqrt(), sigma_m_s, length_scale_m) / (4.0 * PI * kk2 * kk2);
+    let f = energy_spectrum(spectrum, kk2.sqrt(), sigma_m_s, length_scale_m) / (4.0 * PI * kk2 * kk2);
     match components {
         BoxComponents::Uncorrelated => {
             for i in 0..3 {
@@ -153,21 +219,30 @@ pub fn spectral_factor(k: [f64; 3], sigma_m_s: f64, length_scale_m: f64, compone
 }
 
 /// [`spectral_factor`] with the spectrum's constants hoisted out of the mode loop:
-/// `√(E(k)/(4πk⁴)) = C (1 + c2 |k|²)^(−17/12)` with `C² = (110/9) σ² L (2πaL)⁴/(4π)` and
-/// `c2 = (2πaL)²` (Eq. 10), so one `powf` and no division by k⁴ per mode.
+/// `√(E(k)/(4πk⁴)) = C (1 + c2 |k|²)^(−p)`, for von Kármán (Eq. 10) `p = 17/12`,
+/// `C² = (110/9) σ² L (2πaL)⁴/(4π)`, `c2 = (2πaL)²`; for Dryden `p = 3/2`,
+/// `C² = 16 σ² L (2πL)⁴/(4π)`, `c2 = (2πL)²`; so one power and no division by k⁴ per mode.
 #[derive(Debug, Clone, Copy)]
 struct FactorConstants {
     c: f64,
     c2: f64,
     components: BoxComponents,
+    spectrum: BoxSpectrum,
 }
 
 impl FactorConstants {
-    fn new(sigma_m_s: f64, length_scale_m: f64, components: BoxComponents) -> Self {
-        let t = 2.0 * PI * crate::spectra::VON_KARMAN_A * length_scale_m;
+    fn new(sigma_m_s: f64, length_scale_m: f64, components: BoxComponents, spectrum: BoxSpectrum) -> Self {
+        let (t, e0) = match spectrum {
+            BoxSpectrum::VonKarman => (2.0 * PI * crate::spectra::VON_KARMAN_A * length_scale_m, 110.0 / 9.0),
+            BoxSpectrum::Dryden => (2.0 * PI * length_scale_m, 16.0),
+        };
         let c2 = t * t;
-        let c = ((110.0 / 9.0) * sigma_m_s * sigma_m_s * length_scale_m * c2 * c2 / (4.0 * PI)).sqrt();
-        Self { c, c2, components }
+        let c = (e0 * sigma_m_s * sigma_m_s * length_scale_m * c2 * c2 / (4.0 * PI)).sqrt();
+        Self { c, c2, components, spectrum }
+    }
+
+    fn of(spec: &BoxSpec) -> Self {
+        Self::new(spec.sigma_m_s, spec.length_scale_m, spec.components, spec.spectrum)
     }
 
     /// The parts of G that depend on k only through k1², k2², k3² (so a row shares them
@@ -182,10 +257,14 @@ impl FactorConstants {
         if kk2 == 0.0 {
             return [0.0; 6];
         }
-        // x^(−17/12) = x^(1/12) / (x √x): the fractional power in f32 (1/12 is nearly exact
-        // in f32, so ln x times the exponent's rounding stays at 3e-8 even for x ~ 1e6)
         let x = 1.0 + self.c2 * kk2;
-        let s = self.c * f64::from((x as f32).powf(1.0 / 12.0)) / (x * x.sqrt());
+        let s = match self.spectrum {
+            // x^(−17/12) = x^(1/12) / (x √x): the fractional power in f32 (1/12 is nearly
+            // exact in f32, so ln x times the exponent's rounding stays at 3e-8 even for
+            // x ~ 1e6)
+            BoxSpectrum::VonKarman => self.c * f64::from((x as f32).powf(1.0 / 12.0)) / (x * x.sqrt()),
+            BoxSpectrum::Dryden => self.c / (x * x.sqrt()),
+        };
         match self.components {
             BoxComponents::Uncorrelated => [
                 s,
@@ -252,8 +331,34 @@ impl FactorConstants {
 }
 
 /// A synthesis plan: the grid, the spectrum and the FFT plans, built once.
+///
+/// ## Low-wavenumber correction
+/// The plain synthesis gives each wavenumber cell the tensor at its centre times the cell
+/// volume, `Φ(k) Δk1 Δk2 Δk3`. Where a box is narrow across (N2Δ2 or N3Δ3 of the order
+/// of L), the cells near the origin are wide compared with |k| and Φ varies strongly over
+/// them, so this midpoint rule is badly off: at N3 = 16, Δ = 20 m, L = 300 m the plain w
+/// variance is 1.42 σ² (u: 0.88 σ²), where the continuum holds σ². With
+/// [`BoxSpec::low_wavenumber_correction`] every cell whose centre lies within 4 Δk_max of
+/// the origin (Δk_max the largest cell side) takes instead the tensor averaged over the
+/// cell, `Φ̄ = (1/Δk³) ∫_cell Φ d³k` (a midpoint rule with points 0.05/L apart along
+/// every axis, at most 32 per axis), factored by Cholesky (M4: Φ̄ has full rank, so those cells draw three complex
+/// normals and are divergence-free only on average) or by square roots of its diagonal
+/// (M3). The discrete variance then approaches the band-limited integral of Φ whatever the
+/// box's width, the k = 0 cell included (a narrow box's mean is itself random). Mann (1998,
+/// "Wind field simulation", Probabilistic Engineering Mechanics 13) discusses the same
+/// low-wavenumber deficit of FFT boxes. Off by default: with it the interior M4 modes draw
+/// three normals instead of two, and [`BoxPlan::expected_covariance`] uses Φ̄ too.
 pub struct BoxPlan {
     spec: BoxSpec,
+    /// The closed-form factor's constants.
+    fc: FactorConstants,
+    /// Cell sides Δk_j = 1/(N_j Δ_j), cycles/m.
+    dk: [f64; 3],
+    /// Cells with |k|² below this are averaged (0 without the correction).
+    corrected_k2: f64,
+    /// Midpoint-rule points per axis for the cell average: 4 Δk_j/Δk_min (rounded up to a
+    /// multiple of 4), so the sub-grid is as fine as Δk_min/4 along every axis.
+    sub_points: [usize; 3],
     /// k2 of every i2, cycles/m.
     k2_axis: Vec<f64>,
     fft1: Arc<dyn rustfft::Fft<f32>>,
@@ -300,7 +405,85 @@ impl BoxPlan {
         let fft2 = p.plan_fft_inverse(spec.n[1]);
         let c2r3 = RealFftPlanner::<f32>::new().plan_fft_inverse(spec.n[2]);
         let k2_axis = (0..spec.n[1]).map(|i| freq(i, spec.n[1], spec.spacing_m[1])).collect();
-        Ok(Self { spec, k2_axis, fft1, fft2, c2r3 })
+        let dk = [0, 1, 2].map(|a| 1.0 / (spec.n[a] as f64 * spec.spacing_m[a]));
+        let dk_max = dk.iter().cloned().fold(0.0, f64::max);
+        let corrected_k2 = if spec.low_wavenumber_correction { 16.0 * dk_max * dk_max } else { 0.0 };
+        let h = 0.05 / spec.length_scale_m;
+        let sub_points = dk.map(|d| (d / h).ceil().clamp(1.0, 32.0) as usize);
+        Ok(Self { spec, fc: FactorConstants::of(&spec), dk, corrected_k2, sub_points, k2_axis, fft1, fft2, c2r3 })
+    }
+
+    /// True when the cell centred on `k` takes the cell-averaged tensor.
+    #[inline(always)]
+    fn is_corrected(&self, k: [f64; 3]) -> bool {
+        k[0] * k[0] + k[1] * k[1] + k[2] * k[2] < self.corrected_k2
+    }
+
+    /// The factor the synthesis uses for the cell centred on `k` (cycles/m): the closed
+    /// form, or with the low-wavenumber correction near the origin the factor of the
+    /// cell-averaged tensor.
+    fn cell_factor(&self, k: [f64; 3]) -> [[f64; 3]; 3] {
+        if self.is_corrected(k) { self.averaged_factor(k) } else { self.fc.factor(k) }
+    }
+
+    /// Factor of `Φ̄`, Φ averaged over the cell centred on `k` by the midpoint rule on
+    /// `sub_points` per axis: lower Cholesky (M4) or the square roots of the diagonal (M3).
+    fn averaged_factor(&self, k: [f64; 3]) -> [[f64; 3]; 3] {
+        let q = self.sub_points;
+        let off = |i: usize, n: usize| (i as f64 + 0.5) / n as f64 - 0.5;
+        let mut phi = [[0.0; 3]; 3];
+        for a in 0..q[0] {
+            for b in 0..q[1] {
+                for c in 0..q[2] {
+                    let kp = [
+                        k[0] + off(a, q[0]) * self.dk[0],
+                        k[1] + off(b, q[1]) * self.dk[1],
+                        k[2] + off(c, q[2]) * self.dk[2],
+                    ];
+                    let kk2 = kp[0] * kp[0] + kp[1] * kp[1] + kp[2] * kp[2];
+                    if kk2 == 0.0 {
+                        continue; // Φ(0) = 0
+                    }
+                    let e =
+                        energy_spectrum(self.spec.spectrum, kk2.sqrt(), self.spec.sigma_m_s, self.spec.length_scale_m)
+                            / (4.0 * PI * kk2 * kk2);
+                    for (i, row) in phi.iter_mut().enumerate() {
+                        for (j, v) in row.iter_mut().enumerate() {
+                            *v += e * (if i == j { kk2 } else { 0.0 } - kp[i] * kp[j]);
+                        }
+                    }
+                }
+            }
+        }
+        let w = 1.0 / (q[0] * q[1] * q[2]) as f64;
+        let mut g = [[0.0; 3]; 3];
+        match self.spec.components {
+            BoxComponents::Uncorrelated => {
+                for (i, row) in g.iter_mut().enumerate() {
+                    row[i] = (phi[i][i] * w).max(0.0).sqrt();
+                }
+            }
+            BoxComponents::Correlated => {
+                // 3 × 3 Cholesky of the (positive definite) average; a pivot lost to
+                // round-off is taken as zero
+                for i in 0..3 {
+                    for j in 0..=i {
+                        let mut v = phi[i][j] * w;
+                        for m in 0..j {
+                            v -= g[i][m] * g[j][m];
+                        }
+                        g[i][j] = if i == j {
+                            v.max(0.0).sqrt()
+                        } else if g[j][j] > 0.0 {
+                            v / g[j][j]
+                        } else {
+                            0.0
+                        };
+                    }
+                }
+            }
+        }
+        g
     }
 
     /// The specification.
@@ -322,23 +505,29 @@ impl BoxPlan {
     pub fn expected_covariance(&self, i: usize, j: usize, r_m: [f64; 3]) -> f64 {
         let s = &self.spec;
         let dk3: f64 = (0..3).map(|a| 1.0 / (s.n[a] as f64 * s.spacing_m[a])).product();
-        let mut sum = 0.0;
-        for i1 in 0..s.n[0] {
-            for i2 in 0..s.n[1] {
-                for i3 in 0..s.n[2] {
-                    let k = [
-                        freq(i1, s.n[0], s.spacing_m[0]),
-                        freq(i2, s.n[1], s.spacing_m[1]),
-                        freq(i3, s.n[2], s.spacing_m[2]),
-                    ];
-                    let g = spectral_factor(k, s.sigma_m_s, s.length_scale_m, s.components);
-                    let phi: f64 = (0..3).map(|d| g[i][d] * g[j][d]).sum();
-                    let ph = 2.0 * PI * (k[0] * r_m[0] + k[1] * r_m[1] + k[2] * r_m[2]);
-                    sum += phi * ph.cos();
+        // per-x1 partial sums in parallel, added in index order (the same result for any
+        // thread count)
+        let partial: Vec<f64> = (0..s.n[0])
+            .into_par_iter()
+            .map(|i1| {
+                let mut sum = 0.0;
+                for i2 in 0..s.n[1] {
+                    for i3 in 0..s.n[2] {
+                        let k = [
+                            freq(i1, s.n[0], s.spacing_m[0]),
+                            freq(i2, s.n[1], s.spacing_m[1]),
+                            freq(i3, s.n[2], s.spacing_m[2]),
+                        ];
+                        let g = self.cell_factor(k);
+                        let phi: f64 = (0..3).map(|d| g[i][d] * g[j][d]).sum();
+                        let ph = 2.0 * PI * (k[0] * r_m[0] + k[1] * r_m[1] + k[2] * r_m[2]);
+                        sum += phi * ph.cos();
+                    }
                 }
-            }
-        }
-        sum * dk3
+                sum
+            })
+            .collect();
+        partial.iter().sum::<f64>() * dk3
     }
 
     /// Row `i1` of a special k3 plane (`i3` = 0 or the Nyquist index), all three
@@ -358,7 +547,6 @@ impl BoxPlan {
     ) {
         let s = &self.spec;
         let (n1, n2, n3) = (s.n[0], s.n[1], s.n[2]);
-        let fc = FactorConstants::new(s.sigma_m_s, s.length_scale_m, s.components);
         let p1 = (n1 - i1) % n1;
         let canon = i1.min(p1);
         let mut rng = row_stream(seed, 0x5e1f, i3, canon);
@@ -378,7 +566,7 @@ impl BoxPlan {
             let (own, partner) = (i1 * n2 + i2, p1 * n2 + p2);
             // (j1, j2): the canonical mode; j1 is always `canon`
             let (j2, conj, real) = if partner < own { (p2, true, false) } else { (i2, false, partner == own) };
-            let g = fc.factor([k1, self.k2_axis[j2], k3]);
+            let g = self.cell_factor([k1, self.k2_axis[j2], k3]);
             let z = noise[j2].map(|(a, b)| {
                 if real { Complex::new(a, 0.0) } else { Complex::new(a, b) * std::f64::consts::FRAC_1_SQRT_2 }
             });
@@ -420,11 +608,11 @@ impl BoxPlan {
         let s = &self.spec;
         let n2 = s.n[1];
         // z = (a + i b)/√2 · dk with a, b ~ N(0, 1): the constant goes into G
-        let fc = FactorConstants::new(s.sigma_m_s, s.length_scale_m, s.components)
-            .scaled(std::f64::consts::FRAC_1_SQRT_2 * dk);
+        let norm = std::f64::consts::FRAC_1_SQRT_2 * dk;
+        let fc = self.fc.scaled(norm);
         let draws = match s.components {
-            BoxComponents::Correlated => 2,
-            BoxComponents::Uncorrelated => 3,
+            BoxComponents::Correlated if !s.low_wavenumber_correction => 2,
+            _ => 3,
         };
         let k1 = freq(i1, s.n[0], s.spacing_m[0]);
         let k2s = &self.k2_axis;
@@ -438,7 +626,12 @@ impl BoxPlan {
                 *r = fc.radial([k1, k2s[j], k3]);
             }
             for (i2, &k2) in k2s.iter().enumerate() {
-                let g = fc.assemble([k1, k2, k3], &radial[i2.min(n2 - i2)]);
+                let k = [k1, k2, k3];
+                let g = if self.is_corrected(k) {
+                    self.averaged_factor(k).map(|row| row.map(|v| v * norm))
+                } else {
+                    fc.assemble(k, &radial[i2.min(n2 - i2)])
+                };
                 let mut z = [Complex::new(0.0, 0.0); 3];
                 for zd in z.iter_mut().take(draws) {
                     let a = crate::rng::standard_normal(&mut rng);
@@ -942,14 +1135,19 @@ mod fast_factor_tests {
     fn hoisted_factor_equals_the_reference_factor() {
         use rand::{RngExt, SeedableRng};
         let mut rng = crate::rng::NoiseRng::seed_from_u64(5);
-        for comp in [BoxComponents::Correlated, BoxComponents::Uncorrelated] {
-            let fc = FactorConstants::new(1.7, 230.0, comp);
+        for (comp, spectrum) in [
+            (BoxComponents::Correlated, BoxSpectrum::VonKarman),
+            (BoxComponents::Uncorrelated, BoxSpectrum::VonKarman),
+            (BoxComponents::Correlated, BoxSpectrum::Dryden),
+            (BoxComponents::Uncorrelated, BoxSpectrum::Dryden),
+        ] {
+            let fc = FactorConstants::new(1.7, 230.0, comp, spectrum);
             let mut ks: Vec<[f64; 3]> =
                 (0..2000).map(|_| [0, 1, 2].map(|_| (rng.random::<f64>() - 0.5) * 0.05)).collect();
             ks.extend([[0.01, 0.0, 0.0], [0.0, 0.02, 0.0], [0.003, -0.01, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.04]]);
             for k in ks {
                 let a = fc.factor(k);
-                let b = spectral_factor(k, 1.7, 230.0, comp);
+                let b = spectral_factor(k, 1.7, 230.0, comp, spectrum);
                 let scale = b.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
                 for i in 0..3 {
                     for j in 0..3 {

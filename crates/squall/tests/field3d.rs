@@ -2,14 +2,22 @@
 //! captured variances, cross-correlation, spectra, the sampler and determinism.
 
 use squall::field::central_difference;
-use squall::field3d::{BoxComponents, BoxField, BoxPlan, BoxSpec, TurbulenceBox, spectral_factor};
+use squall::field3d::{BoxComponents, BoxField, BoxPlan, BoxSpec, BoxSpectrum, TurbulenceBox, spectral_factor};
 use squall::spectra::von_karman_tensor;
 use squall::stats::Moments;
 use squall::{Vec3, WindField};
 use std::sync::Arc;
 
 fn spec(n: [usize; 3], d: f64, l: f64, c: BoxComponents) -> BoxSpec {
-    BoxSpec { n, spacing_m: [d; 3], sigma_m_s: 1.0, length_scale_m: l, components: c }
+    BoxSpec {
+        n,
+        spacing_m: [d; 3],
+        sigma_m_s: 1.0,
+        length_scale_m: l,
+        components: c,
+        spectrum: BoxSpectrum::VonKarman,
+        low_wavenumber_correction: false,
+    }
 }
 
 /// Check 5: G Gᵀ = Φ to round-off for random k, including k3 = 0 and k2 = k3 = 0; k·G = 0
@@ -30,7 +38,7 @@ fn factor_reproduces_the_tensor() {
         }
         let phi = von_karman_tensor(k, 1.3, 300.0);
         let scale = phi.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
-        let g = spectral_factor(k, 1.3, 300.0, BoxComponents::Correlated);
+        let g = spectral_factor(k, 1.3, 300.0, BoxComponents::Correlated, BoxSpectrum::VonKarman);
         for a in 0..3 {
             for b in 0..3 {
                 let ggt: f64 = (0..3).map(|d| g[a][d] * g[b][d]).sum();
@@ -40,15 +48,15 @@ fn factor_reproduces_the_tensor() {
             let kn = (k[0].powi(2) + k[1].powi(2) + k[2].powi(2)).sqrt();
             assert!(kg.abs() <= 1e-12 * scale.sqrt() * kn, "k·G ≠ 0");
             // even in k
-            let gm = spectral_factor(k.map(|x| -x), 1.3, 300.0, BoxComponents::Correlated);
+            let gm = spectral_factor(k.map(|x| -x), 1.3, 300.0, BoxComponents::Correlated, BoxSpectrum::VonKarman);
             assert_eq!(g[a], gm[a]);
         }
-        let u = spectral_factor(k, 1.3, 300.0, BoxComponents::Uncorrelated);
+        let u = spectral_factor(k, 1.3, 300.0, BoxComponents::Uncorrelated, BoxSpectrum::VonKarman);
         for a in 0..3 {
             assert!((u[a][a].powi(2) - phi[a][a]).abs() <= 1e-12 * scale);
         }
     }
-    assert_eq!(spectral_factor([0.0; 3], 1.0, 1.0, BoxComponents::Correlated), [[0.0; 3]; 3]);
+    assert_eq!(spectral_factor([0.0; 3], 1.0, 1.0, BoxComponents::Correlated, BoxSpectrum::VonKarman), [[0.0; 3]; 3]);
 }
 
 /// A tiny grid (4 × 4 × 4) realised by FFT equals the direct summation of its Fourier
@@ -237,6 +245,12 @@ fn bad_specs_are_rejected() {
 /// component must qualify). The estimate is the x-periodogram averaged over every (y, z) line of 4 seeds.
 #[test]
 fn one_dimensional_spectra_along_x() {
+    for spectrum in [BoxSpectrum::VonKarman, BoxSpectrum::Dryden] {
+        one_dimensional_spectra_of(spectrum);
+    }
+}
+
+fn one_dimensional_spectra_of(spectrum: BoxSpectrum) {
     let (n1, n2, n3, d, l): (usize, usize, usize, f64, f64) = (256, 64, 64, 20.0, 100.0);
     let s = BoxSpec {
         n: [n1, n2, n3],
@@ -244,6 +258,8 @@ fn one_dimensional_spectra_along_x() {
         sigma_m_s: 1.0,
         length_scale_m: l,
         components: BoxComponents::Correlated,
+        spectrum,
+        low_wavenumber_correction: false,
     };
     let plan = BoxPlan::new(s).unwrap();
     let mut est = vec![[0.0f64; 3]; n1 / 2 + 1];
@@ -258,12 +274,9 @@ fn one_dimensional_spectra_along_x() {
     }
     let lines = 1.0;
     let dk = 1.0 / (n1 as f64 * d);
-    let a = squall::spectra::VON_KARMAN_A;
-    let f11 = |k: f64| 2.0 * l / (1.0 + (2.0 * std::f64::consts::PI * a * l * k).powi(2)).powf(5.0 / 6.0);
-    let f22 = |k: f64| {
-        let x2 = (2.0 * std::f64::consts::PI * a * l * k).powi(2);
-        l * (1.0 + 8.0 / 3.0 * x2) / (1.0 + x2).powf(11.0 / 6.0)
-    };
+    // the closed forms, checked against the tensor by `dryden_and_von_karman_spectra`
+    let f11 = |k: f64| squall::field3d::one_dimensional_spectra(spectrum, k, 1.0, l).0;
+    let f22 = |k: f64| squall::field3d::one_dimensional_spectra(spectrum, k, 1.0, l).1;
     // exact discrete 1-D expectation at k1: Σ_{k2,k3} Φ_ii Δk2 Δk3
     let discrete = |k1: f64, c: usize| {
         let mut sum = 0.0;
@@ -272,7 +285,7 @@ fn one_dimensional_spectra_along_x() {
                 let f =
                     |m: usize, n: usize| if m <= (n - 1) / 2 { m as f64 } else { m as f64 - n as f64 } / (n as f64 * d);
                 let k = [k1, f(m2, n2), f(m3, n3)];
-                let g = spectral_factor(k, 1.0, l, BoxComponents::Correlated);
+                let g = spectral_factor(k, 1.0, l, BoxComponents::Correlated, spectrum);
                 sum += (0..3).map(|q| g[c][q] * g[c][q]).sum::<f64>();
             }
         }
@@ -291,7 +304,7 @@ fn one_dimensional_spectra_along_x() {
             if (disc / th - 1.0).abs() < 0.03 {
                 assert!(
                     (e / th - 1.0).abs() < 0.10,
-                    "component {c}, k1 in [{}, {}) 1/m: estimate/F = {:.4}",
+                    "{spectrum:?} component {c}, k1 in [{}, {}) 1/m: estimate/F = {:.4}",
                     m_lo as f64 * dk,
                     2.0 * m_lo as f64 * dk,
                     e / th
@@ -305,7 +318,7 @@ fn one_dimensional_spectra_along_x() {
     // resolved (measured: 8 of 15 pairs with this grid).
     assert!(
         checked.iter().all(|&c| c >= 2) && checked.iter().sum::<usize>() >= 6,
-        "resolved octaves per component: {checked:?}"
+        "{spectrum:?}: resolved octaves per component: {checked:?}"
     );
 }
 
@@ -401,4 +414,99 @@ fn odd_and_degenerate_grids_have_the_expected_covariance() {
             }
         }
     }
+}
+
+/// Mean square about zero of each component of a box's realisations for `seeds` seeds,
+/// against the plan's exact expectation, within 4 standard errors (as `captured_variance`).
+fn variances_match_expectation(plan: &BoxPlan, seeds: u64, what: &str) {
+    for c in 0..3 {
+        let want = plan.expected_covariance(c, c, [0.0; 3]);
+        let vars: Vec<f64> = (0..seeds)
+            .map(|seed| {
+                let b = plan.realise(seed);
+                let x = b.component(c);
+                x.iter().map(|v| (*v as f64).powi(2)).sum::<f64>() / x.len() as f64
+            })
+            .collect();
+        let m = Moments::of(&vars).unwrap();
+        let se = (m.sample_variance() / seeds as f64).sqrt();
+        eprintln!("{what} c{c}: {:.4} vs {want:.4} ± {se:.4}", m.mean);
+        assert!((m.mean - want).abs() < 4.0 * se.max(1e-3 * want), "{what} c{c}: {} vs {want} (SE {se})", m.mean);
+    }
+}
+
+/// The low-wavenumber correction: boxes narrow across (64 × 64 × N3, Δ = 20 m, L = 300 m,
+/// so N3 = 8 is 160 m ≈ L/2 thick) get the band-limited variance of a wide box whatever
+/// their width, where the plain midpoint rule is far off (w: 2.57 σ² at N3 = 8, 1.42 at
+/// 16). The reference is the plain synthesis on a 256³ box (5120 m ≈ 17 L wide, same Δ,
+/// so the same band), 0.9191 σ²; measured with the correction: 0.9186–0.9188 for
+/// N3 = 8–32 (±1 % asserted). Realisations of a corrected narrow box (M4 and M3) have the
+/// corrected expectation.
+#[test]
+fn low_wavenumber_correction_makes_narrow_boxes_right() {
+    let wide = BoxPlan::new(spec([256, 256, 256], 20.0, 300.0, BoxComponents::Correlated)).unwrap();
+    let reference = wide.expected_covariance(0, 0, [0.0; 3]);
+    assert!((reference - 0.9191).abs() < 5e-4, "wide-box reference {reference}");
+    for n3 in [8usize, 16, 32] {
+        let plain = BoxSpec { n: [64, 64, n3], ..spec([64, 64, 64], 20.0, 300.0, BoxComponents::Correlated) };
+        let corrected = BoxSpec { low_wavenumber_correction: true, ..plain };
+        let (p, q) = (BoxPlan::new(plain).unwrap(), BoxPlan::new(corrected).unwrap());
+        let worst_plain =
+            (0..3).map(|c| (p.expected_covariance(c, c, [0.0; 3]) / reference - 1.0).abs()).fold(0.0, f64::max);
+        assert!(worst_plain > 0.05, "N3 {n3}: the plain box is already right ({worst_plain})");
+        for c in 0..3 {
+            let v = q.expected_covariance(c, c, [0.0; 3]);
+            assert!((v / reference - 1.0).abs() < 0.01, "N3 {n3} c{c}: corrected {v} vs {reference}");
+        }
+    }
+    for comp in [BoxComponents::Correlated, BoxComponents::Uncorrelated] {
+        let s = BoxSpec { n: [64, 64, 16], low_wavenumber_correction: true, ..spec([64, 64, 64], 20.0, 300.0, comp) };
+        variances_match_expectation(&BoxPlan::new(s).unwrap(), 16, &format!("corrected 64×64×16 {comp:?}"));
+    }
+}
+
+/// The 1-D spectra of both energy spectra equal the tensor Φ_ii integrated over k2 and k3
+/// (numerical quadrature in polar coordinates, `F11 = ∫ 2πρ E/(4πk⁴) ρ² dρ`,
+/// `F22 = ∫ 2πρ E/(4πk⁴)(k1² + ρ²/2) dρ`), von Kármán also equals the reference values of
+/// model-spec.md §2.1 (σ = L = 1), both E integrate to 1.5 σ², and a Dryden box has its
+/// exact expected variance.
+#[test]
+fn dryden_and_von_karman_spectra() {
+    use squall::field3d::{energy_spectrum, one_dimensional_spectra};
+    // log-spaced trapezoid on ρ = e^u
+    let quad = |f: &dyn Fn(f64) -> f64| {
+        let (a, b, n) = (-16.0f64, 16.0f64, 40_000);
+        let h = (b - a) / n as f64;
+        (0..=n)
+            .map(|i| {
+                let rho = (a + i as f64 * h).exp();
+                let w = if i == 0 || i == n { 0.5 } else { 1.0 };
+                w * f(rho) * rho
+            })
+            .sum::<f64>()
+            * h
+    };
+    for spectrum in [BoxSpectrum::VonKarman, BoxSpectrum::Dryden] {
+        let total = quad(&|k| energy_spectrum(spectrum, k, 1.3, 250.0));
+        assert!((total / (1.5 * 1.3 * 1.3) - 1.0).abs() < 1e-5, "{spectrum:?}: ∫E = {total}");
+        for k1 in [0.0, 0.05, 0.1, 0.3, 1.0] {
+            let phi = |rho: f64| {
+                let kk2 = k1 * k1 + rho * rho;
+                energy_spectrum(spectrum, kk2.sqrt(), 1.0, 1.0) / (4.0 * std::f64::consts::PI * kk2 * kk2)
+            };
+            let f11 = quad(&|rho| 2.0 * std::f64::consts::PI * rho * phi(rho) * rho * rho);
+            let f22 = quad(&|rho| 2.0 * std::f64::consts::PI * rho * phi(rho) * (k1 * k1 + rho * rho / 2.0));
+            let (a11, a22) = one_dimensional_spectra(spectrum, k1, 1.0, 1.0);
+            assert!((f11 / a11 - 1.0).abs() < 1e-6, "{spectrum:?} F11({k1}): {f11} vs {a11}");
+            assert!((f22 / a22 - 1.0).abs() < 1e-6, "{spectrum:?} F22({k1}): {f22} vs {a22}");
+        }
+    }
+    for (k1, f11, f22) in
+        [(0.0, 2.0, 1.0), (0.05, 1.746083, 1.091806), (0.3, 0.378556, 0.461939), (1.0, 0.056802, 0.075076)]
+    {
+        let (a, b) = one_dimensional_spectra(BoxSpectrum::VonKarman, k1, 1.0, 1.0);
+        assert!((a - f11).abs() < 2e-6 && (b - f22).abs() < 2e-6, "von Kármán at {k1}: {a}, {b}");
+    }
+    let s = BoxSpec { spectrum: BoxSpectrum::Dryden, ..spec([64, 64, 32], 20.0, 300.0, BoxComponents::Correlated) };
+    variances_match_expectation(&BoxPlan::new(s).unwrap(), 16, "Dryden 64×64×32 M4");
 }

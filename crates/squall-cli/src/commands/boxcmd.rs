@@ -1,9 +1,9 @@
 //! `squall box`: a 3-D spectral turbulence box.
 
-use crate::args::{BoxArgs, BoxComponentsArg, BoxFormatArg};
+use crate::args::{BoxArgs, BoxComponentsArg, BoxFormatArg, BoxSpectrumArg};
 use crate::error::{CliError, CliResult, fail};
 use crate::plot::{self, Panel, Series, Style};
-use squall::field3d::{BoxComponents, BoxPlan, BoxSpec};
+use squall::field3d::{BoxComponents, BoxPlan, BoxSpec, BoxSpectrum, one_dimensional_spectra};
 use std::io::Write;
 
 /// Memory the kernel reports as available, bytes (None if unknown).
@@ -48,6 +48,11 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
             BoxComponentsArg::Correlated => BoxComponents::Correlated,
             BoxComponentsArg::Uncorrelated => BoxComponents::Uncorrelated,
         },
+        spectrum: match a.spectrum {
+            BoxSpectrumArg::VonKarman => BoxSpectrum::VonKarman,
+            BoxSpectrumArg::Dryden => BoxSpectrum::Dryden,
+        },
+        low_wavenumber_correction: a.low_wavenumber_correction,
     };
     let need = BoxPlan::peak_bytes(&spec);
     if let Some(avail) = available_memory()
@@ -127,31 +132,37 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
     if let Some(p) = &a.plot {
         let (k, s) = b.spectra_along_x();
         let title = format!(
-            "squall box {}×{}×{}, Δ = {} m, L = {} m, {:?}: spectra along x",
-            n[0], n[1], n[2], d[0], a.length_scale_m, a.components
+            "squall box {}×{}×{}, Δ = {} m, L = {} m, {:?}, {:?}{}: spectra along x",
+            n[0],
+            n[1],
+            n[2],
+            d[0],
+            a.length_scale_m,
+            a.components,
+            a.spectrum,
+            if a.low_wavenumber_correction { ", low-k corrected" } else { "" }
         );
-        spectra_plot(p, &title, &k, &s, a.sigma_m_s, a.length_scale_m, "box")?;
+        spectra_plot(p, &title, &k, &s, &spec, "box")?;
         eprintln!("wrote {}", p.display());
     }
     Ok(())
 }
 
 /// A box's two-sided 1-D spectra along x (`k`, cycles/m; `s`, per component) against the
-/// von Kármán F11 (u) and F22 (v, w) of σ and L (Eqs. 9–10 integrated over k2, k3).
+/// continuum's F11 (u) and F22 (v, w) of the box's spectrum, σ and L (Eq. 9 integrated over
+/// k2, k3: `squall::field3d::one_dimensional_spectra`).
 pub(crate) fn spectra_plot(
     path: &std::path::Path,
     title: &str,
     k: &[f64],
     s: &[Vec<f64>; 3],
-    sigma_m_s: f64,
-    length_scale_m: f64,
+    spec: &BoxSpec,
     label: &str,
 ) -> CliResult {
-    let s2 = sigma_m_s * sigma_m_s;
-    let l = length_scale_m;
-    let x = |k: f64| (2.0 * std::f64::consts::PI * squall::spectra::VON_KARMAN_A * l * k).powi(2);
-    let f11: Vec<f64> = k.iter().map(|k| 2.0 * s2 * l / (1.0 + x(*k)).powf(5.0 / 6.0)).collect();
-    let f22: Vec<f64> = k.iter().map(|k| s2 * l * (1.0 + 8.0 / 3.0 * x(*k)) / (1.0 + x(*k)).powf(11.0 / 6.0)).collect();
+    let theory: Vec<(f64, f64)> =
+        k.iter().map(|&k| one_dimensional_spectra(spec.spectrum, k, spec.sigma_m_s, spec.length_scale_m)).collect();
+    let f11: Vec<f64> = theory.iter().map(|t| t.0).collect();
+    let f22: Vec<f64> = theory.iter().map(|t| t.1).collect();
     let panel = |name: &str, est: &[f64], th: &[f64], th_name: &str| Panel {
         title: name.into(),
         x_label: "k1, cycles/m".into(),

@@ -102,6 +102,8 @@ fn boxes(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
         sigma_m_s: 1.0,
         length_scale_m: 50.0,
         components: BoxComponents::Correlated,
+        spectrum: squall::field3d::BoxSpectrum::VonKarman,
+        low_wavenumber_correction: false,
     };
     let plan = BoxPlan::new(spec)?;
     let seeds = 8u64;
@@ -171,8 +173,7 @@ fn boxes(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
         "M4 box 512×32×32, Δ = 10 m, L = 50 m: 1-D spectra along x vs von Kármán F11, F22",
         &k,
         &s,
-        spec.sigma_m_s,
-        spec.length_scale_m,
+        &spec,
         &format!("box, mean of {seeds} seeds"),
     )
 }
