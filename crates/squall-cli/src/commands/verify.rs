@@ -175,6 +175,60 @@ fn boxes(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
         &s,
         &spec,
         &format!("box, mean of {seeds} seeds"),
+    )?;
+    // the Dryden tensor: realisations against the box's exact expectation
+    let dryden = BoxSpec { spectrum: squall::field3d::BoxSpectrum::Dryden, ..spec };
+    let dplan = BoxPlan::new(dryden)?;
+    let want = dplan.expected_covariance(0, 0, [0.0; 3]);
+    let vars: Vec<f64> = (1..=seeds)
+        .map(|sd| {
+            let b = dplan.realise(sd);
+            b.component(0).iter().map(|x| (*x as f64).powi(2)).sum::<f64>() / b.component(0).len() as f64
+        })
+        .collect();
+    let m = vars.iter().sum::<f64>() / seeds as f64;
+    let se = (vars.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (seeds - 1) as f64).sqrt() / (seeds as f64).sqrt();
+    checks.push(Check {
+        area: "3-D box (M4)",
+        what: "Dryden tensor: variance of u vs the box's exact expectation".into(),
+        measured: m,
+        expected: want,
+        tolerance: 4.0 * se,
+        basis: format!("4 SE ({se:.4}) over {seeds} seeds, 512×32×32, Δ = 10 m, L = 50 m"),
+    });
+    // a box narrow across (320 m × 160 m, L = 300 m) with the low-wavenumber correction
+    // has the band-limited variance of a wide box (5120 m ≈ 17 L, same spacing), which the
+    // uncorrected box misses by far (its value is reported)
+    let wide = BoxSpec {
+        n: [256, 256, 256],
+        spacing_m: [20.0; 3],
+        sigma_m_s: 1.0,
+        length_scale_m: 300.0,
+        components: BoxComponents::Correlated,
+        spectrum: squall::field3d::BoxSpectrum::VonKarman,
+        low_wavenumber_correction: false,
+    };
+    let reference = BoxPlan::new(wide)?.expected_covariance(2, 2, [0.0; 3]);
+    let narrow = BoxSpec { n: [256, 16, 8], low_wavenumber_correction: true, ..wide };
+    let nplan = BoxPlan::new(narrow)?;
+    let plain =
+        BoxPlan::new(BoxSpec { low_wavenumber_correction: false, ..narrow })?.expected_covariance(2, 2, [0.0; 3]);
+    checks.push(Check {
+        area: "3-D box (M4)",
+        what: "narrow 256×16×8 box, low-wavenumber correction: expected variance of w vs a 256³ box".into(),
+        measured: nplan.expected_covariance(2, 2, [0.0; 3]),
+        expected: reference,
+        tolerance: 0.01 * reference,
+        basis: format!("1 % (cell-average quadrature); the same box uncorrected: {plain:.3}"),
+    });
+    let (k, sp) = nplan.realise(1).spectra_along_x();
+    crate::commands::boxcmd::spectra_plot(
+        &dir.join("box-narrow-spectra.png"),
+        "narrow M4 box 256×16×8 (320 m × 160 m across), Δ = 20 m, L = 300 m, low-wavenumber correction: spectra along x",
+        &k,
+        &sp,
+        &narrow,
+        "box (one seed)",
     )
 }
 
@@ -342,7 +396,7 @@ pub fn run(a: &VerifyArgs) -> CliResult {
         s,
         "{} checks, {} failed ({:.0} s). Statistical checks pass within 4 standard errors (batch means or across seeds, \
          stated per row); closed forms against the reference values cited. Plots: `psd-*.png` (time-domain models' PSDs \
-         against their sampled theory), `box-spectra.png`, `downburst-profiles.png`. Reproduce with `squall verify --out {}`.\n",
+         against their sampled theory), `box-spectra.png`, `box-narrow-spectra.png`, `downburst-profiles.png`. Reproduce with `squall verify --out {}`.\n",
         checks.len(),
         failed,
         start.elapsed().as_secs_f64(),
@@ -364,7 +418,7 @@ pub fn run(a: &VerifyArgs) -> CliResult {
     }
     let _ = writeln!(
         s,
-        "\n![Dryden](psd-dryden.png)\n\n![von Kármán](psd-von.png)\n\n![M1](psd-m1.png)\n\n![M2](psd-m2.png)\n\n![box](box-spectra.png)\n\n![shears](downburst-profiles.png)"
+        "\n![Dryden](psd-dryden.png)\n\n![von Kármán](psd-von.png)\n\n![M1](psd-m1.png)\n\n![M2](psd-m2.png)\n\n![box](box-spectra.png)\n\n![narrow box](box-narrow-spectra.png)\n\n![shears](downburst-profiles.png)"
     );
     let p = a.out.join("verification.md");
     std::fs::write(&p, s).map_err(|e| CliError(format!("cannot write {}: {e}", p.display())))?;
