@@ -26,9 +26,10 @@ fn the_counter_counts() {
     assert!(info.count_total >= 1);
 }
 
-/// Steady frames and frames whose L/V moves by less than the retune tolerance allocate
-/// nothing. (A retune — at most once per 1 % change of L/V or b/V, or a change of step —
-/// re-discretises the filters and does allocate; its cost is in BENCHMARKS.md.)
+/// Steady frames, frames whose L/V moves by less than the retune tolerance, and frames
+/// that retune (a descent from 300 m to 50 m, where L and σ follow the height, with the
+/// airspeed switching between 77 and 80 m/s every 10 s: the filters are re-discretised
+/// hundreds of times) allocate nothing.
 #[test]
 fn turbulence_steps_do_not_allocate() {
     let fixed = Intensity::Fixed(TurbulenceScales::isotropic(1.5, 300.0).unwrap());
@@ -40,13 +41,12 @@ fn turbulence_steps_do_not_allocate() {
         ("sdg", Box::new(StatisticalDiscreteGusts::new(mil, settings(), 300.0, 1).unwrap())),
     ];
     for (name, m) in models.iter_mut() {
-        // Steady flight, then a descent at constant airspeed (σ and L follow the height;
-        // retuning below the 1 % tolerance), then a slow speed change.
         assert_no_alloc(name, || {
             let mut acc = 0.0;
             for k in 0..20_000 {
-                let h = 300.0 - 0.0001 * k as f64;
-                acc += m.step(77.0, h, 0.02).w_m_s;
+                let h = 300.0 - 0.0125 * k as f64;
+                let v = if (k / 500) % 2 == 0 { 77.0 } else { 80.0 };
+                acc += m.step(v, h, 0.02).w_m_s;
             }
             std::hint::black_box(acc);
         });
@@ -111,11 +111,9 @@ fn simulation_frames_do_not_allocate() {
     assert_eq!(short, long, "a 60 s run allocated {long} times, a 10 s run {short}: the frame loop allocates");
 }
 
-/// The same with M1 turbulence whose intensities follow the height: fails today because
-/// the filter retune (issue 3 follow-up) rebuilds the Van Loan discretisation with dynamic
-/// nalgebra matrices, about 5 allocations per frame on a descent.
+/// The same with M1 turbulence whose intensities follow the height, so its filters retune
+/// on the descent (fixed-storage systems and stack matrices: `squall::filters`).
 #[test]
-#[ignore = "known gap (issue 3 follow-up): FilterBank retune allocates; run with --ignored"]
 fn simulation_frames_with_height_varying_m1_do_not_allocate() {
     let (short, long) = (run_allocations(true, 10.0), run_allocations(true, 60.0));
     assert_eq!(short, long, "a 60 s run allocated {long} times, a 10 s run {short}: the frame loop allocates");

@@ -20,10 +20,17 @@
 //! with `P = S Sᵀ` the stationary state covariance (Cholesky), `x' = S' S⁻¹ x`, so a state
 //! that was stationary stays stationary for the new filter — no jump in output variance.
 //! Filters start from a draw of their stationary distribution (no warm-up transient).
+//!
+//! Discretising and retuning allocate nothing: transfer functions ([`TransferFunction`])
+//! and systems ([`FixedStateSpace`]) live in fixed storage, and the matrix work (Van
+//! Loan's exponential, the eigen-decomposition of Q, the stationary covariance by Smith's
+//! doubling, its Cholesky factor) runs on nalgebra's stack matrices of the system's exact
+//! size (1 to [`MAX_STATES`] states), so a simulator frame that retunes (airspeed or height
+//! changed the scales) stays allocation-free.
 
 use crate::error::{Error, Result};
 use crate::rng::{NoiseRng, standard_normal};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 use realfft::num_complex::Complex;
 
 /// A continuous-time shaping system `dx = A x dt + b dW`, `y = C x` (unit-intensity noise).
@@ -37,21 +44,91 @@ pub struct StateSpace {
     pub c: DMatrix<f64>,
 }
 
-/// Multiply two polynomials given by ascending coefficients.
-pub fn polymul(p: &[f64], q: &[f64]) -> Vec<f64> {
-    let mut r = vec![0.0; p.len() + q.len() - 1];
-    for (i, a) in p.iter().enumerate() {
-        for (j, b) in q.iter().enumerate() {
-            r[i + j] += a * b;
-        }
-    }
-    r
+/// Coefficients per polynomial of a [`TransferFunction`] (degree ≤ [`MAX_STATES`]).
+const TF_CAP: usize = MAX_STATES + 1;
+
+/// A rational transfer function `H(s) = (n0 + n1 s + …)/(d0 + d1 s + …)` in fixed storage
+/// (ascending coefficients, degree at most [`MAX_STATES`]): `Copy`, built without
+/// allocating.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TransferFunction {
+    num: [f64; TF_CAP],
+    den: [f64; TF_CAP],
+    num_len: usize,
+    den_len: usize,
 }
 
-impl StateSpace {
-    /// Controllable canonical realisation of the strictly proper
-    /// `H(s) = (n0 + n1 s + …)/(d0 + d1 s + … + d_N s^N)` (ascending coefficients).
-    pub fn from_transfer_function(num: &[f64], den: &[f64]) -> Result<Self> {
+impl TransferFunction {
+    /// From ascending coefficients (each at most `MAX_STATES + 1` long).
+    pub fn new(num: &[f64], den: &[f64]) -> Result<Self> {
+        if num.is_empty() || den.is_empty() || num.len() > TF_CAP || den.len() > TF_CAP {
+            return Err(Error::Invalid(format!(
+                "a transfer function has 1 to {TF_CAP} coefficients per polynomial (got {} and {})",
+                num.len(),
+                den.len()
+            )));
+        }
+        let mut t = Self { num: [0.0; TF_CAP], den: [0.0; TF_CAP], num_len: num.len(), den_len: den.len() };
+        t.num[..num.len()].copy_from_slice(num);
+        t.den[..den.len()].copy_from_slice(den);
+        Ok(t)
+    }
+
+    /// Numerator, ascending powers of s.
+    pub fn num(&self) -> &[f64] {
+        &self.num[..self.num_len]
+    }
+
+    /// Denominator, ascending powers of s.
+    pub fn den(&self) -> &[f64] {
+        &self.den[..self.den_len]
+    }
+
+    /// The numerator multiplied by `k`.
+    pub fn scaled(mut self, k: f64) -> Self {
+        self.num[..self.num_len].iter_mut().for_each(|v| *v *= k);
+        self
+    }
+
+    /// `H(s) · p(s)/q(s)` (ascending coefficients); an error if a product's degree exceeds
+    /// [`MAX_STATES`].
+    pub fn times(&self, p: &[f64], q: &[f64]) -> Result<Self> {
+        let mul = |a: &[f64], b: &[f64]| -> Result<([f64; TF_CAP], usize)> {
+            let len = a.len() + b.len() - 1;
+            if a.is_empty() || b.is_empty() || len > TF_CAP {
+                return Err(Error::Invalid(format!("a transfer-function product of degree {} is too large", len - 1)));
+            }
+            let mut r = [0.0; TF_CAP];
+            for (i, x) in a.iter().enumerate() {
+                for (j, y) in b.iter().enumerate() {
+                    r[i + j] += x * y;
+                }
+            }
+            Ok((r, len))
+        };
+        let (num, num_len) = mul(self.num(), p)?;
+        let (den, den_len) = mul(self.den(), q)?;
+        Ok(Self { num, den, num_len, den_len })
+    }
+}
+
+/// A shaping system `dx = A x dt + b dW`, `y = C x` in fixed storage (at most
+/// [`MAX_STATES`] states and [`MAX_OUTPUTS`] outputs; entries beyond n and m are zero):
+/// what the retunes build, without allocating. [`StateSpace`] is the dynamic form for
+/// analysis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixedStateSpace {
+    n: usize,
+    m: usize,
+    a: [[f64; MAX_STATES]; MAX_STATES],
+    b: [f64; MAX_STATES],
+    c: [[f64; MAX_STATES]; MAX_OUTPUTS],
+}
+
+impl FixedStateSpace {
+    /// Controllable canonical realisation of the strictly proper `tf`.
+    pub fn from_transfer_function(tf: &TransferFunction) -> Result<Self> {
+        let (num, den) = (tf.num(), tf.den());
         let n = den.len().saturating_sub(1);
         if n == 0 || num.len() > n || den[n] == 0.0 || den.iter().chain(num).any(|v| !v.is_finite()) {
             return Err(Error::Invalid(format!(
@@ -60,40 +137,110 @@ impl StateSpace {
             )));
         }
         let dn = den[n];
-        let mut a = DMatrix::zeros(n, n);
+        let mut s = Self {
+            n,
+            m: 1,
+            a: [[0.0; MAX_STATES]; MAX_STATES],
+            b: [0.0; MAX_STATES],
+            c: [[0.0; MAX_STATES]; MAX_OUTPUTS],
+        };
         for i in 0..n - 1 {
-            a[(i, i + 1)] = 1.0;
+            s.a[i][i + 1] = 1.0;
         }
         for j in 0..n {
-            a[(n - 1, j)] = -den[j] / dn;
+            s.a[n - 1][j] = -den[j] / dn;
         }
-        let mut b = DVector::zeros(n);
-        b[n - 1] = 1.0;
-        let mut c = DMatrix::zeros(1, n);
+        s.b[n - 1] = 1.0;
         for (j, v) in num.iter().enumerate() {
-            c[(0, j)] = v / dn;
+            s.c[0][j] = v / dn;
         }
-        Ok(Self { a, b, c })
+        Ok(s)
     }
 
     /// Several systems driven by the **same** noise source: block-diagonal A, stacked b,
-    /// each output reading its own states.
-    pub fn sharing_noise(parts: &[StateSpace]) -> Self {
-        let n: usize = parts.iter().map(|p| p.a.nrows()).sum();
-        let m: usize = parts.iter().map(|p| p.c.nrows()).sum();
-        let mut a = DMatrix::zeros(n, n);
-        let mut b = DVector::zeros(n);
-        let mut c = DMatrix::zeros(m, n);
+    /// each output reading its own states; an error beyond [`MAX_STATES`] states or
+    /// [`MAX_OUTPUTS`] outputs.
+    pub fn sharing_noise(parts: &[FixedStateSpace]) -> Result<Self> {
+        let n: usize = parts.iter().map(|p| p.n).sum();
+        let m: usize = parts.iter().map(|p| p.m).sum();
+        if n == 0 || n > MAX_STATES || m > MAX_OUTPUTS {
+            return Err(Error::Invalid(format!(
+                "a shaping system may have 1 to {MAX_STATES} states and at most {MAX_OUTPUTS} outputs (got {n} and {m})"
+            )));
+        }
+        let mut s = Self {
+            n,
+            m,
+            a: [[0.0; MAX_STATES]; MAX_STATES],
+            b: [0.0; MAX_STATES],
+            c: [[0.0; MAX_STATES]; MAX_OUTPUTS],
+        };
         let (mut off, mut row) = (0, 0);
         for p in parts {
-            let k = p.a.nrows();
-            a.view_mut((off, off), (k, k)).copy_from(&p.a);
-            b.rows_mut(off, k).copy_from(&p.b);
-            c.view_mut((row, off), (p.c.nrows(), k)).copy_from(&p.c);
-            off += k;
-            row += p.c.nrows();
+            for i in 0..p.n {
+                s.a[off + i][off..off + p.n].copy_from_slice(&p.a[i][..p.n]);
+                s.b[off + i] = p.b[i];
+            }
+            for r in 0..p.m {
+                s.c[row + r][off..off + p.n].copy_from_slice(&p.c[r][..p.n]);
+            }
+            off += p.n;
+            row += p.m;
         }
-        Self { a, b, c }
+        Ok(s)
+    }
+
+    /// Number of states.
+    pub fn states(&self) -> usize {
+        self.n
+    }
+
+    /// The dynamic form (allocates: for analysis).
+    pub fn to_dynamic(&self) -> StateSpace {
+        StateSpace {
+            a: DMatrix::from_fn(self.n, self.n, |i, j| self.a[i][j]),
+            b: DVector::from_fn(self.n, |i, _| self.b[i]),
+            c: DMatrix::from_fn(self.m, self.n, |i, j| self.c[i][j]),
+        }
+    }
+
+    /// From the dynamic form; an error beyond [`MAX_STATES`] states or [`MAX_OUTPUTS`]
+    /// outputs.
+    pub fn from_dynamic(ss: &StateSpace) -> Result<Self> {
+        let (n, m) = (ss.a.nrows(), ss.c.nrows());
+        if n == 0 || n > MAX_STATES || m > MAX_OUTPUTS || ss.b.len() != n || ss.c.ncols() != n {
+            return Err(Error::Invalid(format!(
+                "a shaping system may have 1 to {MAX_STATES} states and at most {MAX_OUTPUTS} outputs (got {n} and {m})"
+            )));
+        }
+        let mut s = Self {
+            n,
+            m,
+            a: [[0.0; MAX_STATES]; MAX_STATES],
+            b: [0.0; MAX_STATES],
+            c: [[0.0; MAX_STATES]; MAX_OUTPUTS],
+        };
+        for i in 0..n {
+            for j in 0..n {
+                s.a[i][j] = ss.a[(i, j)];
+            }
+            s.b[i] = ss.b[i];
+        }
+        for i in 0..m {
+            for j in 0..n {
+                s.c[i][j] = ss.c[(i, j)];
+            }
+        }
+        Ok(s)
+    }
+}
+
+impl StateSpace {
+    /// Controllable canonical realisation of the strictly proper
+    /// `H(s) = (n0 + n1 s + …)/(d0 + d1 s + … + d_N s^N)` (ascending coefficients, N ≤
+    /// [`MAX_STATES`]).
+    pub fn from_transfer_function(num: &[f64], den: &[f64]) -> Result<Self> {
+        Ok(FixedStateSpace::from_transfer_function(&TransferFunction::new(num, den)?)?.to_dynamic())
     }
 
     /// Number of states.
@@ -151,8 +298,9 @@ pub const MAX_STATES: usize = 8;
 /// Largest number of outputs of one discretised system.
 pub const MAX_OUTPUTS: usize = 4;
 
-/// A discretised shaping system with its state; stepping allocates nothing (fixed-size
-/// storage, at most [`MAX_STATES`] states and [`MAX_OUTPUTS`] outputs).
+/// A discretised shaping system with its state; stepping, discretising and retuning
+/// allocate nothing (fixed-size storage, at most [`MAX_STATES`] states and
+/// [`MAX_OUTPUTS`] outputs).
 #[derive(Debug, Clone)]
 pub struct DiscreteShaping {
     n: usize,
@@ -165,124 +313,185 @@ pub struct DiscreteShaping {
     /// C, row-major with row stride MAX_STATES (m × n used).
     c: [f64; MAX_OUTPUTS * MAX_STATES],
     x: [f64; MAX_STATES],
-    chol_p: DMatrix<f64>,
-    p: DMatrix<f64>,
-    phi_m: DMatrix<f64>,
+    /// Lower Cholesky factor S of the stationary state covariance P = S Sᵀ (stride
+    /// MAX_STATES).
+    chol_p: [f64; MAX_STATES * MAX_STATES],
+    /// P (stride MAX_STATES).
+    p: [f64; MAX_STATES * MAX_STATES],
 }
 
-fn discretise(ss: &StateSpace, dt: f64, method: Discretisation) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
-    let n = ss.states();
-    match method {
-        Discretisation::Exact => {
-            let mut m = DMatrix::zeros(2 * n, 2 * n);
-            m.view_mut((0, 0), (n, n)).copy_from(&(-&ss.a * dt));
-            m.view_mut((0, n), (n, n)).copy_from(&(&ss.b * ss.b.transpose() * dt));
-            m.view_mut((n, n), (n, n)).copy_from(&(ss.a.transpose() * dt));
-            let e = m.exp();
-            let f12 = e.view((0, n), (n, n)).into_owned();
-            let f22 = e.view((n, n), (n, n)).into_owned();
-            let phi = f22.transpose();
-            let q = &phi * f12;
-            let q = (&q + q.transpose()) * 0.5;
-            // G with G Gᵀ = Q from the symmetric eigen-decomposition, dropping directions
-            // below 1e-15 of the largest (below double-precision resolution of Q).
-            let eig = q.symmetric_eigen();
-            let lmax = eig.eigenvalues.iter().cloned().fold(0.0, f64::max);
-            let keep: Vec<usize> = (0..n).filter(|&i| eig.eigenvalues[i] > 1e-15 * lmax).collect();
-            let mut g = DMatrix::zeros(n, keep.len().max(1));
-            for (k, &i) in keep.iter().enumerate() {
-                let s = eig.eigenvalues[i].sqrt();
-                for row in 0..n {
-                    g[(row, k)] = eig.eigenvectors[(row, i)] * s;
-                }
-            }
-            Ok((phi, g))
-        }
-        Discretisation::Tustin => {
-            let i = DMatrix::<f64>::identity(n, n);
-            let left = (&i - &ss.a * (dt / 2.0))
-                .try_inverse()
-                .ok_or_else(|| Error::Invalid("Tustin transform is singular for this step".into()))?;
-            let phi = &left * (&i + &ss.a * (dt / 2.0));
-            let g = &left * &ss.b * dt.sqrt();
-            Ok((phi, DMatrix::from_column_slice(n, 1, g.as_slice())))
-        }
-    }
+/// Φ, G (n × r), r, P and its Cholesky factor, row-major with stride MAX_STATES.
+struct Discretised {
+    phi: [f64; MAX_STATES * MAX_STATES],
+    g: [f64; MAX_STATES * MAX_STATES],
+    r: usize,
+    p: [f64; MAX_STATES * MAX_STATES],
+    chol_p: [f64; MAX_STATES * MAX_STATES],
 }
 
-/// Stationary covariance of `x_{k+1} = Φ x_k + G η_k` by Smith's doubling.
-fn discrete_stationary(phi: &DMatrix<f64>, g: &DMatrix<f64>) -> DMatrix<f64> {
-    let mut a = phi.clone();
-    let mut p = g * g.transpose();
+/// Stationary covariance of `x_{k+1} = Φ x_k + w_k`, `E[w wᵀ] = Q`, by Smith's doubling
+/// (`P ← P + A P Aᵀ`, `A ← A²` until A vanishes; for the exact discretisation this is the
+/// continuous P of `A P + P Aᵀ + b bᵀ = 0`).
+fn discrete_lyapunov<const N: usize>(phi: SMatrix<f64, N, N>, q: SMatrix<f64, N, N>) -> SMatrix<f64, N, N> {
+    let mut a = phi;
+    let mut p = q;
     for _ in 0..80 {
-        let next = &p + &a * &p * a.transpose();
-        a = &a * &a;
-        let done = a.amax() < 1e-18;
-        p = next;
-        if done {
+        p += a * p * a.transpose();
+        a = a * a;
+        if a.amax() < 1e-18 {
             break;
         }
     }
-    (&p + p.transpose()) * 0.5
+    (p + p.transpose()) * 0.5
 }
 
-fn cholesky_lower(p: &DMatrix<f64>) -> Result<DMatrix<f64>> {
-    let n = p.nrows();
+/// Lower Cholesky factor, with a relative jitter of up to 1e-10 for a covariance that
+/// round-off left barely indefinite.
+fn cholesky_lower<const N: usize>(p: SMatrix<f64, N, N>) -> Result<SMatrix<f64, N, N>> {
     let scale = p.amax().max(f64::MIN_POSITIVE);
     for jitter in [0.0, 1e-14, 1e-12, 1e-10] {
-        if let Some(c) = (p + DMatrix::<f64>::identity(n, n) * (jitter * scale)).cholesky() {
+        if let Some(c) = (p + SMatrix::<f64, N, N>::identity() * (jitter * scale)).cholesky() {
             return Ok(c.l());
         }
     }
     Err(Error::Invalid("shaping filter has a singular stationary covariance".into()))
 }
 
+/// Copy an N × C static matrix into fixed storage with row stride MAX_STATES.
+fn strided<const N: usize, const C: usize>(m: &SMatrix<f64, N, C>) -> [f64; MAX_STATES * MAX_STATES] {
+    let mut v = [0.0; MAX_STATES * MAX_STATES];
+    for i in 0..N {
+        for j in 0..C {
+            v[i * MAX_STATES + j] = m[(i, j)];
+        }
+    }
+    v
+}
+
+/// Discretise `sys` with N = sys.n states on stack matrices (`$m` = 2N for Van Loan's
+/// block matrix): one arm per size, so every matrix has its exact static size.
+macro_rules! discretise_sized {
+    ($sys:expr, $dt:expr, $method:expr, $($n:literal => $m:literal),*) => {
+        match $sys.n {
+            $($n => {
+                const N: usize = $n;
+                let (sys, dt): (&FixedStateSpace, f64) = ($sys, $dt);
+                let a = SMatrix::<f64, N, N>::from_fn(|i, j| sys.a[i][j]);
+                let b = SVector::<f64, N>::from_fn(|i, _| sys.b[i]);
+                let mut g = SMatrix::<f64, N, N>::zeros();
+                let (phi, r) = match $method {
+                    Discretisation::Exact => {
+                        let mut m = SMatrix::<f64, $m, $m>::zeros();
+                        for i in 0..N {
+                            for j in 0..N {
+                                m[(i, j)] = -a[(i, j)] * dt;
+                                m[(i, N + j)] = b[i] * b[j] * dt;
+                                m[(N + i, N + j)] = a[(j, i)] * dt;
+                            }
+                        }
+                        let e = m.exp();
+                        let f12: SMatrix<f64, N, N> = e.fixed_view::<N, N>(0, N).into_owned();
+                        let f22: SMatrix<f64, N, N> = e.fixed_view::<N, N>(N, N).into_owned();
+                        let phi = f22.transpose();
+                        let q = phi * f12;
+                        let q = (q + q.transpose()) * 0.5;
+                        // G with G Gᵀ = Q from the symmetric eigen-decomposition, dropping
+                        // directions below 1e-15 of the largest (below double-precision
+                        // resolution of Q)
+                        let eig = q.symmetric_eigen();
+                        let lmax = eig.eigenvalues.iter().cloned().fold(0.0, f64::max);
+                        let mut k = 0;
+                        for i in 0..N {
+                            if eig.eigenvalues[i] > 1e-15 * lmax {
+                                let s = eig.eigenvalues[i].sqrt();
+                                for row in 0..N {
+                                    g[(row, k)] = eig.eigenvectors[(row, i)] * s;
+                                }
+                                k += 1;
+                            }
+                        }
+                        (phi, k.max(1))
+                    }
+                    Discretisation::Tustin => {
+                        let i = SMatrix::<f64, N, N>::identity();
+                        let left = (i - a * (dt / 2.0))
+                            .try_inverse()
+                            .ok_or_else(|| Error::Invalid("Tustin transform is singular for this step".into()))?;
+                        let phi = left * (i + a * (dt / 2.0));
+                        let gb = left * b * dt.sqrt();
+                        for row in 0..N {
+                            g[(row, 0)] = gb[row];
+                        }
+                        (phi, 1)
+                    }
+                };
+                let p = discrete_lyapunov(phi, g * g.transpose());
+                let chol = cholesky_lower(p)?;
+                Ok(Discretised { phi: strided(&phi), g: strided(&g), r, p: strided(&p), chol_p: strided(&chol) })
+            })*
+            n => Err(Error::Invalid(format!("a shaping system may have 1 to {MAX_STATES} states (got {n})"))),
+        }
+    };
+}
+
+fn discretise(sys: &FixedStateSpace, dt: f64, method: Discretisation) -> Result<Discretised> {
+    discretise_sized!(sys, dt, method, 1 => 2, 2 => 4, 3 => 6, 4 => 8, 5 => 10, 6 => 12, 7 => 14, 8 => 16)
+}
+
 impl DiscreteShaping {
     /// Discretise `ss` with step `dt_s` (> 0, finite).
     pub fn new(ss: &StateSpace, dt_s: f64, method: Discretisation) -> Result<Self> {
+        Self::from_fixed(&FixedStateSpace::from_dynamic(ss)?, dt_s, method)
+    }
+
+    /// Discretise the fixed-storage `sys` with step `dt_s` (> 0, finite). Allocates
+    /// nothing.
+    pub fn from_fixed(sys: &FixedStateSpace, dt_s: f64, method: Discretisation) -> Result<Self> {
         crate::error::require_positive("dt_s", dt_s, "finite and > 0 s")?;
-        let (phi, g) = discretise(ss, dt_s, method)?;
-        let p = match method {
-            Discretisation::Exact => ss.stationary_covariance()?,
-            Discretisation::Tustin => discrete_stationary(&phi, &g),
-        };
-        let chol_p = cholesky_lower(&p)?;
-        let (n, r, m) = (ss.states(), g.ncols(), ss.c.nrows());
-        if n > MAX_STATES || m > MAX_OUTPUTS {
-            return Err(Error::Invalid(format!(
-                "a shaping system may have at most {MAX_STATES} states and {MAX_OUTPUTS} outputs (got {n} and {m})"
-            )));
+        let d = discretise(sys, dt_s, method)?;
+        let mut c = [0.0; MAX_OUTPUTS * MAX_STATES];
+        for i in 0..sys.m {
+            c[i * MAX_STATES..i * MAX_STATES + sys.n].copy_from_slice(&sys.c[i][..sys.n]);
         }
-        Ok(Self {
-            n,
-            r,
-            m,
-            phi: strided(&phi),
-            g: strided(&g),
-            c: strided(&ss.c),
-            x: [0.0; MAX_STATES],
-            chol_p,
-            p,
-            phi_m: phi,
-        })
+        Ok(Self { n: sys.n, r: d.r, m: sys.m, phi: d.phi, g: d.g, c, x: [0.0; MAX_STATES], chol_p: d.chol_p, p: d.p })
     }
 
     /// Draw the state from the stationary distribution, `x = S η`.
     pub fn initialise_stationary(&mut self, rng: &mut NoiseRng) {
-        let z = DVector::from_fn(self.n, |_, _| standard_normal(rng));
-        let x = &self.chol_p * z;
-        self.x[..self.n].copy_from_slice(x.as_slice());
+        let mut z = [0.0; MAX_STATES];
+        for v in z.iter_mut().take(self.n) {
+            *v = standard_normal(rng);
+        }
+        self.x = self.times_chol(&z);
+    }
+
+    /// `S z` (S lower triangular).
+    fn times_chol(&self, z: &[f64; MAX_STATES]) -> [f64; MAX_STATES] {
+        let mut x = [0.0; MAX_STATES];
+        for (i, xi) in x.iter_mut().enumerate().take(self.n) {
+            *xi = (0..=i).map(|j| self.chol_p[i * MAX_STATES + j] * z[j]).sum();
+        }
+        x
     }
 
     /// Re-discretise for a new system or step, mapping the state through normalised
     /// coordinates so that its distribution stays stationary (`x' = S' S⁻¹ x`).
     pub fn retune(&mut self, ss: &StateSpace, dt_s: f64, method: Discretisation) -> Result<()> {
-        let mut next = Self::new(ss, dt_s, method)?;
+        self.retune_fixed(&FixedStateSpace::from_dynamic(ss)?, dt_s, method)
+    }
+
+    /// [`DiscreteShaping::retune`] for a fixed-storage system. Allocates nothing.
+    pub fn retune_fixed(&mut self, sys: &FixedStateSpace, dt_s: f64, method: Discretisation) -> Result<()> {
+        let mut next = Self::from_fixed(sys, dt_s, method)?;
         if next.n == self.n {
-            let x = DVector::from_column_slice(&self.x[..self.n]);
-            let z = self.chol_p.solve_lower_triangular(&x).unwrap_or_else(|| DVector::zeros(self.n));
-            let xn = &next.chol_p * z;
-            next.x[..next.n].copy_from_slice(xn.as_slice());
+            // z = S⁻¹ x by forward substitution (a zero pivot maps to zero)
+            let mut z = [0.0; MAX_STATES];
+            for i in 0..self.n {
+                let s = self.x[i] - (0..i).map(|j| self.chol_p[i * MAX_STATES + j] * z[j]).sum::<f64>();
+                let d = self.chol_p[i * MAX_STATES + i];
+                z[i] = if d != 0.0 { s / d } else { 0.0 };
+            }
+            next.x = next.times_chol(&z);
         }
         *self = next;
         Ok(())
@@ -345,67 +554,67 @@ impl DiscreteShaping {
     /// Exact covariance between output `i` at step k and output `j` at step k + `lag` of the
     /// stationary recursion: `C_j Φ^lag P C_iᵀ`.
     pub fn autocovariance(&self, i: usize, j: usize, lag: usize) -> f64 {
+        let at = |m: &[f64; MAX_STATES * MAX_STATES], r: usize, c: usize| m[r * MAX_STATES + c];
         let c = DMatrix::from_fn(self.m, self.n, |i, j| self.c[i * MAX_STATES + j]);
-        let mut pk = self.p.clone();
+        let phi = DMatrix::from_fn(self.n, self.n, |r, c| at(&self.phi, r, c));
+        let mut pk = DMatrix::from_fn(self.n, self.n, |r, c| at(&self.p, r, c));
         for _ in 0..lag {
-            pk = &self.phi_m * pk;
+            pk = &phi * pk;
         }
         (c.row(j) * pk * c.row(i).transpose())[(0, 0)]
     }
 }
 
-/// Copy a matrix into fixed storage, row-major with row stride MAX_STATES.
-fn strided<const N: usize>(m: &DMatrix<f64>) -> [f64; N] {
-    let mut v = [0.0; N];
-    for i in 0..m.nrows() {
-        for j in 0..m.ncols() {
-            v[i * MAX_STATES + j] = m[(i, j)];
-        }
-    }
-    v
-}
-
 /// Unit-σ transfer functions of the MIL-F-8785C shaping filters for unit-intensity noise
 /// (model-spec.md §2.3, the √π of the spec's intensity-π noise folded into the gain). `t`
-/// is `L/V` (s), `v` the airspeed (m/s), `b` the span (m). Each returns (numerator,
-/// denominator), ascending powers of s.
+/// is `L/V` (s), `v` the airspeed (m/s), `b` the span (m). Each returns a
+/// [`TransferFunction`] (ascending powers of s, fixed storage: no allocation).
 pub mod tf {
+    use super::{TF_CAP, TransferFunction};
     use std::f64::consts::PI;
 
+    /// A transfer function from at most four coefficients per polynomial (the built-in
+    /// filters; infallible).
+    fn of<const A: usize, const B: usize>(num: [f64; A], den: [f64; B]) -> TransferFunction {
+        const { assert!(A <= TF_CAP && B <= TF_CAP && A > 0 && B > 0) };
+        let mut t = TransferFunction { num: [0.0; TF_CAP], den: [0.0; TF_CAP], num_len: A, den_len: B };
+        t.num[..A].copy_from_slice(&num);
+        t.den[..B].copy_from_slice(&den);
+        t
+    }
+
     /// Dryden u: `√(2T)/(1 + T s)`.
-    pub fn dryden_u(t: f64) -> (Vec<f64>, Vec<f64>) {
-        (vec![(2.0 * t).sqrt()], vec![1.0, t])
+    pub fn dryden_u(t: f64) -> TransferFunction {
+        of([(2.0 * t).sqrt()], [1.0, t])
     }
     /// Dryden v, w: `√T (1 + √3 T s)/(1 + T s)²`.
-    pub fn dryden_vw(t: f64) -> (Vec<f64>, Vec<f64>) {
+    pub fn dryden_vw(t: f64) -> TransferFunction {
         let k = t.sqrt();
-        (vec![k, k * 3f64.sqrt() * t], vec![1.0, 2.0 * t, t * t])
+        of([k, k * 3f64.sqrt() * t], [1.0, 2.0 * t, t * t])
     }
     /// von Kármán u, rational approximation (MathWorks Aerospace Blockset):
     /// `√(2T)(1 + 0.25T s)/(1 + 1.357T s + 0.1987T² s²)` (variance 0.9687 σ²).
-    pub fn von_karman_u(t: f64) -> (Vec<f64>, Vec<f64>) {
+    pub fn von_karman_u(t: f64) -> TransferFunction {
         let k = (2.0 * t).sqrt();
-        (vec![k, k * 0.25 * t], vec![1.0, 1.357 * t, 0.1987 * t * t])
+        of([k, k * 0.25 * t], [1.0, 1.357 * t, 0.1987 * t * t])
     }
     /// von Kármán v, w, rational approximation:
     /// `√T (1 + 2.7478T s + 0.3398T² s²)/(1 + 2.9958T s + 1.9754T² s² + 0.1539T³ s³)`
     /// (variance 0.9623 σ²).
-    pub fn von_karman_vw(t: f64) -> (Vec<f64>, Vec<f64>) {
+    pub fn von_karman_vw(t: f64) -> TransferFunction {
         let k = t.sqrt();
-        (vec![k, k * 2.7478 * t, k * 0.3398 * t * t], vec![1.0, 2.9958 * t, 1.9754 * t * t, 0.1539 * t * t * t])
+        of([k, k * 2.7478 * t, k * 0.3398 * t * t], [1.0, 2.9958 * t, 1.9754 * t * t, 0.1539 * t * t * t])
     }
     /// Dryden p for σw = 1: `√(0.8π/V) (π/(4b))^{1/6} / (Lw^{1/3}(1 + (4b/(πV)) s))`.
-    pub fn roll(v: f64, lw: f64, b: f64) -> (Vec<f64>, Vec<f64>) {
+    pub fn roll(v: f64, lw: f64, b: f64) -> TransferFunction {
         let k = (0.8 * PI / v).sqrt() * (PI / (4.0 * b)).powf(1.0 / 6.0) / lw.powf(1.0 / 3.0);
-        (vec![k], vec![1.0, 4.0 * b / (PI * v)])
+        of([k], [1.0, 4.0 * b / (PI * v)])
     }
-    /// `∓(s/V)/(1 + τ s)` applied to a parent (num, den): q uses sign −1 and
-    /// τ = 4b/(πV) on w; r uses sign +1 and τ = 3b/(πV) on v.
-    pub fn rate_of(parent: (Vec<f64>, Vec<f64>), sign: f64, v: f64, tau: f64) -> (Vec<f64>, Vec<f64>) {
-        let num = super::polymul(&[0.0, sign / v], &parent.0);
-        let den = super::polymul(&[1.0, tau], &parent.1);
-        // drop a leading zero coefficient of the numerator is not needed: ascending order.
-        (num, den)
+    /// `∓(s/V)/(1 + τ s)` applied to a parent: q uses sign −1 and τ = 4b/(πV) on w; r uses
+    /// sign +1 and τ = 3b/(πV) on v. An error only if the parent's degree is already
+    /// [`super::MAX_STATES`].
+    pub fn rate_of(parent: TransferFunction, sign: f64, v: f64, tau: f64) -> crate::error::Result<TransferFunction> {
+        parent.times(&[0.0, sign / v], &[1.0, tau])
     }
 }
 
@@ -417,8 +626,8 @@ mod tests {
     use crate::spectra::{Component, Spectra1d, integrate_0_inf};
     use std::f64::consts::PI;
 
-    fn ss(tf: (Vec<f64>, Vec<f64>)) -> StateSpace {
-        StateSpace::from_transfer_function(&tf.0, &tf.1).unwrap()
+    fn ss(tf: TransferFunction) -> StateSpace {
+        StateSpace::from_transfer_function(tf.num(), tf.den()).unwrap()
     }
 
     /// Check 9: Lyapunov variance of the Dryden filters with unit σ is 1; the u AR(1)
@@ -475,8 +684,8 @@ mod tests {
             (Component::U, tf::dryden_u(t)),
             (Component::W, tf::dryden_vw(t)),
             (Component::P, tf::roll(v, l, b)),
-            (Component::Q, tf::rate_of(tf::dryden_vw(t), -1.0, v, 4.0 * b / (PI * v))),
-            (Component::R, tf::rate_of(tf::dryden_vw(t), 1.0, v, 3.0 * b / (PI * v))),
+            (Component::Q, tf::rate_of(tf::dryden_vw(t), -1.0, v, 4.0 * b / (PI * v)).unwrap()),
+            (Component::R, tf::rate_of(tf::dryden_vw(t), 1.0, v, 3.0 * b / (PI * v)).unwrap()),
         ];
         for (c, f) in cases {
             let s = ss(f);

@@ -31,7 +31,7 @@
 //!   §2.2). Any kurtosis in [3, 9] is reachable.
 
 use crate::error::{Error, Result, require_positive, require_within};
-use crate::filters::{DiscreteShaping, Discretisation, StateSpace, tf};
+use crate::filters::{DiscreteShaping, Discretisation, FixedStateSpace, TransferFunction, tf};
 use crate::profile::{TurbulenceProfile, TurbulenceScales};
 use crate::rng::{NoiseRng, stream};
 use rand::RngExt;
@@ -174,7 +174,7 @@ impl PatchModulator {
         let mut rngs = Vec::with_capacity(n);
         for i in 0..n {
             let mut rng = stream(seed, &format!("{prefix}/sigma/{}", i + 1));
-            let mut f = DiscreteShaping::new(&ss, dt_s, method)?;
+            let mut f = DiscreteShaping::from_fixed(&ss, dt_s, method)?;
             f.initialise_stationary(&mut rng);
             filters.push(f);
             rngs.push(rng);
@@ -183,8 +183,8 @@ impl PatchModulator {
     }
 
     /// Unit-variance `y` filter `2√T/(1 + T s)²`, `R_yy(τ) = (1 + |τ|/T) e^{−|τ|/T}`.
-    fn shaping(t: f64) -> Result<StateSpace> {
-        StateSpace::from_transfer_function(&[2.0 * t.sqrt()], &[1.0, 2.0 * t, t * t])
+    fn shaping(t: f64) -> Result<FixedStateSpace> {
+        FixedStateSpace::from_transfer_function(&TransferFunction::new(&[2.0 * t.sqrt()], &[1.0, 2.0 * t, t * t])?)
     }
 
     /// The current factor `m = σ(t)/σ0`.
@@ -205,7 +205,7 @@ impl PatchModulator {
         if dt_s != self.dt_s {
             if let Ok(ss) = Self::shaping(self.time_constant_s) {
                 for f in &mut self.filters {
-                    let _ = f.retune(&ss, dt_s, self.method);
+                    let _ = f.retune_fixed(&ss, dt_s, self.method);
                 }
             }
             self.dt_s = dt_s;
@@ -272,13 +272,14 @@ impl Out {
         }
     }
 
-    /// (num, den) for unit σ at airspeed v with scales l = [Lu, Lv, Lw] and span b, and
-    /// the variance normalisation of the von Kármán approximations.
-    fn transfer(self, v: f64, l: [f64; 3], b: f64) -> (Vec<f64>, Vec<f64>) {
+    /// The unit-σ filter at airspeed v with scales l = [Lu, Lv, Lw] and span b, with the
+    /// variance normalisation of the von Kármán approximations. Allocates nothing.
+    fn transfer(self, v: f64, l: [f64; 3], b: f64) -> Result<TransferFunction> {
         let (tu, tv, tw) = (l[0] / v, l[1] / v, l[2] / v);
-        let vk_u = |t| normalised(tf::von_karman_u(t));
-        let vk_vw = |t| normalised(tf::von_karman_vw(t));
-        match self {
+        let (ku, kvw) = von_karman_normalisation();
+        let vk_u = |t| tf::von_karman_u(t).scaled(ku);
+        let vk_vw = |t| tf::von_karman_vw(t).scaled(kvw);
+        Ok(match self {
             Out::DrydenU => tf::dryden_u(tu),
             Out::DrydenV => tf::dryden_vw(tv),
             Out::DrydenW => tf::dryden_vw(tw),
@@ -289,26 +290,32 @@ impl Out {
             Out::YawFromU => tf::roll(v, l[0], b),
             Out::PitchFromW(vk) => {
                 let parent = if vk { vk_vw(tw) } else { tf::dryden_vw(tw) };
-                tf::rate_of(parent, -1.0, v, 4.0 * b / (PI * v))
+                tf::rate_of(parent, -1.0, v, 4.0 * b / (PI * v))?
             }
             Out::YawFromV(vk) => {
                 let parent = if vk { vk_vw(tv) } else { tf::dryden_vw(tv) };
-                tf::rate_of(parent, 1.0, v, 3.0 * b / (PI * v))
+                tf::rate_of(parent, 1.0, v, 3.0 * b / (PI * v))?
             }
-        }
+        })
     }
 }
 
-/// Scale a von Kármán rational approximation to unit variance (its raw variance is
-/// 0.9687 for u and 0.9623 for v, w; model-spec.md §2.6): keeps σ exact, raises the PSD by
-/// ≈ 3–4 %.
-fn normalised(f: (Vec<f64>, Vec<f64>)) -> (Vec<f64>, Vec<f64>) {
-    let var = StateSpace::from_transfer_function(&f.0, &f.1)
-        .and_then(|s| s.output_covariance())
-        .map(|c| c[(0, 0)])
-        .unwrap_or(1.0);
-    let k = 1.0 / var.sqrt();
-    (f.0.iter().map(|x| x * k).collect(), f.1)
+/// Gains that scale the von Kármán rational approximations to unit variance (their raw
+/// variance is 0.9687 for u and 0.9623 for v, w; model-spec.md §2.6): keeps σ exact, raises
+/// the PSD by ≈ 3–4 %. The filters are `√T G(Ts)`, so their variance does not depend on T:
+/// the gains are computed once (Lyapunov equation at T = 1 s) and cached.
+fn von_karman_normalisation() -> (f64, f64) {
+    static GAINS: std::sync::OnceLock<(f64, f64)> = std::sync::OnceLock::new();
+    *GAINS.get_or_init(|| {
+        let gain = |f: TransferFunction| {
+            let var = FixedStateSpace::from_transfer_function(&f)
+                .and_then(|s| s.to_dynamic().output_covariance())
+                .map(|c| c[(0, 0)])
+                .unwrap_or(1.0);
+            1.0 / var.sqrt()
+        };
+        (gain(tf::von_karman_u(1.0)), gain(tf::von_karman_vw(1.0)))
+    })
 }
 
 /// Stationary variance of one output of the MIL models' filters as implemented (σ and
@@ -336,7 +343,7 @@ pub fn mil_filter_variance(
         (C::Q, vk) => Out::PitchFromW(vk),
         (C::R, vk) => Out::YawFromV(vk),
     };
-    let ss = group_system(&[out], airspeed_m_s, scales.lengths_m(), span_m)?;
+    let ss = group_system(&[out], airspeed_m_s, scales.lengths_m(), span_m)?.to_dynamic();
     let sigma = match out.slot_sigma().1 {
         Sigma::U => scales.sigma_u_m_s,
         Sigma::V => scales.sigma_v_m_s,
@@ -354,15 +361,17 @@ struct FilterGroup {
     rng: NoiseRng,
 }
 
-fn group_system(outs: &[Out], v: f64, l: [f64; 3], b: f64) -> Result<StateSpace> {
-    let parts: Result<Vec<StateSpace>> = outs
-        .iter()
-        .map(|o| {
-            let (n, d) = o.transfer(v, l, b);
-            StateSpace::from_transfer_function(&n, &d)
-        })
-        .collect();
-    Ok(StateSpace::sharing_noise(&parts?))
+/// The shared-noise system of a filter group, in fixed storage (no allocation: this runs at
+/// every retune).
+fn group_system(outs: &[Out], v: f64, l: [f64; 3], b: f64) -> Result<FixedStateSpace> {
+    let mut parts = [FixedStateSpace::from_transfer_function(&tf::dryden_u(1.0))?; crate::filters::MAX_OUTPUTS];
+    if outs.len() > parts.len() {
+        return Err(Error::Invalid(format!("a filter group has at most {} outputs", parts.len())));
+    }
+    for (p, o) in parts.iter_mut().zip(outs) {
+        *p = FixedStateSpace::from_transfer_function(&o.transfer(v, l, b)?)?;
+    }
+    FixedStateSpace::sharing_noise(&parts[..outs.len()])
 }
 
 /// The tuning point of a filter bank: airspeed, scales, span and step.
@@ -415,7 +424,7 @@ impl FilterBank {
         for (name, outs) in layout {
             let ss = group_system(outs, v, l, settings.span_m)?;
             let mut rng = stream(seed, name);
-            let mut filter = DiscreteShaping::new(&ss, dt, settings.discretisation)?;
+            let mut filter = DiscreteShaping::from_fixed(&ss, dt, settings.discretisation)?;
             filter.initialise_stationary(&mut rng);
             let map = outs
                 .iter()
@@ -455,7 +464,7 @@ impl FilterBank {
             for grp in &mut self.groups {
                 if let Ok(ss) = group_system(&grp.outs, v, l, self.settings.span_m) {
                     // A failed retune (impossible for valid inputs) keeps the old filter.
-                    let _ = grp.filter.retune(&ss, dt, self.settings.discretisation);
+                    let _ = grp.filter.retune_fixed(&ss, dt, self.settings.discretisation);
                 }
             }
             self.tuning = Tuning { v, l, dt };

@@ -10,7 +10,7 @@
 //!   conservatively counting each segment as half an independent χ²₂ estimate);
 //! * replicated records: the t-statistic of independent seeds.
 
-use squall::filters::{StateSpace, tf};
+use squall::filters::{FixedStateSpace, TransferFunction, tf};
 use squall::profile::TurbulenceScales;
 use squall::spectra::{Component, Spectra1d, integrate_0_inf, temporal_psd_per_hz};
 use squall::stats::{Moments, Window, autocorrelation, cross_correlation, welch_psd};
@@ -240,10 +240,10 @@ fn m1_shared_noise_structure() {
         (s.abs() / n as f64).sqrt()
     };
     // Expected correlations from the shared-noise systems' joint stationary covariance.
-    let expected = |a: (Vec<f64>, Vec<f64>), b: (Vec<f64>, Vec<f64>)| {
-        let sa = StateSpace::from_transfer_function(&a.0, &a.1).unwrap();
-        let sb = StateSpace::from_transfer_function(&b.0, &b.1).unwrap();
-        let c = StateSpace::sharing_noise(&[sa, sb]).output_covariance().unwrap();
+    let expected = |a: TransferFunction, b: TransferFunction| {
+        let sa = FixedStateSpace::from_transfer_function(&a).unwrap();
+        let sb = FixedStateSpace::from_transfer_function(&b).unwrap();
+        let c = FixedStateSpace::sharing_noise(&[sa, sb]).unwrap().to_dynamic().output_covariance().unwrap();
         c[(0, 1)] / (c[(0, 0)] * c[(1, 1)]).sqrt()
     };
     let s = scales();
