@@ -91,6 +91,7 @@ fn run_allocations(with_m1: bool, seconds: f64) -> u64 {
         box_spacing_m: [10.0; 3],
         box_spectrum: Default::default(),
         box_low_wavenumber_correction: false,
+        box_interpolation: Default::default(),
     });
     sc.sim.max_time_s = seconds;
     let sim = sc.build(1, &dir).unwrap();

@@ -248,6 +248,9 @@ pub struct TurbulenceConfig {
     /// across, width ~ L). Default false.
     #[serde(default)]
     pub box_low_wavenumber_correction: bool,
+    /// M3/M4 sampling: "trilinear" (default) or "tricubic" (C¹: continuous gust rates).
+    #[serde(default)]
+    pub box_interpolation: squall::field3d::BoxInterpolation,
 }
 
 fn one() -> f64 {
@@ -512,7 +515,10 @@ fn turbulence_source(
             };
             let b = BoxPlan::new(spec).map_err(|e| Error::Invalid(format!("atmosphere.turbulence box: {e}")))?;
             let realised = Arc::new(b.realise(squall::rng::child_seed(seed, "box/field")));
-            let field = HeightScaledBox { field: BoxField::new(realised, start), profile: intensity };
+            let field = HeightScaledBox {
+                field: BoxField::new(realised, start).with_interpolation(t.box_interpolation),
+                profile: intensity,
+            };
             let geometry = squall::coupling::FourPointGeometry::new(0.0, aircraft.span_m / 2.0, aircraft.tail_arm_m)?;
             Box::new(BoxGusts::new(field, geometry, t.kurtosis, t.patch_time_constant_s, dt, seed)?)
         }

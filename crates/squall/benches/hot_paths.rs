@@ -107,6 +107,13 @@ fn box_sampler(c: &mut Criterion) {
             black_box(f.sample(black_box(Vec3::new(x, 13.0, -300.0)), 0.0))
         })
     });
+    let cubic = f.clone().with_interpolation(squall::field3d::BoxInterpolation::Tricubic);
+    c.bench_function("box sampler with gradient (tricubic, periodic), moving point", |bch| {
+        bch.iter(|| {
+            x += 1.54;
+            black_box(cubic.sample(black_box(Vec3::new(x, 13.0, -300.0)), 0.0))
+        })
+    });
 }
 
 fn rng(c: &mut Criterion) {
