@@ -119,3 +119,85 @@ fn simulation_frames_with_height_varying_m1_do_not_allocate() {
     let (short, long) = (run_allocations(true, 10.0), run_allocations(true, 60.0));
     assert_eq!(short, long, "a 60 s run allocated {long} times, a 10 s run {short}: the frame loop allocates");
 }
+
+/// Every downburst model samples without allocating: exact single and triple rings with
+/// their images (untilted, and tilted, moving and growing), the constant-cost tables,
+/// Oseguera–Bowles, Vicroy, and the gridded playback (vertical section and 3-D grid).
+#[test]
+fn downburst_sampling_does_not_allocate() {
+    use squall::downburst::grid::{Grid3d, VerticalSection};
+    use squall::downburst::{
+        CellTable, CoreModel, DownburstCell, OsegueraBowles, StrengthProfile, Tilt, Vicroy, VortexRing, triple_ring,
+    };
+    let ring = |core| vec![VortexRing::new(1000.0, 500.0, 28_000.0, core, 100.0).unwrap()];
+    let single = DownburstCell::new(ring(CoreModel::LambOseen), [0.0, 0.0]).unwrap();
+    let triple =
+        DownburstCell::new(triple_ring(1000.0, 500.0, 28_000.0, CoreModel::Scully, 100.0).unwrap(), [0.0, 0.0])
+            .unwrap();
+    let tilted = DownburstCell::new(ring(CoreModel::Rankine), [200.0, 0.0])
+        .unwrap()
+        .tilted(Tilt { angle_rad: 0.2, azimuth_rad: 0.5 })
+        .unwrap()
+        .moving([5.0, -3.0], 0.0)
+        .unwrap()
+        .with_strength(StrengthProfile { onset_s: 0.0, rise_s: 60.0, hold_s: 120.0, decay_s: 60.0 })
+        .unwrap();
+    let table_single = CellTable::build_default(&single).unwrap();
+    let table_triple = CellTable::build_default(&triple).unwrap();
+    let ob = OsegueraBowles::new(1000.0, 75.0, 11.0, [0.0, 0.0]).unwrap();
+    let vicroy = Vicroy::new(1000.0, 75.0, 11.0, [0.0, 0.0]).unwrap();
+    let axis: Vec<f64> = (0..41).map(|i| -4000.0 + 200.0 * i as f64).collect();
+    let heights: Vec<f64> = (0..16).map(|i| 50.0 * i as f64).collect();
+    let section = VerticalSection::from_field(&single, axis.clone(), heights.clone(), [0.0, 0.0], 0.3).unwrap();
+    let grid = Grid3d::from_field(&triple, axis.clone(), axis, heights).unwrap();
+    let fields: [(&str, &dyn WindField); 9] = [
+        ("exact single ring", &single),
+        ("exact triple ring", &triple),
+        ("tilted moving growing ring", &tilted),
+        ("table, single", &table_single),
+        ("table, triple", &table_triple),
+        ("Oseguera-Bowles", &ob),
+        ("Vicroy", &vicroy),
+        ("vertical section", &section),
+        ("3-D grid", &grid),
+    ];
+    for (name, f) in fields {
+        assert_no_alloc(name, || {
+            let mut acc = 0.0;
+            for k in 0..5_000 {
+                let t = k as f64 * 0.05;
+                let p = Vec3::new(-3000.0 + 1.2 * k as f64, 150.0 - 0.05 * k as f64, -300.0 + 0.05 * k as f64);
+                let s = f.sample(p, t);
+                acc += s.wind_ned_m_s.z + s.gradient_ned_per_s[(0, 2)] + s.time_rate_ned_m_s2.x;
+            }
+            std::hint::black_box(acc);
+        });
+    }
+}
+
+/// The 3-D box sampler, trilinear and tricubic, allocates nothing.
+#[test]
+fn box_sampling_does_not_allocate() {
+    use squall::field3d::{BoxComponents, BoxField, BoxInterpolation, BoxPlan, BoxSpec, BoxSpectrum};
+    let spec = BoxSpec {
+        n: [64, 16, 16],
+        spacing_m: [10.0; 3],
+        sigma_m_s: 1.0,
+        length_scale_m: 50.0,
+        components: BoxComponents::Correlated,
+        spectrum: BoxSpectrum::VonKarman,
+        low_wavenumber_correction: false,
+    };
+    let b = std::sync::Arc::new(BoxPlan::new(spec).unwrap().realise(1));
+    for interpolation in [BoxInterpolation::Trilinear, BoxInterpolation::Tricubic] {
+        let f = BoxField::new(b.clone(), Vec3::zeros()).with_interpolation(interpolation);
+        assert_no_alloc(&format!("{interpolation:?} box sampler"), || {
+            let mut acc = 0.0;
+            for k in 0..20_000 {
+                let s = f.sample(Vec3::new(1.54 * k as f64, 13.0, -300.0 + 0.01 * k as f64), 0.0);
+                acc += s.wind_ned_m_s.x + s.gradient_ned_per_s[(2, 0)];
+            }
+            std::hint::black_box(acc);
+        });
+    }
+}
