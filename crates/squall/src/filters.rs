@@ -126,6 +126,17 @@ pub struct FixedStateSpace {
 }
 
 impl FixedStateSpace {
+    /// An all-zero system of n states and m outputs; an error unless 1 ≤ n ≤
+    /// [`MAX_STATES`] and m ≤ [`MAX_OUTPUTS`].
+    fn zeros(n: usize, m: usize) -> Result<Self> {
+        if n == 0 || n > MAX_STATES || m > MAX_OUTPUTS {
+            return Err(Error::Invalid(format!(
+                "a shaping system may have 1 to {MAX_STATES} states and at most {MAX_OUTPUTS} outputs (got {n} and {m})"
+            )));
+        }
+        Ok(Self { n, m, a: [[0.0; MAX_STATES]; MAX_STATES], b: [0.0; MAX_STATES], c: [[0.0; MAX_STATES]; MAX_OUTPUTS] })
+    }
+
     /// Controllable canonical realisation of the strictly proper `tf`.
     pub fn from_transfer_function(tf: &TransferFunction) -> Result<Self> {
         let (num, den) = (tf.num(), tf.den());
@@ -137,13 +148,7 @@ impl FixedStateSpace {
             )));
         }
         let dn = den[n];
-        let mut s = Self {
-            n,
-            m: 1,
-            a: [[0.0; MAX_STATES]; MAX_STATES],
-            b: [0.0; MAX_STATES],
-            c: [[0.0; MAX_STATES]; MAX_OUTPUTS],
-        };
+        let mut s = Self::zeros(n, 1)?;
         for i in 0..n - 1 {
             s.a[i][i + 1] = 1.0;
         }
@@ -163,18 +168,7 @@ impl FixedStateSpace {
     pub fn sharing_noise(parts: &[FixedStateSpace]) -> Result<Self> {
         let n: usize = parts.iter().map(|p| p.n).sum();
         let m: usize = parts.iter().map(|p| p.m).sum();
-        if n == 0 || n > MAX_STATES || m > MAX_OUTPUTS {
-            return Err(Error::Invalid(format!(
-                "a shaping system may have 1 to {MAX_STATES} states and at most {MAX_OUTPUTS} outputs (got {n} and {m})"
-            )));
-        }
-        let mut s = Self {
-            n,
-            m,
-            a: [[0.0; MAX_STATES]; MAX_STATES],
-            b: [0.0; MAX_STATES],
-            c: [[0.0; MAX_STATES]; MAX_OUTPUTS],
-        };
+        let mut s = Self::zeros(n, m)?;
         let (mut off, mut row) = (0, 0);
         for p in parts {
             for i in 0..p.n {
@@ -208,18 +202,16 @@ impl FixedStateSpace {
     /// outputs.
     pub fn from_dynamic(ss: &StateSpace) -> Result<Self> {
         let (n, m) = (ss.a.nrows(), ss.c.nrows());
-        if n == 0 || n > MAX_STATES || m > MAX_OUTPUTS || ss.b.len() != n || ss.c.ncols() != n {
+        if ss.a.ncols() != n || ss.b.len() != n || ss.c.ncols() != n {
             return Err(Error::Invalid(format!(
-                "a shaping system may have 1 to {MAX_STATES} states and at most {MAX_OUTPUTS} outputs (got {n} and {m})"
+                "inconsistent shaping system: A is {}×{}, b has {} rows, C has {} columns",
+                n,
+                ss.a.ncols(),
+                ss.b.len(),
+                ss.c.ncols()
             )));
         }
-        let mut s = Self {
-            n,
-            m,
-            a: [[0.0; MAX_STATES]; MAX_STATES],
-            b: [0.0; MAX_STATES],
-            c: [[0.0; MAX_STATES]; MAX_OUTPUTS],
-        };
+        let mut s = Self::zeros(n, m)?;
         for i in 0..n {
             for j in 0..n {
                 s.a[i][j] = ss.a[(i, j)];

@@ -25,6 +25,22 @@ struct Check {
 }
 
 impl Check {
+    /// The mean of one statistic over independent seeds against its exact expectation,
+    /// within 4 standard errors of the mean (`basis` describes the samples).
+    fn over_seeds(area: &'static str, what: String, samples: &[f64], expected: f64, basis: &str) -> Self {
+        let n = samples.len() as f64;
+        let m = samples.iter().sum::<f64>() / n;
+        let se = (samples.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt() / n.sqrt();
+        Check {
+            area,
+            what,
+            measured: m,
+            expected,
+            tolerance: 4.0 * se,
+            basis: format!("4 SE ({se:.4}) over {} seeds{basis}", samples.len()),
+        }
+    }
+
     fn pass(&self) -> bool {
         (self.measured - self.expected).abs() <= self.tolerance
     }
@@ -95,6 +111,11 @@ fn time_domain(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
     Ok(())
 }
 
+/// Mean square of a box component (its variance about zero: the k = 0 mode is zero).
+fn mean_square(x: &[f32]) -> f64 {
+    x.iter().map(|v| (*v as f64).powi(2)).sum::<f64>() / x.len() as f64
+}
+
 fn boxes(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
     let spec = BoxSpec {
         n: [512, 32, 32],
@@ -110,21 +131,14 @@ fn boxes(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
     let boxes: Vec<_> = (1..=seeds).map(|s| plan.realise(s)).collect();
     for (c, name) in ["u", "v", "w"].iter().enumerate() {
         let want = plan.expected_covariance(c, c, [0.0; 3]);
-        let vars: Vec<f64> = boxes
-            .iter()
-            .map(|b| b.component(c).iter().map(|x| (*x as f64).powi(2)).sum::<f64>() / b.component(c).len() as f64)
-            .collect();
-        let m = vars.iter().sum::<f64>() / seeds as f64;
-        let se =
-            (vars.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (seeds - 1) as f64).sqrt() / (seeds as f64).sqrt();
-        checks.push(Check {
-            area: "3-D box (M4)",
-            what: format!("variance of {name} vs the box's exact expectation"),
-            measured: m,
-            expected: want,
-            tolerance: 4.0 * se,
-            basis: format!("4 SE ({se:.4}) over {seeds} seeds, 512×32×32, Δ = 10 m, L = 50 m"),
-        });
+        let vars: Vec<f64> = boxes.iter().map(|b| mean_square(b.component(c))).collect();
+        checks.push(Check::over_seeds(
+            "3-D box (M4)",
+            format!("variance of {name} vs the box's exact expectation"),
+            &vars,
+            want,
+            ", 512×32×32, Δ = 10 m, L = 50 m",
+        ));
     }
     // u–w correlation of M4 at a separation (Eq. 13's correlated components)
     let r = [10.0, 0.0, 10.0];
@@ -144,16 +158,13 @@ fn boxes(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
             s / (n1 * n2 * n3) as f64
         })
         .collect();
-    let m = cov.iter().sum::<f64>() / seeds as f64;
-    let se = (cov.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (seeds - 1) as f64).sqrt() / (seeds as f64).sqrt();
-    checks.push(Check {
-        area: "3-D box (M4)",
-        what: "R_uw(10 m, 0, 10 m) vs the box's exact expectation".into(),
-        measured: m,
-        expected: want,
-        tolerance: 4.0 * se,
-        basis: format!("4 SE ({se:.4}) over {seeds} seeds"),
-    });
+    checks.push(Check::over_seeds(
+        "3-D box (M4)",
+        "R_uw(10 m, 0, 10 m) vs the box's exact expectation".into(),
+        &cov,
+        want,
+        "",
+    ));
     // spectra along x against F11 / F22 (averaged over the seeds)
     let (k, s0) = boxes[0].spectra_along_x();
     let mut s = s0;
@@ -180,22 +191,14 @@ fn boxes(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
     let dryden = BoxSpec { spectrum: squall::field3d::BoxSpectrum::Dryden, ..spec };
     let dplan = BoxPlan::new(dryden)?;
     let want = dplan.expected_covariance(0, 0, [0.0; 3]);
-    let vars: Vec<f64> = (1..=seeds)
-        .map(|sd| {
-            let b = dplan.realise(sd);
-            b.component(0).iter().map(|x| (*x as f64).powi(2)).sum::<f64>() / b.component(0).len() as f64
-        })
-        .collect();
-    let m = vars.iter().sum::<f64>() / seeds as f64;
-    let se = (vars.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (seeds - 1) as f64).sqrt() / (seeds as f64).sqrt();
-    checks.push(Check {
-        area: "3-D box (M4)",
-        what: "Dryden tensor: variance of u vs the box's exact expectation".into(),
-        measured: m,
-        expected: want,
-        tolerance: 4.0 * se,
-        basis: format!("4 SE ({se:.4}) over {seeds} seeds, 512×32×32, Δ = 10 m, L = 50 m"),
-    });
+    let vars: Vec<f64> = (1..=seeds).map(|sd| mean_square(dplan.realise(sd).component(0))).collect();
+    checks.push(Check::over_seeds(
+        "3-D box (M4)",
+        "Dryden tensor: variance of u vs the box's exact expectation".into(),
+        &vars,
+        want,
+        ", 512×32×32, Δ = 10 m, L = 50 m",
+    ));
     // a box narrow across (320 m × 160 m, L = 300 m) with the low-wavenumber correction
     // has the band-limited variance of a wide box (5120 m ≈ 17 L, same spacing), which the
     // uncorrected box misses by far (its value is reported)
