@@ -471,7 +471,7 @@ fn variances_match_expectation(plan: &BoxPlan, seeds: u64, what: &str) {
 /// so N3 = 8 is 160 m ≈ L/2 thick) get the band-limited variance of a wide box whatever
 /// their width, where the plain midpoint rule is far off (w: 2.57 σ² at N3 = 8, 1.42 at
 /// 16). The reference is the plain synthesis on a 256³ box (5120 m ≈ 17 L wide, same Δ,
-/// so the same band), 0.9191 σ²; measured with the correction: 0.9186–0.9188 for
+/// so the same band), 0.9191 σ²; measured with the correction: 0.9183–0.9188 for
 /// N3 = 8–32 (±1 % asserted). Realisations of a corrected narrow box (M4 and M3) have the
 /// corrected expectation.
 #[test]
