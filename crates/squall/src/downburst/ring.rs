@@ -16,7 +16,7 @@
 //! the velocity at d < 1e-9 R is returned as zero (documented, never NaN); with a core
 //! model the field there is evaluated 2e-9 R off the filament (finite value and gradient).
 
-use super::elliptic::{complete_ke, complete_ke_pair};
+use super::elliptic::complete_kde;
 use crate::autodiff::{Dual2, Real};
 use crate::field::{Mat3, Vec3};
 use serde::{Deserialize, Serialize};
@@ -64,13 +64,13 @@ pub(crate) fn ring_velocity<T: Real>(r: T, z: T, radius: f64, gamma: f64, core: 
     let Some(g) = Geometry::new(r, z, radius, core) else {
         return (T::cst(0.0), T::cst(0.0));
     };
-    let (k, e) = complete_ke(g.m1);
-    g.velocity(k, e, radius, gamma, core, core_radius)
+    g.velocity(complete_kde(g.m1), radius, gamma, core, core_radius)
 }
 
 /// The velocities of one ring at `(r, z[0])` and `(r, z[1])` — a ring and its ground
-/// image seen from the same point — with the two elliptic-integral evaluations run side by
-/// side ([`complete_ke_pair`]): the same values as two [`ring_velocity`] calls.
+/// image seen from the same point — with both geometries formed before either elliptic
+/// evaluation so that the processor overlaps the two: the same values as two
+/// [`ring_velocity`] calls.
 #[inline]
 pub(crate) fn ring_velocity_pair<T: Real>(
     r: T,
@@ -83,11 +83,11 @@ pub(crate) fn ring_velocity_pair<T: Real>(
     let geo = [Geometry::new(r, z[0], radius, core), Geometry::new(r, z[1], radius, core)];
     // a point on a bare filament (no geometry) takes m1 = 1 in its lane, result unused
     let m1 = [geo[0].map_or(T::cst(1.0), |g| g.m1), geo[1].map_or(T::cst(1.0), |g| g.m1)];
-    let ke = complete_ke_pair(m1);
+    let kde = [complete_kde(m1[0]), complete_kde(m1[1])];
     let zero = (T::cst(0.0), T::cst(0.0));
     [
-        geo[0].map_or(zero, |g| g.velocity(ke[0].0, ke[0].1, radius, gamma, core, core_radius)),
-        geo[1].map_or(zero, |g| g.velocity(ke[1].0, ke[1].1, radius, gamma, core, core_radius)),
+        geo[0].map_or(zero, |g| g.velocity(kde[0], radius, gamma, core, core_radius)),
+        geo[1].map_or(zero, |g| g.velocity(kde[1], radius, gamma, core, core_radius)),
     ]
 }
 
@@ -126,30 +126,34 @@ impl<T: Real> Geometry<T> {
         Some(Self { r, z, a, b, m1: b / a })
     }
 
-    /// The closed form with `K(m)`, `E(m)` at this point's `m1`, times the core factor.
+    /// The closed form with `K(m)`, `K(m) − E(m)`, `E(m)` at this point's `m1`, times the
+    /// core factor. With `R² + r² + z² = B + 2rR`, the radial bracket
+    /// `−K + (R² + r² + z²) E/B` is `2rR E/B − (K − E)`: both terms O(m) next to the axis
+    /// (their difference is O(m²)), so it loses ~1/m there instead of ~1/m² (the form in
+    /// K and E), with `K − E` from its own polynomials ([`complete_kde`]).
     #[inline]
-    fn velocity(self, k: T, e: T, radius: f64, gamma: f64, core: CoreModel, core_radius: f64) -> (T, T) {
+    fn velocity(self, (k, d, e): (T, T, T), radius: f64, gamma: f64, core: CoreModel, core_radius: f64) -> (T, T) {
         let Self { r, z, a, b, .. } = self;
         let rr = radius;
-        let sqrt_a = a.sqrt();
-        let r2 = r * r;
-        let z2 = z * z;
-        let g2pi = gamma / (2.0 * PI);
-        let uz = (k + (r2 * -1.0 - z2 + rr * rr) / b * e) / sqrt_a * g2pi;
-        let ur = if r.value() < 1e-5 * rr {
-            let s = z2 + rr * rr;
-            z * r * (0.75 * gamma * rr * rr) / (s * s * s.sqrt())
-        } else {
-            z * (-k + (r2 + z2 + rr * rr) / b * e) / (r * sqrt_a) * g2pi
-        };
+        let w = e / b;
+        let s = r * r + z * z;
         let rc2 = (core_radius * core_radius).max(f64::MIN_POSITIVE);
         // Scully's algebraic tail reaches the axis, where d = √((r−R)² + z²) has a conical
         // kink (it depends on |r|): use d_eff² = A B/(4R²), which equals d² to O(d/R) at the
         // filament and depends on r² only (smooth on the axis). The other cores are exactly 1
         // (Rankine) or 1 − e^{−1.26 d²/r_c²} (Lamb–Oseen) there.
         let q = if core == CoreModel::Scully { a * b / (4.0 * rr * rr * rc2) } else { b / rc2 };
+        // Γ/(2π√A) times the core factor, shared by both components
         let f = core.factor(q);
-        (ur * f, uz * f)
+        let scale = f * (gamma / (2.0 * PI)) / a.sqrt();
+        let uz = (k + (s * -1.0 + rr * rr) * w) * scale;
+        let ur = if r.value() < 1e-5 * rr {
+            let s = z * z + rr * rr;
+            z * r * (0.75 * gamma * rr * rr) / (s * s * s.sqrt()) * f
+        } else {
+            z * (w * (2.0 * rr) - d / r) * scale
+        };
+        (ur, uz)
     }
 }
 
