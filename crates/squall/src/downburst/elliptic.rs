@@ -96,7 +96,7 @@ static LOG_E_SLOPE: [Pair; LOG_DEGREE] = slope(&log_e_coefficients());
 
 /// `[K − E, E, d(K − E)/dm1, dE/dm1]` at `m1`.
 #[inline]
-fn de_with_derivatives(m1: f64) -> [f64; 4] {
+pub(crate) fn de_with_derivatives(m1: f64) -> [f64; 4] {
     let bits = m1.to_bits();
     let biased_exponent = (bits >> 52) as i64;
     // m1 in [2^-(o+1), 2^-o) has biased exponent 1022 − o; m1 = 1 (the axis) belongs to

@@ -17,6 +17,7 @@ pub mod elliptic;
 pub mod fit;
 pub mod grid;
 pub mod hazard;
+mod kernel;
 pub mod ring;
 pub mod table;
 
@@ -24,7 +25,6 @@ pub use analytic::{OsegueraBowles, Vicroy};
 pub use ring::CoreModel;
 pub use table::CellTable;
 
-use crate::autodiff::Dual2;
 use crate::error::{Error, Result, require_positive, require_within};
 use crate::field::{Mat3, Vec3, WindField, WindSample};
 use serde::{Deserialize, Serialize};
@@ -305,6 +305,41 @@ impl DownburstCell {
         (ur, uz)
     }
 
+    /// [`DownburstCell::cylindrical_unit`] with its partials, `(u_r, u_z)` and
+    /// `[∂u_r/∂r, ∂u_r/∂z, ∂u_z/∂r, ∂u_z/∂z]`, each ring and its image from the two-lane
+    /// kernel (the image is the ring seen from the mirrored height `−z`, with `u_z`
+    /// reversed; its z-partials pick up the −1 of the mirror).
+    fn cylindrical_partials(&self, r: f64, z: f64) -> ([f64; 2], [f64; 4]) {
+        let mut u = [0.0; 2];
+        let mut d = [0.0; 4];
+        for ring in &self.rings {
+            let h = ring.height_m;
+            let [p, i] = kernel::ring_pair(
+                r,
+                [z - h, -z - h],
+                ring.radius_m,
+                -ring.circulation_m2_s,
+                ring.core,
+                ring.core_radius_m,
+            );
+            for k in 0..2 {
+                u[k] += p.u[k];
+            }
+            for k in 0..4 {
+                d[k] += p.d[k];
+            }
+            if self.image {
+                u[0] += i.u[0];
+                u[1] -= i.u[1];
+                d[0] += i.d[0];
+                d[1] -= i.d[1];
+                d[2] -= i.d[2];
+                d[3] += i.d[3];
+            }
+        }
+        (u, d)
+    }
+
     /// Field of the rings (and image) at unit strength, relative to a centre `c`: an
     /// untilted cell is axisymmetric about one vertical axis, so its rings and images are
     /// summed in (r, z) with dual numbers and transformed to Cartesian once; a tilted cell
@@ -313,14 +348,8 @@ impl DownburstCell {
         if !self.is_tilted() {
             let local = Vec3::new(p.x - c[0], p.y - c[1], -p.z);
             let r = (local.x * local.x + local.y * local.y).sqrt();
-            let (ur, uz) = self.cylindrical_unit(Dual2::var0(r), Dual2::var1(local.z));
-            let (v, mut g) = ring::cylindrical_to_cartesian(
-                local,
-                r,
-                self.axis_length_m,
-                [ur.v, uz.v],
-                [ur.d[0], ur.d[1], uz.d[0], uz.d[1]],
-            );
+            let (u, d) = self.cylindrical_partials(r, local.z);
+            let (v, mut g) = ring::cylindrical_to_cartesian(local, r, self.axis_length_m, u, d);
             // z up → NED: M v and M g M with M = diag(1, 1, −1)
             for k in 0..2 {
                 g[(2, k)] = -g[(2, k)];

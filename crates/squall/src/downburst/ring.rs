@@ -55,6 +55,27 @@ impl CoreModel {
             CoreModel::Scully => q / (q + 1.0),
         }
     }
+
+    /// The factor `f_c(q)` and its slope `df_c/dq` in `f64` (the same expressions as
+    /// [`CoreModel::factor`], for the written-out partials of `kernel`).
+    #[inline]
+    pub(crate) fn factor_and_slope(self, q: f64) -> (f64, f64) {
+        match self {
+            CoreModel::None => (1.0, 0.0),
+            CoreModel::Rankine => {
+                if q >= 1.0 {
+                    (1.0, 0.0)
+                } else {
+                    (q, 1.0)
+                }
+            }
+            CoreModel::LambOseen => {
+                let em1 = (q * -1.25643).exp_m1();
+                (-em1, 1.25643 * (em1 + 1.0))
+            }
+            CoreModel::Scully => (q / (q + 1.0), 1.0 / ((q + 1.0) * (q + 1.0))),
+        }
+    }
 }
 
 /// Velocity `(u_r, u_z)` (m/s) of a ring of radius `radius` and circulation `gamma`
