@@ -105,21 +105,8 @@ pub(crate) fn ring_pair(
     }
     let rp = rl + L2::splat(rr);
     let a = rp * rp + zeta * zeta;
-    let ia = a.recip();
-    let ib = b.recip();
-    let m1 = b * ia;
-    // ∂m1/∂r = (∂B/∂r − m1 ∂A/∂r)/A, ∂m1/∂z = 2z(1 − m1)/A
-    let m1_r = (rm - m1 * rp) * ia * 2.0;
-    let m1_z = zeta * (L2::splat(1.0) - m1) * ia * 2.0;
-    // K − E, E and their m1-derivatives, lane by lane (table look-ups)
-    let kde = [de_with_derivatives(m1.0[0]), de_with_derivatives(m1.0[1])];
-    let dl = L2([kde[0][0], kde[1][0]]);
-    let el = L2([kde[0][1], kde[1][1]]);
-    let ddl = L2([kde[0][2], kde[1][2]]);
-    let del = L2([kde[0][3], kde[1][3]]);
-    let kl = dl + el;
-    let dkl = ddl + del;
-    // the core factor f(q) and its partials
+    // the core factor f(q) and its partials (first: its transcendental call then has
+    // few live values to save around it)
     let rc2 = (core_radius * core_radius).max(f64::MIN_POSITIVE);
     let (q, q_r, q_z) = if core == CoreModel::Scully {
         // d_eff² = A B/(4R²) (see `Geometry::velocity`)
@@ -136,6 +123,20 @@ pub(crate) fn ring_pair(
     // partials, whatever q's are (with no core, q is infinite: 1/r_c² with r_c = 0)
     let flat = |l: usize, x: L2| if fq.0[l] == 0.0 { 0.0 } else { fq.0[l] * x.0[l] };
     let (f_r, f_z) = (L2([flat(0, q_r), flat(1, q_r)]), L2([flat(0, q_z), flat(1, q_z)]));
+    let ia = a.recip();
+    let ib = b.recip();
+    let m1 = b * ia;
+    // ∂m1/∂r = (∂B/∂r − m1 ∂A/∂r)/A, ∂m1/∂z = 2z(1 − m1)/A
+    let m1_r = (rm - m1 * rp) * ia * 2.0;
+    let m1_z = zeta * (L2::splat(1.0) - m1) * ia * 2.0;
+    // K − E, E and their m1-derivatives, lane by lane (table look-ups)
+    let kde = [de_with_derivatives(m1.0[0]), de_with_derivatives(m1.0[1])];
+    let dl = L2([kde[0][0], kde[1][0]]);
+    let el = L2([kde[0][1], kde[1][1]]);
+    let ddl = L2([kde[0][2], kde[1][2]]);
+    let del = L2([kde[0][3], kde[1][3]]);
+    let kl = dl + el;
+    let dkl = ddl + del;
     // Γ/(2π√A) f and its partials, d(1/√A) = −(1/√A) (∂A/2)/A
     let g = gamma * (0.5 * FRAC_1_PI);
     let isa = a.sqrt() * ia;

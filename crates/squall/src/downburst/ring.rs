@@ -37,6 +37,9 @@ pub enum CoreModel {
     Scully,
 }
 
+/// `q = d²/r_c²` beyond which the Lamb–Oseen factor is exactly 1 in `f64` (d = 6 r_c).
+const LAMB_OSEEN_FLAT: f64 = 36.0;
+
 impl CoreModel {
     /// The factor `f_c` for `d² / r_c²`.
     #[inline]
@@ -51,6 +54,7 @@ impl CoreModel {
                 }
             }
             // −expm1 keeps the factor accurate for tiny q (on the filament)
+            CoreModel::LambOseen if q.value() >= LAMB_OSEEN_FLAT => T::cst(1.0),
             CoreModel::LambOseen => -(q * -1.25643).exp_m1(),
             CoreModel::Scully => q / (q + 1.0),
         }
@@ -69,6 +73,9 @@ impl CoreModel {
                     (q, 1.0)
                 }
             }
+            // beyond d = 6 r_c, e^{−1.25643 q} < 2.3e-20: the factor is 1.0 to the last bit
+            // and its slope changes the gradient by < 1e-17 relative (2q · 1.26 e^{−1.26 q})
+            CoreModel::LambOseen if q >= LAMB_OSEEN_FLAT => (1.0, 0.0),
             CoreModel::LambOseen => {
                 let em1 = (q * -1.25643).exp_m1();
                 (-em1, 1.25643 * (em1 + 1.0))
