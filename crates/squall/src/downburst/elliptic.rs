@@ -11,7 +11,10 @@
 //!   intervals laid out in `m1` so that every interval's half-width is at most 1/33 of its
 //!   distance from the singularity at `m1 = 0`: degree 11 then leaves a truncation below
 //!   `33⁻¹¹ ≈ 5e-17` relative in the derivatives (less in the values), and the interval and
-//!   its centre come from the exponent and top four mantissa bits of `m1`. The derivatives are the derivatives of the same polynomials.
+//!   its centre come from the exponent and top four mantissa bits of `m1`. The derivatives
+//!   are those of the same polynomials. The polynomials are for `D = K − E` and `E` (K is
+//!   their sum): D has its own coefficients so that it stays accurate relative to its size
+//!   as m → 0 ([`complete_kde`]).
 //! - `m1 < 1/32`: the logarithmic expansions about the filament, DLMF 19.12.1 and 19.12.2,
 //!   `K = Σ ((½)_n/n!)² m1ⁿ (L + d_n)`, `E = 1 + ½ Σ (½)_n (3/2)_n/((2)_n n!) m1ⁿ⁺¹
 //!   (L + d_n − 1/((2n+1)(2n+2)))`, `L = −½ ln m1`, `d_n = ψ(1+n) − ψ(½+n)`
@@ -23,7 +26,8 @@
 //! forms of dK/dm and dE/dm (DLMF 19.4.1; `m > 1/2`), and the higher Taylor coefficients from
 //! the hypergeometric differential equations the two integrals satisfy (DLMF 15.10.1 with
 //! `a = b = ½, c = 1` for K and `a = −½, b = ½, c = 1` for E). The tests check the result
-//! against an AGM evaluated at run time and against published values.
+//! against 40-digit references (mpmath), published values and an AGM evaluated at run time
+//! over every interval.
 
 use crate::autodiff::Real;
 use std::f64::consts::{LN_2, PI};
@@ -44,13 +48,6 @@ pub fn complete_ke<T: Real>(m1: T) -> (T, T) {
 pub fn complete_kde<T: Real>(m1: T) -> (T, T, T) {
     let [d, e, dd, de] = de_with_derivatives(m1.value());
     (m1.chain(d + e, dd + de), m1.chain(d, dd), m1.chain(e, de))
-}
-
-/// [`complete_ke`] for two parameters (a ring and its ground image seen from the same
-/// point): two independent evaluations, which the processor overlaps.
-#[inline]
-pub fn complete_ke_pair<T: Real>(m1: [T; 2]) -> [(T, T); 2] {
-    [complete_ke(m1[0]), complete_ke(m1[1])]
 }
 
 /// `(K(m), E(m))` for `m = 1 − m1`, `0 < m1 ≤ 1`, in `f64`.
@@ -537,15 +534,6 @@ mod tests {
                     assert!((a.d[0] - b.d[0]).abs() <= 1e-12 * a.d[0].abs(), "derivative jump at {end}");
                 }
             }
-        }
-    }
-
-    /// The pair gives what two single calls give, bit for bit.
-    #[test]
-    fn pair_equals_singles() {
-        for (p, q) in [(0.0556, 0.136), (1e-18, 0.999), (1.0, 1e-6), (0.3, 0.3)] {
-            let pair = complete_ke_pair([Dual2::var0(p), Dual2::var1(q)]);
-            assert_eq!(pair, [complete_ke(Dual2::var0(p)), complete_ke(Dual2::var1(q))]);
         }
     }
 }

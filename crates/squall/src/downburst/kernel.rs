@@ -6,9 +6,9 @@
 //! series) — that generic version, evaluated with dual numbers, is the reference the tests
 //! hold this one to (`kernel_equals_dual_numbers`). A ring and its image differ only in the
 //! axial coordinate, so every operation pairs up: one `divpd` gives `1/A` for both, one
-//! `sqrtpd` gives `√A`. With dual numbers a sample of a ring and its image executed ~1.5×
-//! the instructions (callgrind: 1474 against 1000 per sample; a scalar value and a two-lane
-//! derivative per operation, each with its own broadcasts).
+//! `sqrtpd` gives `√A`. With dual numbers a sample of a ring and its image executed 1.23×
+//! the instructions (callgrind: 1235 against 1003 per sample; a scalar value and a two-lane
+//! derivative per operation, each with its own broadcasts) and took 98–99 ns against 92–96.
 
 use super::elliptic::de_with_derivatives;
 use super::ring::CoreModel;
