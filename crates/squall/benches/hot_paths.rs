@@ -75,6 +75,8 @@ fn downburst(c: &mut Criterion) {
             .unwrap();
     let mut g = c.benchmark_group("downburst sample with gradient");
     g.bench_function("exact single ring + image", |b| b.iter(|| black_box(single.sample(black_box(p), 0.0))));
+    let tilted = single.clone().tilted(squall::downburst::Tilt { angle_rad: 0.2, azimuth_rad: 0.5 }).unwrap();
+    g.bench_function("exact single ring + image, tilted", |b| b.iter(|| black_box(tilted.sample(black_box(p), 0.0))));
     let free = single.clone().without_image();
     g.bench_function("exact single ring, no image", |b| b.iter(|| black_box(free.sample(black_box(p), 0.0))));
     g.bench_function("exact triple ring + images", |b| b.iter(|| black_box(triple.sample(black_box(p), 0.0))));

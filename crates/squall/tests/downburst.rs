@@ -322,6 +322,49 @@ fn moving_and_growing_cells() {
     assert_eq!(growing.sample(p, 1e4).wind_ned_m_s, Vec3::zeros());
 }
 
+/// A tilted cell is the untilted ring turned: with Q the tilt's rotation (rows e₁, e₂ and
+/// the axis â, as `DownburstCell::tilted` builds them) and D = diag(1, 1, −1) the untilted
+/// ring frame, W_tilted(p) = Qᵀ D W(c + D Q (p − c)) and ∇W_tilted = Qᵀ D ∇W D Q; and its
+/// ground image is the mirror of the image-free field, W(p) + M W(M p), M = D.
+#[test]
+fn tilted_cell_is_the_rotated_ring() {
+    use rand::RngExt;
+    let (angle, azimuth) = (0.3f64, 0.7f64);
+    let (sa, ca) = angle.sin_cos();
+    let (sb, cb) = azimuth.sin_cos();
+    let axis = Vec3::new(sa * cb, sa * sb, -ca);
+    let e1 = Vec3::new(ca * cb, ca * sb, sa);
+    let e2 = e1.cross(&axis);
+    let q = Mat3::from_rows(&[e1.transpose(), e2.transpose(), axis.transpose()]);
+    let d = Mat3::from_diagonal(&Vec3::new(1.0, 1.0, -1.0));
+    let base = single(1000.0, 500.0, 28_000.0, CoreModel::LambOseen, 80.0);
+    let flat = base.clone().without_image();
+    let tilted_free = flat.clone().tilted(Tilt { angle_rad: angle, azimuth_rad: azimuth }).unwrap();
+    let tilted = base.tilted(Tilt { angle_rad: angle, azimuth_rad: azimuth }).unwrap();
+    let c = Vec3::new(0.0, 0.0, -500.0);
+    let mut rng = squall::rng::stream(3, "test/downburst-tilt");
+    let scale = 28_000.0 / 1000.0;
+    for _ in 0..500 {
+        let p = Vec3::new(
+            (rng.random::<f64>() - 0.5) * 5000.0,
+            (rng.random::<f64>() - 0.5) * 5000.0,
+            -rng.random::<f64>() * 1500.0,
+        );
+        let u = flat.sample(c + d * q * (p - c), 0.0);
+        let t = tilted_free.sample(p, 0.0);
+        let (v, g) = (q.transpose() * d * u.wind_ned_m_s, q.transpose() * d * u.gradient_ned_per_s * d * q);
+        assert!((t.wind_ned_m_s - v).norm() < 1e-12 * scale, "{p:?}: {} vs {v}", t.wind_ned_m_s);
+        assert!((t.gradient_ned_per_s - g).abs().max() < 1e-12 * scale / 1000.0, "gradient at {p:?}");
+        let m = tilted_free.sample(d * p, 0.0);
+        let w = tilted.sample(p, 0.0);
+        assert!((w.wind_ned_m_s - (t.wind_ned_m_s + d * m.wind_ned_m_s)).norm() < 1e-12 * scale);
+        assert!(
+            (w.gradient_ned_per_s - (t.gradient_ned_per_s + d * m.gradient_ned_per_s * d)).abs().max()
+                < 1e-12 * scale / 1000.0
+        );
+    }
+}
+
 #[test]
 fn bad_parameters_are_errors() {
     assert!(VortexRing::new(-1.0, 500.0, 1e4, CoreModel::Rankine, 50.0).is_err());

@@ -71,11 +71,12 @@ pub(crate) struct Partials {
     pub d: [f64; 4],
 }
 
-/// A ring of radius `radius` and circulation `gamma` (spec sign) seen from `(r, z[0])` and
-/// `(r, z[1])`: the values and partials of [`super::ring::ring_velocity`] at both points.
+/// A ring of radius `radius` and circulation `gamma` (spec sign) seen from `(r[0], z[0])`
+/// and `(r[1], z[1])`: the values and partials of [`super::ring::ring_velocity`] at both
+/// points (an untilted cell's ring and image share r; a tilted cell's do not).
 #[inline]
 pub(crate) fn ring_pair(
-    r: f64,
+    r: [f64; 2],
     z: [f64; 2],
     radius: f64,
     gamma: f64,
@@ -87,7 +88,7 @@ pub(crate) fn ring_pair(
     let zeta = L2(z);
     // the filament: a bare one (no core) gives zero, a cored one is stepped 2e-9 R outward
     // (as `Geometry::new`)
-    let mut rl = L2::splat(r);
+    let mut rl = L2(r);
     let mut rm = rl - L2::splat(rr);
     let mut b = rm * rm + zeta * zeta;
     let mut bare = [false; 2];
@@ -97,7 +98,7 @@ pub(crate) fn ring_pair(
                 bare[l] = true;
                 b.0[l] = 1.0; // any finite value; the lane's result is replaced by zero
             } else {
-                rl.0[l] = r + 2.0 * eps;
+                rl.0[l] = r[l] + 2.0 * eps;
                 rm.0[l] = rl.0[l] - rr;
                 b.0[l] = rm.0[l] * rm.0[l] + z[l] * z[l];
             }
@@ -156,26 +157,29 @@ pub(crate) fn ring_pair(
     let uz = p * scale;
     let uz_r = p_r * scale + p * scale_r;
     let uz_z = p_z * scale + p * scale_z;
-    // u_r = z [2R E/B − (K − E)/r] Γ f/(2π√A); next to the axis the series
-    // (3/4) Γ R² z r f/(R² + z²)^{5/2}
-    let (ur, ur_r, ur_z) = if r < 1e-5 * rr {
+    // u_r = z [2R E/B − (K − E)/r] Γ f/(2π√A); next to the axis (r < 1e-5 R, the test on
+    // the point's own r as in `Geometry::velocity`) the series (3/4) Γ R² z r f/(R² + z²)^{5/2}
+    let near_axis = [r[0] < 1e-5 * rr, r[1] < 1e-5 * rr];
+    let ir = rl.recip();
+    let bracket = w * (2.0 * rr) - dl * ir;
+    let bracket_r = w_r * (2.0 * rr) - ddl * m1_r * ir + dl * ir * ir;
+    let bracket_z = w_z * (2.0 * rr) - ddl * m1_z * ir;
+    let mut ur = zeta * bracket * scale;
+    let mut ur_r = zeta * (bracket_r * scale + bracket * scale_r);
+    let mut ur_z = bracket * scale + zeta * (bracket_z * scale + bracket * scale_z);
+    if near_axis[0] || near_axis[1] {
         let s = zeta * zeta + L2::splat(rr * rr);
         let inv = (s * s * s.sqrt()).recip();
         let cst = 0.75 * gamma * rr * rr;
-        let ur = zeta * rl * inv * f * cst;
-        let ur_r = zeta * inv * (f + rl * f_r) * cst;
-        let ur_z = rl * inv * ((L2::splat(1.0) - zeta * zeta * s.recip() * 5.0) * f + zeta * f_z) * cst;
-        (ur, ur_r, ur_z)
-    } else {
-        let ir = rl.recip();
-        let bracket = w * (2.0 * rr) - dl * ir;
-        let bracket_r = w_r * (2.0 * rr) - ddl * m1_r * ir + dl * ir * ir;
-        let bracket_z = w_z * (2.0 * rr) - ddl * m1_z * ir;
-        let ur = zeta * bracket * scale;
-        let ur_r = zeta * (bracket_r * scale + bracket * scale_r);
-        let ur_z = bracket * scale + zeta * (bracket_z * scale + bracket * scale_z);
-        (ur, ur_r, ur_z)
-    };
+        let series = zeta * rl * inv * f * cst;
+        let series_r = zeta * inv * (f + rl * f_r) * cst;
+        let series_z = rl * inv * ((L2::splat(1.0) - zeta * zeta * s.recip() * 5.0) * f + zeta * f_z) * cst;
+        for l in 0..2 {
+            if near_axis[l] {
+                (ur.0[l], ur_r.0[l], ur_z.0[l]) = (series.0[l], series_r.0[l], series_z.0[l]);
+            }
+        }
+    }
     std::array::from_fn(|l| {
         if bare[l] {
             Partials { u: [0.0; 2], d: [0.0; 4] }
@@ -222,10 +226,14 @@ mod tests {
             points.push((rng.random::<f64>() * 3.0 * radius, (rng.random::<f64>() - 0.5) * 4.0 * radius));
         }
         for core in [CoreModel::None, CoreModel::Rankine, CoreModel::LambOseen, CoreModel::Scully] {
-            for &(r, z) in &points {
+            for (n, &(r, z)) in points.iter().enumerate() {
+                // the second lane at the image height, with the same r (an untilted cell)
+                // or, every other point, another one (a tilted cell)
                 let zz = [z, -z - 700.0];
-                let got = ring_pair(r, zz, radius, gamma, core, 60.0);
+                let rs = [r, if n % 2 == 0 { r } else { 0.61 * r + 37.0 }];
+                let got = ring_pair(rs, zz, radius, gamma, core, 60.0);
                 for l in 0..2 {
+                    let r = rs[l];
                     let (ur, uz) = ring_velocity(Dual2::var0(r), Dual2::var1(zz[l]), radius, gamma, core, 60.0);
                     let want = [ur.v, uz.v, ur.d[0], ur.d[1], uz.d[0], uz.d[1]];
                     let have = [got[l].u[0], got[l].u[1], got[l].d[0], got[l].d[1], got[l].d[2], got[l].d[3]];

@@ -315,7 +315,7 @@ impl DownburstCell {
         for ring in &self.rings {
             let h = ring.height_m;
             let [p, i] = kernel::ring_pair(
-                r,
+                [r; 2],
                 [z - h, -z - h],
                 ring.radius_m,
                 -ring.circulation_m2_s,
@@ -369,33 +369,42 @@ impl DownburstCell {
             }
             (Vec3::new(v.x, v.y, -v.z), g)
         };
-        let untilted = !self.is_tilted();
-        for r in &self.rings {
-            let centre = Vec3::new(c[0], c[1], -r.height_m);
-            let mut add = |pp: Vec3, image: bool| {
-                // local ring frame (z up the axis); untilted: local = D (p − c), D = diag(1, 1, −1)
-                let (vn, gn) = if untilted {
-                    let d = pp - centre;
-                    let (vl, gl) = ring::ring_local(
-                        Vec3::new(d.x, d.y, -d.z),
-                        r.radius_m,
-                        -r.circulation_m2_s,
-                        r.core,
-                        r.core_radius_m,
-                    );
-                    mirror(vl, gl)
-                } else {
-                    let local = self.q * (pp - centre);
-                    let (vl, gl) = ring::ring_local(local, r.radius_m, -r.circulation_m2_s, r.core, r.core_radius_m);
-                    (self.q.transpose() * vl, self.q.transpose() * gl * self.q)
-                };
-                let (vn, gn) = if image { mirror(vn, gn) } else { (vn, gn) };
+        // each ring in its own frame (z up its axis), at the point and at the point's mirror
+        // image below ground, in the two lanes of the kernel
+        let [e1, e2, axis] = [0, 1, 2].map(|i| self.q.row(i).transpose());
+        let mirrored = Vec3::new(p.x, p.y, -p.z);
+        for ring in &self.rings {
+            let centre = Vec3::new(c[0], c[1], -ring.height_m);
+            let local = [self.q * (p - centre), self.q * (mirrored - centre)];
+            let r = local.map(|l| (l.x * l.x + l.y * l.y).sqrt());
+            let pair = kernel::ring_pair(
+                r,
+                [local[0].z, local[1].z],
+                ring.radius_m,
+                -ring.circulation_m2_s,
+                ring.core,
+                ring.core_radius_m,
+            );
+            for k in 0..if self.image { 2 } else { 1 } {
+                // straight to F_E: with the radial and azimuthal unit vectors ĉ, ŝ and the
+                // axis â of the ring frame expressed in F_E (Qᵀ times the frame's own),
+                // v = u_r ĉ + u_z â and ∇v = ∂u_r/∂r ĉĉᵀ + (u_r/r) ŝŝᵀ + ∂u_r/∂z ĉâᵀ
+                // + ∂u_z/∂r âĉᵀ + ∂u_z/∂z ââᵀ (the Qᵀ G Q of the ring-frame Cartesian
+                // gradient, written as outer products)
+                let (l, rk, [ur, uz], [ur_r, ur_z, uz_r, uz_z]) = (local[k], r[k], pair[k].u, pair[k].d);
+                let on_axis = rk <= 1e-12 * ring.radius_m;
+                let (c, s) = if on_axis { (1.0, 0.0) } else { (l.x / rk, l.y / rk) };
+                // on the axis u_r/r → ∂u_r/∂r and ∂u_r/∂z = ∂u_z/∂r = 0 (u_r is odd in r)
+                let (ur_over_r, ur_z, uz_r) = if on_axis { (ur_r, 0.0, 0.0) } else { (ur / rk, ur_z, uz_r) };
+                let cw = e1 * c + e2 * s;
+                let sw = e2 * c - e1 * s;
+                let vn = cw * ur + axis * uz;
+                let gn = cw * (cw.transpose() * ur_r + axis.transpose() * ur_z)
+                    + sw * (sw.transpose() * ur_over_r)
+                    + axis * (cw.transpose() * uz_r + axis.transpose() * uz_z);
+                let (vn, gn) = if k == 1 { mirror(vn, gn) } else { (vn, gn) };
                 v += vn;
                 g += gn;
-            };
-            add(p, false);
-            if self.image {
-                add(Vec3::new(p.x, p.y, -p.z), true);
             }
         }
         (v, g)

@@ -185,13 +185,6 @@ impl<T: Real> Geometry<T> {
     }
 }
 
-/// Velocity and gradient in the ring's local Cartesian frame (x, y in the ring plane, z up
-/// the axis) at the local point `p`: returns `(v, ∂v_i/∂x_j)`.
-#[inline]
-pub(crate) fn ring_local(p: Vec3, radius: f64, gamma: f64, core: CoreModel, core_radius: f64) -> (Vec3, Mat3) {
-    axisymmetric_local(p, radius, |r, z| ring_velocity(r, z, radius, gamma, core, core_radius))
-}
-
 /// Cartesian velocity and gradient of an axisymmetric swirl-free field given as
 /// `(u_r, u_z)(r, z)` evaluated with duals seeded on (r, z); `length` sets the scale
 /// below which a point counts as on the axis (where `u_r/r → ∂u_r/∂r`).
