@@ -73,8 +73,11 @@ pub(crate) struct Partials {
 
 /// A ring of radius `radius` and circulation `gamma` (spec sign) seen from `(r[0], z[0])`
 /// and `(r[1], z[1])`: the values and partials of [`super::ring::ring_velocity`] at both
-/// points (an untilted cell's ring and image share r; a tilted cell's do not).
-#[inline]
+/// points (an untilted cell's ring and image share r; a tilted cell's do not). Inlined into
+/// the untilted cell's loop over its rings (the triple ring measured 14 % slower when a
+/// second call site stopped LLVM from inlining it); tilted cells call it through
+/// [`ring_pair_outlined`].
+#[inline(always)]
 pub(crate) fn ring_pair(
     r: [f64; 2],
     z: [f64; 2],
@@ -160,26 +163,29 @@ pub(crate) fn ring_pair(
     // u_r = z [2R E/B − (K − E)/r] Γ f/(2π√A); next to the axis (r < 1e-5 R, the test on
     // the point's own r as in `Geometry::velocity`) the series (3/4) Γ R² z r f/(R² + z²)^{5/2}
     let near_axis = [r[0] < 1e-5 * rr, r[1] < 1e-5 * rr];
-    let ir = rl.recip();
-    let bracket = w * (2.0 * rr) - dl * ir;
-    let bracket_r = w_r * (2.0 * rr) - ddl * m1_r * ir + dl * ir * ir;
-    let bracket_z = w_z * (2.0 * rr) - ddl * m1_z * ir;
-    let mut ur = zeta * bracket * scale;
-    let mut ur_r = zeta * (bracket_r * scale + bracket * scale_r);
-    let mut ur_z = bracket * scale + zeta * (bracket_z * scale + bracket * scale_z);
-    if near_axis[0] || near_axis[1] {
+    let closed = || {
+        let ir = rl.recip();
+        let bracket = w * (2.0 * rr) - dl * ir;
+        let bracket_r = w_r * (2.0 * rr) - ddl * m1_r * ir + dl * ir * ir;
+        let bracket_z = w_z * (2.0 * rr) - ddl * m1_z * ir;
+        let ur = zeta * bracket * scale;
+        let ur_r = zeta * (bracket_r * scale + bracket * scale_r);
+        let ur_z = bracket * scale + zeta * (bracket_z * scale + bracket * scale_z);
+        (ur, ur_r, ur_z)
+    };
+    let (ur, ur_r, ur_z) = if !(near_axis[0] || near_axis[1]) {
+        closed()
+    } else {
         let s = zeta * zeta + L2::splat(rr * rr);
         let inv = (s * s * s.sqrt()).recip();
         let cst = 0.75 * gamma * rr * rr;
         let series = zeta * rl * inv * f * cst;
         let series_r = zeta * inv * (f + rl * f_r) * cst;
         let series_z = rl * inv * ((L2::splat(1.0) - zeta * zeta * s.recip() * 5.0) * f + zeta * f_z) * cst;
-        for l in 0..2 {
-            if near_axis[l] {
-                (ur.0[l], ur_r.0[l], ur_z.0[l]) = (series.0[l], series_r.0[l], series_z.0[l]);
-            }
-        }
-    }
+        let (c, c_r, c_z) = closed();
+        let pick = |a: L2, b: L2| L2([0, 1].map(|l| if near_axis[l] { a.0[l] } else { b.0[l] }));
+        (pick(series, c), pick(series_r, c_r), pick(series_z, c_z))
+    };
     std::array::from_fn(|l| {
         if bare[l] {
             Partials { u: [0.0; 2], d: [0.0; 4] }
@@ -187,6 +193,20 @@ pub(crate) fn ring_pair(
             Partials { u: [ur.0[l], uz.0[l]], d: [ur_r.0[l], ur_z.0[l], uz_r.0[l], uz_z.0[l]] }
         }
     })
+}
+
+/// [`ring_pair`] behind a call, for tilted cells (inlining it there as well measured no
+/// faster and made the untilted path slower).
+#[inline(never)]
+pub(crate) fn ring_pair_outlined(
+    r: [f64; 2],
+    z: [f64; 2],
+    radius: f64,
+    gamma: f64,
+    core: CoreModel,
+    core_radius: f64,
+) -> [Partials; 2] {
+    ring_pair(r, z, radius, gamma, core, core_radius)
 }
 
 #[cfg(test)]

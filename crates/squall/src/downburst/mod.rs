@@ -377,7 +377,7 @@ impl DownburstCell {
             let centre = Vec3::new(c[0], c[1], -ring.height_m);
             let local = [self.q * (p - centre), self.q * (mirrored - centre)];
             let r = local.map(|l| (l.x * l.x + l.y * l.y).sqrt());
-            let pair = kernel::ring_pair(
+            let pair = kernel::ring_pair_outlined(
                 r,
                 [local[0].z, local[1].z],
                 ring.radius_m,
