@@ -75,6 +75,12 @@ fn downburst(c: &mut Criterion) {
             .unwrap();
     let mut g = c.benchmark_group("downburst sample with gradient");
     g.bench_function("exact single ring + image", |b| b.iter(|| black_box(single.sample(black_box(p), 0.0))));
+    // 60 m from the filament of a 100 m Lamb–Oseen core: the ring's lane takes the
+    // logarithmic expansions (m1 < 1/32) and the core's expm1, the costliest regime
+    let near_core = Vec3::new(1040.0, 0.0, -545.0);
+    g.bench_function("exact single ring + image, near the core", |b| {
+        b.iter(|| black_box(single.sample(black_box(near_core), 0.0)))
+    });
     let tilted = single.clone().tilted(squall::downburst::Tilt { angle_rad: 0.2, azimuth_rad: 0.5 }).unwrap();
     g.bench_function("exact single ring + image, tilted", |b| b.iter(|| black_box(tilted.sample(black_box(p), 0.0))));
     let free = single.clone().without_image();

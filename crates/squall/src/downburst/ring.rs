@@ -76,6 +76,12 @@ impl CoreModel {
             // beyond d = 6 r_c, e^{−1.25643 q} < 2.3e-20: the factor is 1.0 to the last bit
             // and its slope changes the gradient by < 1e-17 relative (2q · 1.26 e^{−1.26 q})
             CoreModel::LambOseen if q >= LAMB_OSEEN_FLAT => (1.0, 0.0),
+            // beyond d ≈ 0.63 r_c, 1 − e^{−x} loses at most ε e^{−x}/(1 − e^{−x}) < 1.6 ε to
+            // the subtraction, and `exp` costs less than `expm1`
+            CoreModel::LambOseen if q >= 0.4 => {
+                let e = (q * -1.25643).exp();
+                (1.0 - e, 1.25643 * e)
+            }
             CoreModel::LambOseen => {
                 let em1 = (q * -1.25643).exp_m1();
                 (-em1, 1.25643 * (em1 + 1.0))
