@@ -342,8 +342,9 @@ impl DownburstCell {
 
     /// Field of the rings (and image) at unit strength, relative to a centre `c`: an
     /// untilted cell is axisymmetric about one vertical axis, so its rings and images are
-    /// summed in (r, z) with dual numbers and transformed to Cartesian once; a tilted cell
-    /// transforms each ring from its own frame.
+    /// summed in (r, z) (each ring with its image in the two lanes of `kernel`) and
+    /// transformed to Cartesian once; a tilted cell evaluates each ring and its image in the
+    /// ring's own frame, where the two have different radii, and assembles them in F_E.
     fn unit_field(&self, p: Vec3, c: [f64; 2]) -> (Vec3, Mat3) {
         if !self.is_tilted() {
             let local = Vec3::new(p.x - c[0], p.y - c[1], -p.z);
@@ -393,11 +394,11 @@ impl DownburstCell {
                 // gradient, written as outer products)
                 let (l, rk, [ur, uz], [ur_r, ur_z, uz_r, uz_z]) = (local[k], r[k], pair[k].u, pair[k].d);
                 let on_axis = rk <= 1e-12 * ring.radius_m;
-                let (c, s) = if on_axis { (1.0, 0.0) } else { (l.x / rk, l.y / rk) };
+                let (cos, sin) = if on_axis { (1.0, 0.0) } else { (l.x / rk, l.y / rk) };
                 // on the axis u_r/r → ∂u_r/∂r and ∂u_r/∂z = ∂u_z/∂r = 0 (u_r is odd in r)
                 let (ur_over_r, ur_z, uz_r) = if on_axis { (ur_r, 0.0, 0.0) } else { (ur / rk, ur_z, uz_r) };
-                let cw = e1 * c + e2 * s;
-                let sw = e2 * c - e1 * s;
+                let cw = e1 * cos + e2 * sin;
+                let sw = e2 * cos - e1 * sin;
                 let vn = cw * ur + axis * uz;
                 let gn = cw * (cw.transpose() * ur_r + axis.transpose() * ur_z)
                     + sw * (sw.transpose() * ur_over_r)
