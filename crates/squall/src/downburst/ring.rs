@@ -60,8 +60,10 @@ impl CoreModel {
         }
     }
 
-    /// The factor `f_c(q)` and its slope `df_c/dq` in `f64` (the same expressions as
-    /// [`CoreModel::factor`], for the written-out partials of `kernel`).
+    /// The factor `f_c(q)` and its slope `df_c/dq` in `f64`, for the written-out partials
+    /// of `kernel`: the expressions of [`CoreModel::factor`], except that Lamb–Oseen takes
+    /// `1 − e^{−x}` from `exp` where that loses < 1.6 ε (q ≥ 0.4), cheaper than `expm1`;
+    /// the generic version, the tests' reference, keeps `expm1`.
     #[inline]
     pub(crate) fn factor_and_slope(self, q: f64) -> (f64, f64) {
         match self {
