@@ -90,7 +90,7 @@ fn run_allocations(with_m1: bool, seconds: f64) -> u64 {
         box_points: [16, 4, 4],
         box_spacing_m: [10.0; 3],
         box_spectrum: Default::default(),
-        box_low_wavenumber_correction: false,
+        box_low_wavenumber_correction: squall::field3d::LowWavenumberCorrection::Off,
         box_interpolation: Default::default(),
     });
     sc.sim.max_time_s = seconds;
@@ -186,7 +186,7 @@ fn box_sampling_does_not_allocate() {
         length_scale_m: 50.0,
         components: BoxComponents::Correlated,
         spectrum: BoxSpectrum::VonKarman,
-        low_wavenumber_correction: false,
+        low_wavenumber_correction: squall::field3d::LowWavenumberCorrection::Off,
     };
     let b = std::sync::Arc::new(BoxPlan::new(spec).unwrap().realise(1));
     for interpolation in [BoxInterpolation::Trilinear, BoxInterpolation::Tricubic] {

@@ -397,6 +397,18 @@ pub enum BoxComponentsArg {
     Uncorrelated,
 }
 
+/// When the box averages the tensor over the wavenumber cells near the origin.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LowWavenumberCorrectionArg {
+    /// Wherever it changes a component's variance by more than 1 % of σ² (boxes narrow
+    /// across, width of the order of L).
+    Auto,
+    /// Always.
+    On,
+    /// Never (the plain midpoint rule).
+    Off,
+}
+
 /// Box file format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum BoxFormatArg {
@@ -429,9 +441,10 @@ pub struct BoxArgs {
     #[arg(long, value_enum, default_value_t = BoxSpectrumArg::VonKarman)]
     pub spectrum: BoxSpectrumArg,
     /// Average the tensor over each wavenumber cell near the origin (for boxes narrow
-    /// across, width ~ L; see `squall::field3d::BoxPlan`).
-    #[arg(long)]
-    pub low_wavenumber_correction: bool,
+    /// across, width ~ L; see `squall::field3d::BoxPlan`). The flag alone means `on`.
+    #[arg(long, value_enum, default_value_t = LowWavenumberCorrectionArg::Auto, num_args = 0..=1,
+          default_missing_value = "on")]
+    pub low_wavenumber_correction: LowWavenumberCorrectionArg,
     /// Output file (.npy), or the prefix of the HAWC2 files.
     #[arg(long)]
     pub out: std::path::PathBuf,

@@ -245,9 +245,10 @@ pub struct TurbulenceConfig {
     #[serde(default)]
     pub box_spectrum: squall::field3d::BoxSpectrum,
     /// M3/M4: average the tensor over the wavenumber cells near the origin (boxes narrow
-    /// across, width ~ L). Default false.
+    /// across, width ~ L): "auto" (default: wherever it moves a component's variance by more
+    /// than 1 % of σ²), "on"/`true`, "off"/`false`.
     #[serde(default)]
-    pub box_low_wavenumber_correction: bool,
+    pub box_low_wavenumber_correction: squall::field3d::LowWavenumberCorrection,
     /// M3/M4 sampling: "trilinear" (default) or "tricubic" (C¹: continuous gust rates).
     #[serde(default)]
     pub box_interpolation: squall::field3d::BoxInterpolation,

@@ -4,7 +4,7 @@
 //! ±15 %); peak memory is the process high-water mark
 //! (VmHWM) after each size, sizes ascending, so it is that size's peak.
 
-use squall::field3d::{BoxComponents, BoxPlan, BoxSpec};
+use squall::field3d::{BoxComponents, BoxPlan, BoxSpec, LowWavenumberCorrection};
 use std::time::Instant;
 
 fn hwm_bytes() -> u64 {
@@ -37,7 +37,7 @@ fn main() {
             length_scale_m: 100.0,
             components: BoxComponents::Correlated,
             spectrum: squall::field3d::BoxSpectrum::VonKarman,
-            low_wavenumber_correction: false,
+            low_wavenumber_correction: LowWavenumberCorrection::Off,
         };
         let plan = BoxPlan::new(spec).expect("valid spec");
         let time = |f: &dyn Fn()| {

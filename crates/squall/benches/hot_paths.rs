@@ -106,7 +106,7 @@ fn box_sampler(c: &mut Criterion) {
         length_scale_m: 100.0,
         components: BoxComponents::Correlated,
         spectrum: squall::field3d::BoxSpectrum::VonKarman,
-        low_wavenumber_correction: false,
+        low_wavenumber_correction: squall::field3d::LowWavenumberCorrection::Off,
     };
     let b = std::sync::Arc::new(BoxPlan::new(spec).unwrap().realise(1));
     let f = BoxField::new(b, Vec3::zeros());

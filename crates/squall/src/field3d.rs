@@ -126,11 +126,56 @@ pub struct BoxSpec {
     /// The energy spectrum (von Kármán unless set).
     #[serde(default)]
     pub spectrum: BoxSpectrum,
-    /// Average the spectral tensor over each wavenumber cell near the origin instead of
-    /// sampling it at the cell centre (see [`BoxPlan`], "Low-wavenumber correction"): for
-    /// boxes narrow across (width ~ L). Off unless set.
+    /// Whether to average the spectral tensor over each wavenumber cell near the origin
+    /// instead of sampling it at the cell centre (see [`BoxPlan`], "Low-wavenumber
+    /// correction"): needed by boxes narrow across (width ~ L). [`LowWavenumberCorrection::Auto`]
+    /// (the default) applies it wherever it changes a component's variance by more than
+    /// [`AUTO_CORRECTION_THRESHOLD`] of σ².
     #[serde(default)]
-    pub low_wavenumber_correction: bool,
+    pub low_wavenumber_correction: LowWavenumberCorrection,
+}
+
+/// When a [`BoxPlan`] averages the tensor over the wavenumber cells near the origin.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LowWavenumberCorrection {
+    /// Wherever the plain midpoint rule is off: the plan compares, over the cells near the
+    /// origin, the cell-centre tensor with the cell average, and corrects when any
+    /// component's variance differs by more than [`AUTO_CORRECTION_THRESHOLD`] σ².
+    #[default]
+    Auto,
+    /// Always.
+    On,
+    /// Never (the plain synthesis: each cell takes the tensor at its centre).
+    Off,
+}
+
+/// [`LowWavenumberCorrection::Auto`] corrects a box when the correction moves the variance
+/// of any component by more than this fraction of σ².
+pub const AUTO_CORRECTION_THRESHOLD: f64 = 0.01;
+
+impl<'de> Deserialize<'de> for LowWavenumberCorrection {
+    /// `"auto"`, `"on"`, `"off"`, or a boolean (`true` = on, `false` = off).
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Repr {
+            Flag(bool),
+            Name(String),
+        }
+        match Repr::deserialize(d)? {
+            Repr::Flag(true) => Ok(Self::On),
+            Repr::Flag(false) => Ok(Self::Off),
+            Repr::Name(n) => match n.as_str() {
+                "auto" => Ok(Self::Auto),
+                "on" => Ok(Self::On),
+                "off" => Ok(Self::Off),
+                other => Err(serde::de::Error::custom(format!(
+                    "low-wavenumber correction \"{other}\": expected \"auto\", \"on\", \"off\", true or false"
+                ))),
+            },
+        }
+    }
 }
 
 impl BoxSpec {
@@ -356,6 +401,14 @@ pub struct BoxPlan {
     dk: [f64; 3],
     /// Cells with |k|² below this are averaged (0 without the correction).
     corrected_k2: f64,
+    /// Whether the low-wavenumber correction is applied (after resolving `Auto`).
+    corrected: bool,
+    /// Index reach of the corrected region along each axis: |m_a| ≤ reach_a for
+    /// k_a = m_a Δk_a.
+    reach: [usize; 3],
+    /// The averaged cells' factors, computed once (index [`BoxPlan::averaged_index`]);
+    /// empty without the correction.
+    averaged: Vec<[[f64; 3]; 3]>,
     /// Midpoint-rule points per axis for the cell average: 4 Δk_j/Δk_min (rounded up to a
     /// multiple of 4), so the sub-grid is as fine as Δk_min/4 along every axis.
     sub_points: [usize; 3],
@@ -407,10 +460,112 @@ impl BoxPlan {
         let k2_axis = (0..spec.n[1]).map(|i| freq(i, spec.n[1], spec.spacing_m[1])).collect();
         let dk = [0, 1, 2].map(|a| 1.0 / (spec.n[a] as f64 * spec.spacing_m[a]));
         let dk_max = dk.iter().cloned().fold(0.0, f64::max);
-        let corrected_k2 = if spec.low_wavenumber_correction { 16.0 * dk_max * dk_max } else { 0.0 };
         let h = 0.05 / spec.length_scale_m;
         let sub_points = dk.map(|d| (d / h).ceil().clamp(1.0, 32.0) as usize);
-        Ok(Self { spec, fc: FactorConstants::of(&spec), dk, corrected_k2, sub_points, k2_axis, fft1, fft2, c2r3 })
+        let corrected_k2 = 16.0 * dk_max * dk_max;
+        let reach = [0, 1, 2].map(|a| ((corrected_k2.sqrt() / dk[a]).ceil() as usize).min(spec.n[a] / 2));
+        let mut plan = Self {
+            spec,
+            fc: FactorConstants::of(&spec),
+            dk,
+            corrected_k2,
+            corrected: false,
+            reach,
+            averaged: Vec::new(),
+            sub_points,
+            k2_axis,
+            fft1,
+            fft2,
+            c2r3,
+        };
+        if spec.low_wavenumber_correction == LowWavenumberCorrection::Off {
+            plan.corrected_k2 = 0.0;
+            return Ok(plan);
+        }
+        // the averaged cells, once (parallel over k1, in index order)
+        let [r1, r2, r3] = reach.map(|r| r as isize);
+        let averaged: Vec<Vec<[[f64; 3]; 3]>> = (-r1..=r1)
+            .into_par_iter()
+            .map(|m1| {
+                let mut row = Vec::with_capacity(((2 * r2 + 1) * (2 * r3 + 1)) as usize);
+                for m2 in -r2..=r2 {
+                    for m3 in -r3..=r3 {
+                        let k = plan.signed_k([m1, m2, m3]);
+                        row.push(if plan.is_corrected(k) { plan.cell_average_factor(k) } else { [[0.0; 3]; 3] });
+                    }
+                }
+                row
+            })
+            .collect();
+        plan.averaged = averaged.into_iter().flatten().collect();
+        plan.corrected = match spec.low_wavenumber_correction {
+            LowWavenumberCorrection::Auto => {
+                let s2 = spec.sigma_m_s * spec.sigma_m_s;
+                plan.correction_shift().iter().any(|d| d.abs() > AUTO_CORRECTION_THRESHOLD * s2)
+            }
+            _ => true,
+        };
+        if !plan.corrected {
+            plan.corrected_k2 = 0.0;
+            plan.averaged = Vec::new();
+        }
+        Ok(plan)
+    }
+
+    /// Whether this plan applies the low-wavenumber correction ([`BoxSpec::low_wavenumber_correction`]
+    /// with `Auto` resolved).
+    pub fn low_wavenumber_corrected(&self) -> bool {
+        self.corrected
+    }
+
+    /// The change the correction makes to each component's variance, m²/s²:
+    /// `Σ (Φ̄_ii − Φ_ii(k_cell)) Δk³` over the averaged cells.
+    fn correction_shift(&self) -> [f64; 3] {
+        let dk3: f64 = self.dk.iter().product();
+        // each grid mode once: for an even N reaching its Nyquist index, −N/2 is +N/2
+        let lo = [0, 1, 2].map(|a| {
+            let r = self.reach[a] as isize;
+            if 2 * self.reach[a] == self.spec.n[a] { 1 - r } else { -r }
+        });
+        let [r1, r2, r3] = self.reach.map(|r| r as isize);
+        let mut total = [0.0; 3];
+        for m1 in lo[0]..=r1 {
+            for m2 in lo[1]..=r2 {
+                for m3 in lo[2]..=r3 {
+                    let k = self.signed_k([m1, m2, m3]);
+                    if !self.is_corrected(k) {
+                        continue;
+                    }
+                    let (g, g0) = (self.averaged_factor(k), self.fc.factor(k));
+                    for (c, v) in total.iter_mut().enumerate() {
+                        *v += (0..3).map(|d| g[c][d] * g[c][d] - g0[c][d] * g0[c][d]).sum::<f64>();
+                    }
+                }
+            }
+        }
+        total.map(|v| v * dk3)
+    }
+
+    /// The wavenumber (cycles/m) of signed mode indices `m`, `m_a/(N_a Δ_a)`: bit for bit
+    /// what `fftfreq` and the special planes' k3 give for the same mode.
+    fn signed_k(&self, m: [isize; 3]) -> [f64; 3] {
+        let s = &self.spec;
+        [0, 1, 2].map(|a| m[a] as f64 / (s.n[a] as f64 * s.spacing_m[a]))
+    }
+
+    /// Index into `averaged` of the cell centred on `k` (inside the corrected region).
+    #[inline]
+    fn averaged_index(&self, k: [f64; 3]) -> usize {
+        let m = [0, 1, 2].map(|a| ((k[a] / self.dk[a]).round() as isize + self.reach[a] as isize) as usize);
+        let w = self.reach.map(|r| 2 * r + 1);
+        (m[0] * w[1] + m[1]) * w[2] + m[2]
+    }
+
+    /// Factor of the cell-averaged tensor `Φ̄` for the cell centred on `k` (computed in
+    /// [`BoxPlan::new`]).
+    #[inline]
+    fn averaged_factor(&self, k: [f64; 3]) -> [[f64; 3]; 3] {
+        self.averaged[self.averaged_index(k)]
     }
 
     /// True when the cell centred on `k` takes the cell-averaged tensor.
@@ -428,7 +583,7 @@ impl BoxPlan {
 
     /// Factor of `Φ̄`, Φ averaged over the cell centred on `k` by the midpoint rule on
     /// `sub_points` per axis: lower Cholesky (M4) or the square roots of the diagonal (M3).
-    fn averaged_factor(&self, k: [f64; 3]) -> [[f64; 3]; 3] {
+    fn cell_average_factor(&self, k: [f64; 3]) -> [[f64; 3]; 3] {
         let q = self.sub_points;
         let off = |i: usize, n: usize| (i as f64 + 0.5) / n as f64 - 0.5;
         let mut phi = [[0.0; 3]; 3];
@@ -530,6 +685,48 @@ impl BoxPlan {
         partial.iter().sum::<f64>() * dk3
     }
 
+    /// Exact expected variances `E[u_c²] = Σ_k Φ_cc(k) Δk³` of the three components of the
+    /// discrete box, m²/s² (every mode once, with the tensor the synthesis uses); divided by
+    /// σ² they are the fractions of the continuum's variance that the box holds
+    /// ([`BoxPlan::captured_fractions`]). One pass over the k-grid, summed per x1 slab in
+    /// parallel and added in index order.
+    pub fn expected_variances(&self) -> [f64; 3] {
+        let s = &self.spec;
+        let dk3: f64 = self.dk.iter().product();
+        let partial: Vec<[f64; 3]> = (0..s.n[0])
+            .into_par_iter()
+            .map(|i1| {
+                let mut sum = [0.0; 3];
+                let k1 = freq(i1, s.n[0], s.spacing_m[0]);
+                for i2 in 0..s.n[1] {
+                    for i3 in 0..s.n[2] {
+                        let g = self.cell_factor([k1, self.k2_axis[i2], freq(i3, s.n[2], s.spacing_m[2])]);
+                        for (c, v) in sum.iter_mut().enumerate() {
+                            *v += g[c][0] * g[c][0] + g[c][1] * g[c][1] + g[c][2] * g[c][2];
+                        }
+                    }
+                }
+                sum
+            })
+            .collect();
+        let mut total = [0.0; 3];
+        for p in &partial {
+            for c in 0..3 {
+                total[c] += p[c];
+            }
+        }
+        total.map(|v| v * dk3)
+    }
+
+    /// The fraction of σ² each component of the box holds in expectation (u, v, w):
+    /// [`BoxPlan::expected_variances`] over σ². Below 1 by the energy at wavelengths shorter
+    /// than two cells and, for a box narrow across, at scales it cannot hold; far above 1
+    /// only for a narrow box synthesised without the low-wavenumber correction.
+    pub fn captured_fractions(&self) -> [f64; 3] {
+        let s2 = self.spec.sigma_m_s * self.spec.sigma_m_s;
+        self.expected_variances().map(|v| v / s2)
+    }
+
     /// Row `i1` of a special k3 plane (`i3` = 0 or the Nyquist index), all three
     /// components (`rows[c]`), Hermitian-completed: on these planes the mode at (−k1, −k2)
     /// is the conjugate of the one at (k1, k2), the one with the larger linear index taking
@@ -611,7 +808,7 @@ impl BoxPlan {
         let norm = std::f64::consts::FRAC_1_SQRT_2 * dk;
         let fc = self.fc.scaled(norm);
         let draws = match s.components {
-            BoxComponents::Correlated if !s.low_wavenumber_correction => 2,
+            BoxComponents::Correlated if !self.corrected => 2,
             _ => 3,
         };
         let k1 = freq(i1, s.n[0], s.spacing_m[0]);

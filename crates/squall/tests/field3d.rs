@@ -2,7 +2,9 @@
 //! captured variances, cross-correlation, spectra, the sampler and determinism.
 
 use squall::field::central_difference;
-use squall::field3d::{BoxComponents, BoxField, BoxPlan, BoxSpec, BoxSpectrum, TurbulenceBox, spectral_factor};
+use squall::field3d::{
+    BoxComponents, BoxField, BoxPlan, BoxSpec, BoxSpectrum, LowWavenumberCorrection, TurbulenceBox, spectral_factor,
+};
 use squall::spectra::von_karman_tensor;
 use squall::stats::Moments;
 use squall::{Vec3, WindField};
@@ -16,7 +18,7 @@ fn spec(n: [usize; 3], d: f64, l: f64, c: BoxComponents) -> BoxSpec {
         length_scale_m: l,
         components: c,
         spectrum: BoxSpectrum::VonKarman,
-        low_wavenumber_correction: false,
+        low_wavenumber_correction: LowWavenumberCorrection::Off,
     }
 }
 
@@ -291,7 +293,7 @@ fn one_dimensional_spectra_of(spectrum: BoxSpectrum) {
         length_scale_m: l,
         components: BoxComponents::Correlated,
         spectrum,
-        low_wavenumber_correction: false,
+        low_wavenumber_correction: LowWavenumberCorrection::Off,
     };
     let plan = BoxPlan::new(s).unwrap();
     let mut est = vec![[0.0f64; 3]; n1 / 2 + 1];
@@ -481,7 +483,7 @@ fn low_wavenumber_correction_makes_narrow_boxes_right() {
     assert!((reference - 0.9191).abs() < 5e-4, "wide-box reference {reference}");
     for n3 in [8usize, 16, 32] {
         let plain = BoxSpec { n: [64, 64, n3], ..spec([64, 64, 64], 20.0, 300.0, BoxComponents::Correlated) };
-        let corrected = BoxSpec { low_wavenumber_correction: true, ..plain };
+        let corrected = BoxSpec { low_wavenumber_correction: LowWavenumberCorrection::On, ..plain };
         let (p, q) = (BoxPlan::new(plain).unwrap(), BoxPlan::new(corrected).unwrap());
         let worst_plain =
             (0..3).map(|c| (p.expected_covariance(c, c, [0.0; 3]) / reference - 1.0).abs()).fold(0.0, f64::max);
@@ -492,7 +494,11 @@ fn low_wavenumber_correction_makes_narrow_boxes_right() {
         }
     }
     for comp in [BoxComponents::Correlated, BoxComponents::Uncorrelated] {
-        let s = BoxSpec { n: [64, 64, 16], low_wavenumber_correction: true, ..spec([64, 64, 64], 20.0, 300.0, comp) };
+        let s = BoxSpec {
+            n: [64, 64, 16],
+            low_wavenumber_correction: LowWavenumberCorrection::On,
+            ..spec([64, 64, 64], 20.0, 300.0, comp)
+        };
         variances_match_expectation(&BoxPlan::new(s).unwrap(), 16, &format!("corrected 64×64×16 {comp:?}"));
     }
 }
@@ -541,4 +547,58 @@ fn dryden_and_von_karman_spectra() {
     }
     let s = BoxSpec { spectrum: BoxSpectrum::Dryden, ..spec([64, 64, 32], 20.0, 300.0, BoxComponents::Correlated) };
     variances_match_expectation(&BoxPlan::new(s).unwrap(), 16, "Dryden 64×64×32 M4");
+}
+
+/// The turbulence study's box with default options (the scenarios' 4096 × 32 × 32 at
+/// Δ = 10 m for L = 300 m: 320 m ≈ L across). Without the correction it would hold
+/// u 0.38, v 3.6, w 3.6 σ² (the midpoint rule on cells wide compared with |k|); `Auto`
+/// must correct it, and then (a) the fraction of σ² it reports equals the band-limited
+/// fraction of a wide box of the same spacing (256³, 2560 m ≈ 8.5 L across, corrected;
+/// within 2 %) and is ≥ 0.85, (b) the auto rule leaves alone a box that needs nothing
+/// (the 256³ box), and (c) the mean variance of each component over six seeds is
+/// within 10 % of σ² × the reported fraction (single seeds scatter by ≈ 8 %: a 320 m
+/// box holds few of the scales near L across, so the 10 % bound is ≈ 2.7 standard errors
+/// of the six-seed mean).
+#[test]
+fn the_study_box_holds_the_variance_it_reports() {
+    let study = BoxSpec {
+        n: [4096, 32, 32],
+        low_wavenumber_correction: LowWavenumberCorrection::Auto,
+        ..spec([4096, 32, 32], 10.0, 300.0, BoxComponents::Correlated)
+    };
+    let plan = BoxPlan::new(study).unwrap();
+    assert!(plan.low_wavenumber_corrected(), "auto must correct a box 320 m across for L = 300 m");
+    let frac = plan.captured_fractions();
+    let plain = BoxPlan::new(BoxSpec { low_wavenumber_correction: LowWavenumberCorrection::Off, ..study })
+        .unwrap()
+        .captured_fractions();
+    assert!(plain[1] > 2.0 && plain[0] < 0.5, "uncorrected fractions {plain:?}");
+    let wide =
+        BoxPlan::new(BoxSpec { n: [256, 256, 256], low_wavenumber_correction: LowWavenumberCorrection::On, ..study })
+            .unwrap()
+            .captured_fractions();
+    let wide_auto = BoxPlan::new(BoxSpec { n: [256, 256, 256], ..study }).unwrap();
+    assert!(!wide_auto.low_wavenumber_corrected(), "auto corrected a box 8.5 L across");
+    for c in 0..3 {
+        assert!(frac[c] >= 0.85, "component {c}: fraction {}", frac[c]);
+        assert!((frac[c] / wide[c] - 1.0).abs() < 0.02, "component {c}: {} vs wide {}", frac[c], wide[c]);
+    }
+    let seeds = 6;
+    let mut mean = [0.0; 3];
+    for sd in 1..=seeds {
+        let b = plan.realise(sd);
+        for (c, m) in mean.iter_mut().enumerate() {
+            *m += b.component(c).iter().map(|v| (*v as f64).powi(2)).sum::<f64>()
+                / b.component(c).len() as f64
+                / seeds as f64;
+        }
+    }
+    for c in 0..3 {
+        assert!(
+            (mean[c] / frac[c] - 1.0).abs() < 0.1,
+            "component {c}: mean variance {} vs fraction {}",
+            mean[c],
+            frac[c]
+        );
+    }
 }

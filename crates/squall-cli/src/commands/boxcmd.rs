@@ -1,9 +1,9 @@
 //! `squall box`: a 3-D spectral turbulence box.
 
-use crate::args::{BoxArgs, BoxComponentsArg, BoxFormatArg, BoxSpectrumArg};
+use crate::args::{BoxArgs, BoxComponentsArg, BoxFormatArg, BoxSpectrumArg, LowWavenumberCorrectionArg};
 use crate::error::{CliError, CliResult, fail};
 use crate::plot::{self, Panel, Series, Style};
-use squall::field3d::{BoxComponents, BoxPlan, BoxSpec, BoxSpectrum, one_dimensional_spectra};
+use squall::field3d::{BoxComponents, BoxPlan, BoxSpec, BoxSpectrum, LowWavenumberCorrection, one_dimensional_spectra};
 use std::io::Write;
 
 /// Memory the kernel reports as available, bytes (None if unknown).
@@ -52,7 +52,11 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
             BoxSpectrumArg::VonKarman => BoxSpectrum::VonKarman,
             BoxSpectrumArg::Dryden => BoxSpectrum::Dryden,
         },
-        low_wavenumber_correction: a.low_wavenumber_correction,
+        low_wavenumber_correction: match a.low_wavenumber_correction {
+            LowWavenumberCorrectionArg::Auto => LowWavenumberCorrection::Auto,
+            LowWavenumberCorrectionArg::On => LowWavenumberCorrection::On,
+            LowWavenumberCorrectionArg::Off => LowWavenumberCorrection::Off,
+        },
     };
     let need = BoxPlan::peak_bytes(&spec);
     if let Some(avail) = available_memory()
@@ -112,22 +116,25 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
     let var: Vec<f64> = (0..3)
         .map(|c| b.component(c).iter().map(|v| (*v as f64).powi(2)).sum::<f64>() / b.component(c).len() as f64)
         .collect();
-    let want: Vec<f64> = if spec.points() <= 1 << 21 {
-        (0..3).map(|c| plan.expected_covariance(c, c, [0.0; 3])).collect()
-    } else {
-        vec![]
-    };
+    let frac = plan.captured_fractions();
+    let s2 = a.sigma_m_s.powi(2);
     eprintln!(
-        "variance u, v, w: {:.4}, {:.4}, {:.4} m²/s² (σ² = {:.4}{})",
+        "variance u, v, w: {:.4}, {:.4}, {:.4} m²/s² = {:.3}, {:.3}, {:.3} σ² (σ² = {s2:.4} m²/s²)",
         var[0],
         var[1],
         var[2],
-        a.sigma_m_s.powi(2),
-        if want.is_empty() {
-            String::new()
-        } else {
-            format!("; the box's expectation {:.4}, {:.4}, {:.4}", want[0], want[1], want[2])
-        }
+        var[0] / s2,
+        var[1] / s2,
+        var[2] / s2
+    );
+    eprintln!(
+        "the box holds {:.3}, {:.3}, {:.3} of σ² in expectation (u, v, w; {}; wavelengths {} to {} m)",
+        frac[0],
+        frac[1],
+        frac[2],
+        if plan.low_wavenumber_corrected() { "low-wavenumber corrected" } else { "no low-wavenumber correction" },
+        2.0 * d.iter().cloned().fold(0.0, f64::max),
+        n.iter().zip(&d).map(|(n, d)| *n as f64 * d).fold(0.0, f64::max)
     );
     if let Some(p) = &a.plot {
         let (k, s) = b.spectra_along_x();
@@ -140,7 +147,7 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
             a.length_scale_m,
             a.components,
             a.spectrum,
-            if a.low_wavenumber_correction { ", low-k corrected" } else { "" }
+            if plan.low_wavenumber_corrected() { ", low-k corrected" } else { "" }
         );
         spectra_plot(p, &title, &k, &s, &spec, "box")?;
         eprintln!("wrote {}", p.display());

@@ -9,7 +9,7 @@ use crate::error::{CliError, CliResult, fail};
 use crate::plot::{self, Panel, Series, Style};
 use squall::downburst::{CellTable, CoreModel, DownburstCell, triple_ring, triple_ring_strengths};
 use squall::field::{Vec3, WindField};
-use squall::field3d::{BoxComponents, BoxPlan, BoxSpec};
+use squall::field3d::{BoxComponents, BoxPlan, BoxSpec, LowWavenumberCorrection};
 use squall::profile::TurbulenceScales;
 use squall::turbulence::{GustSample, Intensity, TimeDomainKind, TimeDomainSettings};
 use std::fmt::Write as _;
@@ -124,7 +124,7 @@ fn boxes(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
         length_scale_m: 50.0,
         components: BoxComponents::Correlated,
         spectrum: squall::field3d::BoxSpectrum::VonKarman,
-        low_wavenumber_correction: false,
+        low_wavenumber_correction: LowWavenumberCorrection::Off,
     };
     let plan = BoxPlan::new(spec)?;
     let seeds = 8u64;
@@ -209,13 +209,13 @@ fn boxes(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
         length_scale_m: 300.0,
         components: BoxComponents::Correlated,
         spectrum: squall::field3d::BoxSpectrum::VonKarman,
-        low_wavenumber_correction: false,
+        low_wavenumber_correction: LowWavenumberCorrection::Off,
     };
     let reference = BoxPlan::new(wide)?.expected_covariance(2, 2, [0.0; 3]);
-    let narrow = BoxSpec { n: [256, 16, 8], low_wavenumber_correction: true, ..wide };
+    let narrow = BoxSpec { n: [256, 16, 8], low_wavenumber_correction: LowWavenumberCorrection::On, ..wide };
     let nplan = BoxPlan::new(narrow)?;
-    let plain =
-        BoxPlan::new(BoxSpec { low_wavenumber_correction: false, ..narrow })?.expected_covariance(2, 2, [0.0; 3]);
+    let plain = BoxPlan::new(BoxSpec { low_wavenumber_correction: LowWavenumberCorrection::Off, ..narrow })?
+        .expected_covariance(2, 2, [0.0; 3]);
     checks.push(Check {
         area: "3-D box (M4)",
         what: "narrow 256×16×8 box, low-wavenumber correction: expected variance of w vs a 256³ box".into(),
@@ -224,6 +224,59 @@ fn boxes(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
         tolerance: 0.01 * reference,
         basis: format!("1 % (cell-average quadrature); the same box uncorrected: {plain:.3}"),
     });
+    // the turbulence study's box (scenario defaults: 4096×32×32, Δ = 10 m, L = 300 m,
+    // 320 m ≈ L across) with default options: it holds the band-limited fraction of σ² that
+    // a wide box of the same spacing holds (2560 m ≈ 8.5 L across, corrected), and its
+    // realisations have the variance it reports
+    let study = BoxSpec {
+        n: [4096, 32, 32],
+        spacing_m: [10.0; 3],
+        low_wavenumber_correction: LowWavenumberCorrection::Auto,
+        ..wide
+    };
+    let splan = BoxPlan::new(study)?;
+    let frac = splan.captured_fractions();
+    let wide_frac =
+        BoxPlan::new(BoxSpec { n: [256, 256, 256], low_wavenumber_correction: LowWavenumberCorrection::On, ..study })?
+            .captured_fractions();
+    let plain = BoxPlan::new(BoxSpec { low_wavenumber_correction: LowWavenumberCorrection::Off, ..study })?
+        .captured_fractions();
+    checks.push(Check {
+        area: "3-D box (M4)",
+        what: format!(
+            "study box 4096×32×32, Δ = 10 m, L = 300 m, default options: fraction of σ² held by w (low-wavenumber correction {})",
+            if splan.low_wavenumber_corrected() { "applied" } else { "not applied" }
+        ),
+        measured: frac[2],
+        expected: wide_frac[2],
+        tolerance: 0.02 * wide_frac[2],
+        basis: format!(
+            "2 % of a corrected 256³ box's fraction; ≥ 0.85 required; without the correction: u {:.2}, v {:.2}, w {:.2}",
+            plain[0], plain[1], plain[2]
+        ),
+    });
+    let realised: Vec<[f64; 3]> = (1..=4)
+        .map(|sd| {
+            let b = splan.realise(sd);
+            [0, 1, 2].map(|c| mean_square(b.component(c)))
+        })
+        .collect();
+    for (c, name) in ["u", "v", "w"].iter().enumerate() {
+        let mean = realised.iter().map(|v| v[c]).sum::<f64>() / realised.len() as f64;
+        checks.push(Check {
+            area: "3-D box (M4)",
+            what: format!(
+                "study box, default options: variance of {name} (mean of 4 seeds) vs σ² × its captured fraction"
+            ),
+            measured: mean,
+            expected: frac[c],
+            tolerance: 0.1 * frac[c],
+            basis: format!(
+                "10 % (single seeds: {})",
+                realised.iter().map(|v| format!("{:.3}", v[c])).collect::<Vec<_>>().join(", ")
+            ),
+        });
+    }
     let (k, sp) = nplan.realise(1).spectra_along_x();
     crate::commands::boxcmd::spectra_plot(
         &dir.join("box-narrow-spectra.png"),
