@@ -439,7 +439,11 @@ impl AtmosphereConfig {
             Some(t) => Some(turbulence_source(t, aircraft, sim, seed, start_ned_m, start_airspeed_m_s, surface_wind)?),
         };
         let field: Box<dyn WindField> = if field.is_empty() { Box::new(squall::field::Calm) } else { Box::new(field) };
-        Ok(Atmosphere { field, gusts })
+        let turbulence_profile = match &self.turbulence {
+            Some(t) => Some(intensity_of(t, surface_wind)?),
+            None => None,
+        };
+        Ok(Atmosphere { field, gusts, turbulence_profile })
     }
 }
 

@@ -74,6 +74,9 @@ pub struct Atmosphere {
     pub field: Box<dyn WindField>,
     /// Per-frame gusts, if any.
     pub gusts: Option<Box<dyn GustSource>>,
+    /// The intensity profile the gusts were built for (σ_u, σ_v, σ_w against height), for
+    /// the runs' statistics of the turbulence actually flown against the intended one.
+    pub turbulence_profile: Option<squall::turbulence::Intensity>,
 }
 
 /// Run settings.
@@ -177,8 +180,11 @@ pub struct Row {
     pub load_factor_g: f64,
 }
 
-/// Per-zone statistics channels.
-pub const CHANNELS: [&str; 11] = [
+/// Per-zone statistics channels. `gust_*` are the frame gusts held over each frame (body
+/// axes, the turbulence alone, without mean wind or downbursts); `intended_sigma_*` the
+/// turbulence profile's σ_u, σ_v, σ_w at the aircraft's height (zero without turbulence),
+/// so that a zone's gust SD can be read against the mean intended σ.
+pub const CHANNELS: [&str; 17] = [
     "elevator_deg",
     "aileron_deg",
     "rudder_deg",
@@ -190,6 +196,12 @@ pub const CHANNELS: [&str; 11] = [
     "height_error_m",
     "cross_track_error_m",
     "load_factor_g",
+    "gust_u_m_s",
+    "gust_v_m_s",
+    "gust_w_m_s",
+    "intended_sigma_u_m_s",
+    "intended_sigma_v_m_s",
+    "intended_sigma_w_m_s",
 ];
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -514,6 +526,10 @@ impl Simulation {
                 Lateral::Course { offset_m } => cross - offset_m,
                 Lateral::Heading(_) => 0.0,
             };
+            let intended = match &self.atmosphere.turbulence_profile {
+                Some(p) => squall::profile::TurbulenceProfile::at_height(p, height.max(0.0)).sigmas_m_s(),
+                None => [0.0; 3],
+            };
             let vals = [
                 surf[0].to_degrees(),
                 surf[1].to_degrees(),
@@ -526,6 +542,12 @@ impl Simulation {
                 h_err,
                 cross_err,
                 nz,
+                gusts.wind_body_m_s.x,
+                gusts.wind_body_m_s.y,
+                gusts.wind_body_m_s.z,
+                intended[0],
+                intended[1],
+                intended[2],
             ];
             if !recovery {
                 for (w, v) in zones[zi].iter_mut().zip(vals) {

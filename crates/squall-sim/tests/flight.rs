@@ -88,7 +88,7 @@ fn approach(field: Box<dyn WindField>, form: EomForm, trigger: Trigger) -> RunRe
     let recovery = Recovery { trigger, ..Default::default() };
     let sim = Simulation::new(
         aircraft(),
-        Atmosphere { field, gusts: None },
+        Atmosphere { field, gusts: None, turbulence_profile: None },
         PilotGains::pilot_like(),
         recovery,
         task,
@@ -190,7 +190,7 @@ fn autopilot_variant_tracks_tighter_than_the_pilot_variant() {
         let recovery = Recovery { trigger: Trigger::Never, ..Default::default() };
         let sim = Simulation::new(
             aircraft(),
-            Atmosphere { field: Box::new(ring_cell(15_000.0)), gusts: None },
+            Atmosphere { field: Box::new(ring_cell(15_000.0)), gusts: None, turbulence_profile: None },
             gains,
             recovery,
             task,
@@ -214,7 +214,7 @@ fn recovery_at_a_given_time_and_crosswind_localizer_tracking() {
     let recovery = Recovery { trigger: Trigger::AtTime, at_time_s: 40.0, ..Default::default() };
     let sim = Simulation::new(
         aircraft(),
-        Atmosphere { field: Box::new(Calm), gusts: None },
+        Atmosphere { field: Box::new(Calm), gusts: None, turbulence_profile: None },
         PilotGains::pilot_like(),
         recovery,
         task,
@@ -240,7 +240,11 @@ fn recovery_at_a_given_time_and_crosswind_localizer_tracking() {
     let task = Task::new(TaskKind::Approach { start_distance_m: 9000.0 }, IlsGeometry::default(), 77.0).unwrap();
     let sim = Simulation::new(
         aircraft(),
-        Atmosphere { field: Box::new(SteadyWind::new(Vec3::new(0.0, -10.0, 0.0))), gusts: None },
+        Atmosphere {
+            field: Box::new(SteadyWind::new(Vec3::new(0.0, -10.0, 0.0))),
+            gusts: None,
+            turbulence_profile: None,
+        },
         PilotGains::pilot_like(),
         Recovery::default(),
         task,
@@ -259,7 +263,7 @@ fn full_task_flies_zones_1_to_7_in_order_and_lands() {
     let task = Task::new(TaskKind::Full(Default::default()), IlsGeometry::default(), 77.0).unwrap();
     let sim = Simulation::new(
         aircraft(),
-        Atmosphere { field: Box::new(Calm), gusts: None },
+        Atmosphere { field: Box::new(Calm), gusts: None, turbulence_profile: None },
         PilotGains::pilot_like(),
         Recovery { trigger: Trigger::Never, ..Default::default() },
         task,

@@ -300,18 +300,57 @@ pub fn demo(a: &DemoArgs) -> CliResult {
         ),
     ];
     draw(&a.out.join("downburst-approaches.png"), "zone 7 through the shears", &panels, 2)?;
-    let report = report(a, &rt, &rd, start.elapsed().as_secs_f64());
+    let coverage = box_coverage(&parsed[3], &nt.rows);
+    let report = report(a, &rt, &rd, start.elapsed().as_secs_f64(), &coverage);
     let rp = a.out.join("report.md");
     std::fs::write(&rp, report).map_err(|e| werr(&rp, e))?;
     println!("squall demo: {total} runs in {:.1} s; wrote {}", start.elapsed().as_secs_f64(), rp.display());
     Ok(())
 }
 
+/// How the M3/M4 box of `scenario` covers the flight of `rows` (the same task flown in
+/// calm air): the box's extent against the flight's, and how often the flight crosses the
+/// box's period across and vertically.
+fn box_coverage(scenario: &Scenario, rows: &[Row]) -> String {
+    let Some(t) = &scenario.atmosphere.turbulence else {
+        return String::new();
+    };
+    let extent = [0, 1, 2].map(|a| t.box_points[a] as f64 * t.box_spacing_m[a]);
+    let range = |f: &dyn Fn(&Row) -> f64| {
+        rows.iter().map(f).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)))
+    };
+    let (n, e, h) = (range(&|r| r.north_m), range(&|r| r.east_m), range(&|r| r.height_m));
+    let span = [n.1 - n.0, e.1 - e.0, h.1 - h.0];
+    format!(
+        "How the M3/M4 box covers the flight: the box is {:.0} m × {:.0} m × {:.0} m (north × east × down, {}×{}×{} \
+         points at {} m) and periodic, fixed to the ground; the full task spans {:.0} m north, {:.0} m east and {:.0} m \
+         in height, so the aircraft wraps through the box {:.1} times along, {:.1} times across and {:.1} times \
+         vertically. Across and vertically it therefore meets the same eddies again (a period of {:.0} m, about {:.1} L \
+         for L = {:.0} m); along the flight the period is longer than the path.",
+        extent[0],
+        extent[1],
+        extent[2],
+        t.box_points[0],
+        t.box_points[1],
+        t.box_points[2],
+        t.box_spacing_m[0],
+        span[0],
+        span[1],
+        span[2],
+        span[0] / extent[0],
+        span[1] / extent[1],
+        span[2] / extent[2],
+        extent[1].min(extent[2]),
+        extent[1].min(extent[2]) / t.length_scale_m,
+        t.length_scale_m
+    )
+}
+
 fn ok_runs<'a>(r: &'a ShardResult, name: &str) -> Vec<&'a Summary> {
     r.runs.iter().filter(|x| x.scenario == name).filter_map(|x| x.result.as_ref().ok()).collect()
 }
 
-fn report(a: &DemoArgs, rt: &ShardResult, rd: &ShardResult, secs: f64) -> String {
+fn report(a: &DemoArgs, rt: &ShardResult, rd: &ShardResult, secs: f64, coverage: &str) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# squall demo: the study of Robinson & Reid (1990)\n");
     let _ = writeln!(
@@ -409,6 +448,40 @@ fn report(a: &DemoArgs, rt: &ShardResult, rd: &ShardResult, secs: f64) -> String
         }
         let _ = writeln!(s);
     }
+    let _ = writeln!(s, "### Turbulence flown in zone 7 against the intended intensity\n");
+    let _ = writeln!(
+        s,
+        "Per run, the SD of the frame gusts over zone 7 (body axes: u along the flight path into the mean wind, v to \
+         the right, w down), and the mean over the zone of the ESDU 85020 σ at the aircraft's height; mean ± SD over the \
+         pilots, and the ratio flown/intended of the means. The σ(t) patchiness (kurtosis 5, 60 s time constant) makes \
+         single runs scatter: a zone-7 approach lasts about three patch time constants.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| model | σ_u flown | σ_u intended | σ_v flown | σ_v intended | σ_w flown | σ_w intended | ratio u, v, w |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
+    for name in ["M1", "M2", "M3", "M4"] {
+        let runs = ok_runs(rt, name);
+        let zone7 = |c: &str, sd: bool| -> Vec<f64> {
+            runs.iter()
+                .filter_map(|r| r.zones.iter().find(|z| z.zone == 7))
+                .filter_map(|z| z.channels.iter().find(|x| x.channel == c).map(|x| if sd { x.sd } else { x.mean }))
+                .collect()
+        };
+        let mut cells = Vec::new();
+        let mut ratios = Vec::new();
+        for c in ["u", "v", "w"] {
+            let flown = zone7(&format!("gust_{c}_m_s"), true);
+            let intended = zone7(&format!("intended_sigma_{c}_m_s"), false);
+            ratios.push(format!("{:.2}", mean_sd(&flown).0 / mean_sd(&intended).0));
+            cells.push(cell(&flown, 2));
+            cells.push(cell(&intended, 2));
+        }
+        let _ = writeln!(s, "| {name} | {} | {} |", cells.join(" | "), ratios.join(", "));
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(s, "{coverage}\n");
     let _ = writeln!(s, "| model | landed | touchdown past threshold (m) | sink rate (m/s) |\n|---|---|---|---|");
     for name in ["NT", "M1", "M2", "M3", "M4"] {
         let runs = ok_runs(rt, name);
