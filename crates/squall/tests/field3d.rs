@@ -602,3 +602,61 @@ fn the_study_box_holds_the_variance_it_reports() {
         );
     }
 }
+
+/// The study's box as the simulator flies it in zone 7: a 3° glide path at 70 m/s from
+/// 600 m to 10 m, the box (scenario defaults: 4096×32×32 at 10 m, L = 300 m, default
+/// options) scaled by ESDU 85020 σ(h) for 8 m/s at 10 m (z0 = 0.03 m, 43.7°), sampled
+/// through the 747's four-point model, without σ(t) patchiness. The body-axis gusts' SD
+/// over the path, averaged over eight seeds, is within 15 % of the mean ESDU σ along the
+/// path for u, v and w (the paper's comparison of M1 with M3/M4 needs the same intensity).
+/// Measured: flown/intended 0.99, 1.00, 0.93 (u, v, w); with the correction off the same
+/// flight fails (u 0.60 m/s against 0.95).
+#[test]
+fn the_study_box_flies_at_the_intended_intensity() {
+    use squall::coupling::{AircraftKinematics, FourPointGeometry};
+    use squall::field3d::{BoxGusts, HeightScaledBox};
+    use squall::profile::{Esdu85020, TurbulenceProfile};
+    let study = BoxSpec {
+        low_wavenumber_correction: LowWavenumberCorrection::Auto,
+        ..spec([4096, 32, 32], 10.0, 300.0, BoxComponents::Correlated)
+    };
+    let plan = BoxPlan::new(study).unwrap();
+    let esdu = Esdu85020::new(0.03, 8.0, 10.0, 43.7f64.to_radians()).unwrap();
+    let (v, gamma, dt) = (70.0, 3f64.to_radians(), 0.05);
+    let steps = ((590.0 / gamma.tan()) / v / dt) as usize;
+    let seeds = 8;
+    let (mut flown, mut intended) = ([0.0; 3], [0.0; 3]);
+    for seed in 1..=seeds {
+        let start = Vec3::new(0.0, 0.0, -600.0);
+        let field = HeightScaledBox { field: BoxField::new(Arc::new(plan.realise(seed)), start), profile: esdu };
+        let geometry = FourPointGeometry::new(0.0, 59.64 / 2.0, 32.5).unwrap();
+        let mut gusts = BoxGusts::new(field, geometry, 3.0, 60.0, dt, seed).unwrap();
+        let mut m: [Vec<f64>; 3] = [Vec::new(), Vec::new(), Vec::new()];
+        for i in 0..steps {
+            let t = i as f64 * dt;
+            let kin = AircraftKinematics {
+                position_ned_m: start + Vec3::new(v * t, 0.0, v * gamma.tan() * t),
+                velocity_ned_m_s: Vec3::new(v, 0.0, v * gamma.tan()),
+                dcm_ned_to_body: squall::Mat3::identity(),
+                body_rates_rad_s: Vec3::zeros(),
+            };
+            let g = gusts.step(&kin, t, dt);
+            let s = esdu.at_height(-kin.position_ned_m.z).sigmas_m_s();
+            for c in 0..3 {
+                m[c].push(g.wind_body_m_s[c]);
+                intended[c] += s[c] / (steps * seeds as usize) as f64;
+            }
+        }
+        for c in 0..3 {
+            flown[c] += Moments::of(&m[c]).unwrap().std_dev() / seeds as f64;
+        }
+    }
+    for c in 0..3 {
+        assert!(
+            (flown[c] / intended[c] - 1.0).abs() < 0.15,
+            "component {c}: flown {} vs intended {}",
+            flown[c],
+            intended[c]
+        );
+    }
+}
