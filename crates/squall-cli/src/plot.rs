@@ -322,3 +322,105 @@ where
     root.present().map_err(err)?;
     Ok(())
 }
+
+/// One panel of a bar chart: a bar per category at its mean, with a ±SD error bar.
+#[derive(Debug, Clone)]
+pub struct BarPanel {
+    /// Panel title.
+    pub title: String,
+    /// y-axis label (with unit).
+    pub y_label: String,
+    /// Category names (x axis).
+    pub categories: Vec<String>,
+    /// Bar heights.
+    pub mean: Vec<f64>,
+    /// Half-lengths of the error bars.
+    pub sd: Vec<f64>,
+    /// Where the bars start (0 for most quantities, 1 for a ratio such as GS±).
+    pub baseline: f64,
+}
+
+/// Draw bar panels with error bars in a grid of `columns` into `path` (.png or .svg).
+pub fn draw_bars(path: &Path, title: &str, panels: &[BarPanel], columns: usize) -> CliResult {
+    register_font();
+    let columns = columns.max(1);
+    let rows = panels.len().div_ceil(columns);
+    let size = (420 * columns as u32, 340 * rows as u32 + 50);
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    let res = match ext.as_str() {
+        "png" => bars_on(BitMapBackend::new(path, size).into_drawing_area(), title, panels, rows, columns),
+        "svg" => bars_on(SVGBackend::new(path, size).into_drawing_area(), title, panels, rows, columns),
+        _ => return Err(CliError(format!("plot file {} must end in .png or .svg", path.display()))),
+    };
+    res.map_err(|e| CliError(format!("cannot write plot {}: {e}", path.display())))
+}
+
+fn bars_on<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    title: &str,
+    panels: &[BarPanel],
+    rows: usize,
+    columns: usize,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(err)?;
+    let root = root.titled(title, ("sans-serif", 22)).map_err(err)?;
+    for (p, area) in panels.iter().zip(root.split_evenly((rows, columns)).iter()) {
+        bar_panel(area, p).map_err(err)?;
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+fn bar_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &BarPanel,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let ends = p.mean.iter().zip(&p.sd).flat_map(|(m, s)| [m - s, m + s]).chain([p.baseline]);
+    let (y0, y1) = range(ends, false);
+    let n = p.categories.len().max(1) as f64;
+    let mut chart = ChartBuilder::on(area)
+        .caption(&p.title, ("sans-serif", 17))
+        .margin(8)
+        .x_label_area_size(30)
+        .y_label_area_size(64)
+        .build_cartesian_2d(-0.5f64..n - 0.5, y0..y1)?;
+    let cats = p.categories.clone();
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .light_line_style(RGBColor(235, 235, 235))
+        .x_labels(p.categories.len())
+        .x_label_formatter(&move |v| {
+            let i = v.round();
+            if (v - i).abs() < 1e-6 && i >= 0.0 {
+                cats.get(i as usize).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        })
+        .y_label_formatter(&|v| tick(*v))
+        .y_desc(p.y_label.as_str())
+        .label_style(("sans-serif", 12))
+        .axis_desc_style(("sans-serif", 13))
+        .draw()?;
+    for (i, (m, s)) in p.mean.iter().zip(&p.sd).enumerate() {
+        if !(m.is_finite() && s.is_finite()) {
+            continue;
+        }
+        let x = i as f64;
+        let c = colour(i);
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(x - 0.3, p.baseline), (x + 0.3, *m)],
+            c.mix(0.7).filled(),
+        )))?;
+        let bar = [(x, m - s), (x, m + s)];
+        let caps = [[(x - 0.1, m - s), (x + 0.1, m - s)], [(x - 0.1, m + s), (x + 0.1, m + s)]];
+        chart.draw_series(std::iter::once(PathElement::new(bar.to_vec(), BLACK.stroke_width(2))))?;
+        chart.draw_series(caps.iter().map(|c| PathElement::new(c.to_vec(), BLACK.stroke_width(2))))?;
+    }
+    Ok(())
+}

@@ -39,6 +39,7 @@ pub mod campaign;
 pub mod eom;
 pub mod metrics;
 pub mod pilot;
+pub mod population;
 pub mod scenario;
 pub mod sim;
 pub mod task;

@@ -60,6 +60,18 @@ pub struct PilotGains {
     pub flare_gain_deg_per_m_s: f64,
     /// Throttle to idle below this main-gear height, m.
     pub retard_height_m: f64,
+    /// Neuromuscular lag T_N on the elevator and aileron commands, s (first order, after the
+    /// pure delay; 0 = none). McRuer et al. (1965, AFFDL-TR-65-15) measured ≈ 0.1 s.
+    pub neuromuscular_lag_s: f64,
+    /// Remnant: standard deviation of a first-order (Gauss–Markov) noise added to the
+    /// elevator command, deg (0 = none). The part of a human's control output not linearly
+    /// correlated with the displayed error (McRuer & Jex 1967; Levison, Baron & Kleinman
+    /// 1969). Stream `pilot/remnant` of the run's seed.
+    pub remnant_elevator_deg: f64,
+    /// Remnant on the aileron command, deg (standard deviation).
+    pub remnant_aileron_deg: f64,
+    /// Correlation time of the remnant noise, s.
+    pub remnant_time_constant_s: f64,
 }
 
 impl PilotGains {
@@ -89,6 +101,10 @@ impl PilotGains {
             flare_time_constant_s: 4.0,
             flare_gain_deg_per_m_s: 1.0,
             retard_height_m: 8.0,
+            neuromuscular_lag_s: 0.0,
+            remnant_elevator_deg: 0.0,
+            remnant_aileron_deg: 0.0,
+            remnant_time_constant_s: 0.5,
         }
     }
 
@@ -144,6 +160,16 @@ impl PilotGains {
             "within [0.5, 20] s",
         )?;
         require_non_negative("pilot.gains.retard_height_m", self.retard_height_m, "finite and ≥ 0 m")?;
+        require_within("pilot.gains.neuromuscular_lag_s", self.neuromuscular_lag_s, 0.0, 1.0, "within [0, 1] s")?;
+        require_within("pilot.gains.remnant_elevator_deg", self.remnant_elevator_deg, 0.0, 5.0, "within [0, 5] deg")?;
+        require_within("pilot.gains.remnant_aileron_deg", self.remnant_aileron_deg, 0.0, 5.0, "within [0, 5] deg")?;
+        require_within(
+            "pilot.gains.remnant_time_constant_s",
+            self.remnant_time_constant_s,
+            0.05,
+            10.0,
+            "within [0.05, 10] s",
+        )?;
         let [lo, hi] = self.pitch_command_limits_deg;
         if !(lo.is_finite() && hi.is_finite() && lo < hi && lo >= -30.0 && hi <= 30.0) {
             return Err(Error::Invalid(format!(
@@ -313,6 +339,11 @@ pub struct Pilot {
     delay_frames: usize,
     buf: [[f64; 2]; MAX_DELAY_FRAMES],
     head: usize,
+    /// Neuromuscular-lag states (elevator, aileron), rad.
+    lagged: [f64; 2],
+    /// Remnant states (elevator, aileron), deg.
+    remnant: [f64; 2],
+    remnant_rng: squall::rng::NoiseRng,
 }
 
 /// An angle wrapped into [−π, π), rad.
@@ -358,7 +389,20 @@ impl Pilot {
             delay_frames,
             buf: [[0.0; 2]; MAX_DELAY_FRAMES],
             head: 0,
+            lagged: [0.0; 2],
+            remnant: [0.0; 2],
+            remnant_rng: squall::rng::stream(0, "pilot/remnant"),
         })
+    }
+
+    /// Draw the remnant from stream `pilot/remnant` of `seed` (the run's seed), starting
+    /// from its stationary distribution.
+    pub fn seed_remnant(&mut self, seed: u64) {
+        self.remnant_rng = squall::rng::stream(seed, "pilot/remnant");
+        let sd = [self.g.remnant_elevator_deg, self.g.remnant_aileron_deg];
+        for (x, s) in self.remnant.iter_mut().zip(sd) {
+            *x = s * squall::rng::standard_normal(&mut self.remnant_rng);
+        }
     }
 
     /// The law now flying.
@@ -464,11 +508,22 @@ impl Pilot {
             self.recovery_trim_deg =
                 (self.recovery_trim_deg + 0.3 * (theta_deg - theta_c_deg) * dt_s).clamp(-10.0, 10.0);
         }
+        // remnant: x ← a x + σ √(1 − a²) η, stationary with SD σ (exact discretisation of a
+        // first-order Gauss–Markov process)
+        if g.remnant_elevator_deg > 0.0 || g.remnant_aileron_deg > 0.0 {
+            let a = (-dt_s / g.remnant_time_constant_s).exp();
+            let b = (1.0 - a * a).sqrt();
+            for (x, s) in self.remnant.iter_mut().zip([g.remnant_elevator_deg, g.remnant_aileron_deg]) {
+                *x = a * *x + s * b * squall::rng::standard_normal(&mut self.remnant_rng);
+            }
+        }
         let de_deg = g.pitch_gain_deg_per_deg * (theta_deg - theta_c_deg)
             + g.pitch_rate_gain_deg_per_deg_s * q.to_degrees()
-            + self.recovery_trim_deg;
+            + self.recovery_trim_deg
+            + self.remnant[0];
         let da_deg = g.bank_gain_deg_per_deg * (phi_c_deg - ins.phi_rad.to_degrees())
-            - g.roll_rate_gain_deg_per_deg_s * p.to_degrees();
+            - g.roll_rate_gain_deg_per_deg_s * p.to_degrees()
+            + self.remnant[1];
         // washout: x follows r with τ; the damper acts on r − x
         self.washout += dt_s / g.yaw_damper_washout_s * (r - self.washout);
         let dr = g.yaw_damper_gain_s * (r - self.washout);
@@ -477,6 +532,16 @@ impl Pilot {
         let out_idx = (self.head + MAX_DELAY_FRAMES - self.delay_frames) % MAX_DELAY_FRAMES;
         let [de, da] = self.buf[out_idx];
         self.head = (self.head + 1) % MAX_DELAY_FRAMES;
+        // neuromuscular lag 1/(1 + T_N s), exact for a command held over the frame
+        let [de, da] = if g.neuromuscular_lag_s > 0.0 {
+            let a = (-dt_s / g.neuromuscular_lag_s).exp();
+            for (y, u) in self.lagged.iter_mut().zip([de, da]) {
+                *y = a * *y + (1.0 - a) * u;
+            }
+            self.lagged
+        } else {
+            [de, da]
+        };
         Commands { elevator_rad: de, aileron_rad: da, rudder_rad: dr, throttle: self.lever }
     }
 

@@ -10,9 +10,10 @@
 //! start_distance_m = 9000
 //! [pilot]
 //! model = "pilot-like"         # or "autopilot-like"
-//! gain_dispersion = 0.15       # per-seed variation of the gains ("different pilots")
 //! [pilot.recovery]
 //! trigger = "rule"             # "never", "rule", "at-time"
+//! [pilot.population]           # each seed an individual pilot (crate::population);
+//! delay_s = [0.2, 0.45]        #   ranges [low, high] default to published values
 //! [atmosphere.mean_wind]
 //! speed_m_s = 8.0              # at reference_height_m, power law, from the runway heading
 //! [atmosphere.turbulence]
@@ -103,15 +104,41 @@ pub struct PilotConfig {
     pub gain_dispersion: f64,
     /// Recovery law.
     pub recovery: Recovery,
+    /// A population of individual pilots (`[pilot.population]`, see
+    /// [`crate::population`]): each seed draws its delay, neuromuscular lag, loop gains,
+    /// remnant and go-around thresholds from these ranges. Replaces `gain_dispersion`.
+    pub population: Option<crate::population::PilotPopulation>,
 }
 
 impl Default for PilotConfig {
     fn default() -> Self {
-        Self { model: PilotModel::PilotLike, gains: None, gain_dispersion: 0.0, recovery: Recovery::default() }
+        Self {
+            model: PilotModel::PilotLike,
+            gains: None,
+            gain_dispersion: 0.0,
+            recovery: Recovery::default(),
+            population: None,
+        }
     }
 }
 
 impl PilotConfig {
+    /// The gains and recovery law of pilot `seed`: the population's individual where a
+    /// population is given, else the gains with `gain_dispersion`.
+    pub fn pilot_for_seed(&self, seed: u64) -> Result<(PilotGains, Recovery)> {
+        match &self.population {
+            Some(p) => {
+                if self.gain_dispersion > 0.0 {
+                    return Err(Error::Invalid(
+                        "pilot.gain_dispersion and [pilot.population] both vary the pilots: give one".into(),
+                    ));
+                }
+                Ok(p.individual(seed)?.apply(self.gains_for_seed(seed)?, self.recovery))
+            }
+            None => Ok((self.gains_for_seed(seed)?, self.recovery)),
+        }
+    }
+
     /// The gains for `seed`.
     pub fn gains_for_seed(&self, seed: u64) -> Result<PilotGains> {
         require_within("pilot.gain_dispersion", self.gain_dispersion, 0.0, 0.5, "within [0, 0.5]")?;
@@ -368,9 +395,9 @@ impl Scenario {
         let aircraft = Aircraft::new(self.aircraft.clone())?;
         let task = Task::new(self.task, self.ils, self.sim.approach_speed_m_s)?;
         let (p0, _, v0, _) = task.start();
-        let gains = self.pilot.gains_for_seed(seed)?;
+        let (gains, recovery) = self.pilot.pilot_for_seed(seed)?;
         let atmosphere = self.atmosphere.build(&self.ils, &self.aircraft, &self.sim, seed, p0, v0, base_dir)?;
-        Simulation::new(aircraft, atmosphere, gains, self.pilot.recovery, task, self.sim)
+        Ok(Simulation::new(aircraft, atmosphere, gains, recovery, task, self.sim)?.with_remnant_seed(seed))
     }
 }
 

@@ -317,6 +317,9 @@ pub struct Summary {
     pub max_below_glide_slope_m: f64,
     /// Largest deviation above it, m.
     pub max_above_glide_slope_m: f64,
+    /// The encounter's largest deviation below the glide slope while H_G/S ≥ the FPDP
+    /// window, the recovery's climb included (the windowed FPDPs stop at the go-around), m.
+    pub encounter_max_below_glide_slope_m: f64,
     /// Largest instantaneous F-factor.
     pub max_f_factor: f64,
     /// Largest 1-km average F-factor.
@@ -404,6 +407,13 @@ impl Simulation {
         Ok(Self { aircraft, atmosphere, four_point, pilot, task, settings, trim: tr, state })
     }
 
+    /// Draw the pilot's remnant (if its gains have one) from stream `pilot/remnant` of
+    /// `seed`.
+    pub fn with_remnant_seed(mut self, seed: u64) -> Self {
+        self.pilot.seed_remnant(seed);
+        self
+    }
+
     /// The trim at the start.
     pub fn trim(&self) -> &Trim {
         &self.trim
@@ -423,6 +433,7 @@ impl Simulation {
             (f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY, 0.0);
         let (mut max_below, mut max_above, mut max_f, mut max_f1) =
             (0.0f64, 0.0f64, f64::NEG_INFINITY, f64::NEG_INFINITY);
+        let mut encounter_below = 0.0f64;
         let mut gusts = FrameGusts::default();
         let mut cmd = Commands { throttle: self.trim.throttle, ..Default::default() };
         let mut prev_alpha = self.trim.alpha_rad;
@@ -560,6 +571,9 @@ impl Simulation {
             max_alpha = max_alpha.max(out.alpha_rad);
             if out.alpha_rad >= self.aircraft.data().stick_shaker_alpha_rad {
                 shaker += dt;
+            }
+            if h_gs >= st.fpdp_min_glide_slope_height_m && (guidance.vertical.glide_slope || recovery) {
+                encounter_below = encounter_below.max(h_gs - height);
             }
             if guidance.vertical.glide_slope && h_gs >= st.fpdp_min_glide_slope_height_m && !recovery {
                 max_below = max_below.max(h_gs - height);
@@ -699,6 +713,7 @@ impl Simulation {
             stick_shaker_s: shaker,
             max_below_glide_slope_m: max_below,
             max_above_glide_slope_m: max_above,
+            encounter_max_below_glide_slope_m: encounter_below,
             max_f_factor: max_f,
             max_f_factor_1km: max_f1,
             recovery_time_s: self.pilot.recovery_time_s(),

@@ -287,3 +287,30 @@ fn full_task_flies_zones_1_to_7_in_order_and_lands() {
     assert!((z(5).next_back().unwrap().cross_m - 300.0).abs() < 10.0);
     assert!(z(7).filter(|x| x.height_m < 300.0).all(|x| x.cross_m.abs() < 10.0));
 }
+
+/// The six pilots of the downburst study are six individuals: through the SR1 shear
+/// (`scenarios/downburst-sr1.toml`, with its `[pilot.population]`) the spread of V− and of
+/// the glide-slope deterioration GS+ − 1 over seeds 1–6 is at least 5 % of the mean (with
+/// the former ±15 % gain dispersion it was 0.2 %), each seed is reproducible, and a pilot
+/// with neither remnant nor dispersion flies the same run whatever the seed.
+#[test]
+fn the_study_pilots_are_individuals() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let sc = squall_sim::scenario::load(&dir.join("downburst-sr1.toml")).unwrap();
+    let runs: Vec<_> = (1..=6).map(|seed| sc.build(seed, &dir).unwrap().run().unwrap().summary).collect();
+    let spread = |v: &[f64]| {
+        let m = v.iter().sum::<f64>() / v.len() as f64;
+        let sd = (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt();
+        sd / m.abs()
+    };
+    let v_minus: Vec<f64> = runs.iter().map(|s| s.v_minus_m_s.unwrap()).collect();
+    let gs_dev: Vec<f64> = runs.iter().map(|s| s.gs_plus.unwrap() - 1.0).collect();
+    assert!(spread(&v_minus) >= 0.05, "V− {v_minus:?}");
+    assert!(spread(&gs_dev) >= 0.05, "GS+ − 1 {gs_dev:?}");
+    let again = sc.build(3, &dir).unwrap().run().unwrap().summary;
+    assert_eq!(again, runs[2]);
+    let mut same = sc.clone();
+    same.pilot.population = None;
+    let (a, b) = (same.build(1, &dir).unwrap().run().unwrap(), same.build(2, &dir).unwrap().run().unwrap());
+    assert_eq!(a.summary, b.summary);
+}

@@ -355,7 +355,8 @@ fn report(a: &DemoArgs, rt: &ShardResult, rd: &ShardResult, secs: f64, coverage:
     let _ = writeln!(s, "# squall demo: the study of Robinson & Reid (1990)\n");
     let _ = writeln!(
         s,
-        "{} pilots (seeds 1–{}: the pilot-like ILS coupler with ±15 % gain dispersion) flew every built-in scenario \
+        "{} pilots (seeds 1–{}: each an individual drawn from published human-pilot ranges of delay, neuromuscular \
+         lag, loop gains, remnant and go-around thresholds, `squall_sim::population`) flew every built-in scenario \
          ({} runs, {secs:.0} s on this machine). Scenario files are in `scenarios/`, raw results in \
          `downburst-results.json` and `turbulence-results.json`. Reproduce with `squall demo --out {}`.\n",
         a.pilots,
@@ -377,28 +378,128 @@ fn report(a: &DemoArgs, rt: &ShardResult, rd: &ShardResult, secs: f64, coverage:
     );
     let _ = writeln!(
         s,
-        "| shear | GS+ | GS− | V+ (m/s) | V− (m/s) | go-arounds | landed | min airspeed (m/s) | max α (°) | max 1-km F |"
+        "GS+ and GS− are the mean of H/H_G/S while on or above, and below, the glide slope; V+ and V− the mean of V − V_A \
+         while at or above, and below, V_A = 77 m/s (Eqs. 19–22). The windowed FPDPs stop at the go-around, so for the \
+         shears that force one they describe the approach before it; the encounter columns follow the whole encounter, \
+         the recovery's climb included.\n"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
-    for name in ["NS", "SR1", "TR1", "SR2", "TR2"] {
+    let _ = writeln!(
+        s,
+        "| shear | GS+ | GS− | V+ (m/s) | V− (m/s) | go-arounds | touchdown-zone landings | encounter: min airspeed (m/s) | \
+         encounter: largest below G/S (m) | max α (°) | max 1-km F | Part 60 ΔV (kt) |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let shears = ["NS", "SR1", "TR1", "SR2", "TR2"];
+    let mut bars: Vec<crate::plot::BarPanel> = ["GS+", "GS−", "V+ (m/s)", "V− (m/s)"]
+        .iter()
+        .map(|t| crate::plot::BarPanel {
+            title: t.to_string(),
+            y_label: if t.starts_with("GS") { "H/H_G/S".into() } else { "m/s".into() },
+            categories: shears.iter().map(|x| x.to_string()).collect(),
+            mean: Vec::new(),
+            sd: Vec::new(),
+            baseline: if t.starts_with("GS") { 1.0 } else { 0.0 },
+        })
+        .collect();
+    for name in shears {
         let runs = ok_runs(rd, name);
         let col = |f: &dyn Fn(&Summary) -> Option<f64>| runs.iter().filter_map(|r| f(r)).collect::<Vec<f64>>();
         let ga = runs.iter().filter(|r| r.recovery_time_s.is_some()).count();
-        let landed = runs.iter().filter(|r| r.outcome == squall_sim::sim::Outcome::Landed).count();
+        let landed = runs.iter().filter(|r| r.touchdown.is_some_and(|t| t.in_touchdown_zone)).count();
+        let fp = [col(&|r| r.gs_plus), col(&|r| r.gs_minus), col(&|r| r.v_plus_m_s), col(&|r| r.v_minus_m_s)];
+        for (b, v) in bars.iter_mut().zip(&fp) {
+            let (m, sd) = mean_sd(v);
+            b.mean.push(m);
+            b.sd.push(sd);
+        }
         let _ = writeln!(
             s,
-            "| {name} | {} | {} | {} | {} | {ga}/{} | {landed}/{} | {} | {} | {} | {} |",
-            cell(&col(&|r| r.gs_plus), 3),
-            cell(&col(&|r| r.gs_minus), 3),
-            cell(&col(&|r| r.v_plus_m_s), 2),
-            cell(&col(&|r| r.v_minus_m_s), 2),
+            "| {name} | {} | {} | {} | {} | {ga}/{} | {landed}/{} | {} | {} | {} | {} | {} |",
+            cell(&fp[0], 3),
+            cell(&fp[1], 3),
+            cell(&fp[2], 2),
+            cell(&fp[3], 2),
             runs.len(),
             runs.len(),
             cell(&col(&|r| Some(r.min_airspeed_m_s)), 1),
+            cell(&col(&|r| Some(r.encounter_max_below_glide_slope_m)), 1),
             cell(&col(&|r| Some(r.max_alpha_deg)), 1),
             cell(&col(&|r| Some(r.max_f_factor_1km)), 3),
             cell(&col(&|r| Some(r.part60_cues.airspeed_change_m_s / squall::units::KNOT_M_S)), 1),
         );
+    }
+    if let Err(e) = crate::plot::draw_bars(
+        &a.out.join("downburst-fpdp.png"),
+        "flight-path deterioration parameters per shear (mean ± SD over the pilots; like Fig. 5)",
+        &bars,
+        2,
+    ) {
+        let _ = writeln!(s, "\n(the FPDP chart could not be drawn: {})", e.0);
+    }
+    let _ = writeln!(s, "\n![FPDPs per shear](downburst-fpdp.png)\n");
+    let _ = writeln!(s, "### Between-pilot variance (two-way ANOVA, pilots × shears SR1–TR2)\n");
+    let _ = writeln!(
+        s,
+        "`squall stats anova` on the campaign's FPDPs: subjects are the pilots (one individual per seed, drawn from \
+         published human-pilot ranges: `squall_sim::population`), treatments the four shears. P(x>F) below 5 % is \
+         significant in the paper's bands. The spread columns give the SD over the pilots relative to the mean, averaged \
+         over the shears, of the parameter and, for GS±, of its deterioration GS± − 1.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| FPDP | subjects F | subjects P(x>F) % | shears F | shears P(x>F) % | spread (SD/mean) | spread of the deterioration GS± − 1 |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|");
+    let pick: [(&str, fn(&Summary) -> Option<f64>, bool); 4] = [
+        ("GS+", |r| r.gs_plus, true),
+        ("GS−", |r| r.gs_minus, true),
+        ("V+", |r| r.v_plus_m_s, false),
+        ("V−", |r| r.v_minus_m_s, false),
+    ];
+    for (label, f, ratio) in pick {
+        let obs: Vec<squall::stats::anova::Observation> = rd
+            .runs
+            .iter()
+            .filter(|x| x.scenario != "NS")
+            .filter_map(|x| {
+                let v = f(x.result.as_ref().ok()?)?;
+                Some(squall::stats::anova::Observation {
+                    row: x.index,
+                    subject: format!("pilot {}", x.seed),
+                    treatment: x.scenario.clone(),
+                    value: v,
+                })
+            })
+            .collect();
+        let spread = |g: &dyn Fn(f64) -> f64| {
+            let per: Vec<f64> = shears[1..]
+                .iter()
+                .map(|n| {
+                    let v: Vec<f64> = ok_runs(rd, n).iter().filter_map(|r| f(r)).map(g).collect();
+                    let (m, sd) = mean_sd(&v);
+                    sd / m.abs()
+                })
+                .collect();
+            format!("{:.1} %", 100.0 * mean_sd(&per).0)
+        };
+        let dev = if ratio { spread(&|v: f64| (v - 1.0).abs()) } else { "–".into() };
+        match squall::stats::anova::TwoWayAnova::from_observations(&obs) {
+            Ok(t) => {
+                let num = |v: Option<f64>, d: usize| v.map_or("–".to_string(), |x| format!("{x:.d$}"));
+                let _ = writeln!(
+                    s,
+                    "| {label} | {} | {} | {} | {} | {} | {dev} |",
+                    num(t.subject_effect.f_value, 2),
+                    num(t.subject_effect.p_percent, 1),
+                    num(t.treatment_effect.f_value, 2),
+                    num(t.treatment_effect.p_percent, 1),
+                    spread(&|v| v)
+                );
+            }
+            Err(e) => {
+                let _ = writeln!(s, "| {label} | (no table: {e}) | | | | | |");
+            }
+        }
     }
     let _ = writeln!(s, "\n![approaches](downburst-approaches.png)\n");
     let _ = writeln!(s, "## Means and standard deviations per turbulence model (full task)\n");
