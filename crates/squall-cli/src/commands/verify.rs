@@ -288,6 +288,49 @@ fn boxes(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
     )
 }
 
+/// Velocity (NED) induced at `p` by a horizontal ring filament of radius `r` at height `h`
+/// above the cell's origin and circulation `g`, by Biot–Savart's law
+/// `u = (Γ/4π) ∮ dl × (p − y)/|p − y|³` with the trapezoid rule on `n` points. The filament
+/// runs so that a positive Γ blows down through the ring (the downburst convention).
+fn biot_savart_ring(p: Vec3, r: f64, h: f64, g: f64, n: usize) -> Vec3 {
+    let mut u = Vec3::zeros();
+    let dphi = std::f64::consts::TAU / n as f64;
+    for i in 0..n {
+        let phi = i as f64 * dphi;
+        let (s, c) = phi.sin_cos();
+        let y = Vec3::new(r * c, r * s, -h);
+        // clockwise seen from above (x north, y east, z down: +φ turns north to east)
+        let dl = Vec3::new(-r * s, r * c, 0.0) * dphi;
+        let d = p - y;
+        u += dl.cross(&d) / d.norm().powi(3);
+    }
+    u * (g / (4.0 * std::f64::consts::PI))
+}
+
+/// Largest |closed form − Biot–Savart| of a single uncored ring with its image (the mirror
+/// ring at −h with the opposite circulation), over 400 pseudo-random points at least 50 m
+/// from either filament, and the peak speed among them.
+fn biot_savart_worst(cell: &DownburstCell, r: f64, h: f64, g: f64) -> (f64, f64) {
+    let mut s = 0xb105_u64;
+    let (mut worst, mut peak) = (0.0f64, 0.0f64);
+    let mut n = 0;
+    while n < 400 {
+        let mut u = || (squall::rng::splitmix64(&mut s) >> 11) as f64 / (1u64 << 53) as f64;
+        let p = Vec3::new(u() * 6000.0 - 3000.0, u() * 6000.0 - 3000.0, -u() * 2000.0);
+        let rho = (p.x * p.x + p.y * p.y).sqrt();
+        let dist = |zr: f64| ((rho - r).powi(2) + (p.z - zr).powi(2)).sqrt();
+        if dist(-h) < 50.0 || dist(h) < 50.0 {
+            continue;
+        }
+        let exact = biot_savart_ring(p, r, h, g, 8192) + biot_savart_ring(p, r, -h, -g, 8192);
+        let w = cell.sample(p, 0.0).wind_ned_m_s;
+        worst = worst.max((w - exact).norm());
+        peak = peak.max(exact.norm());
+        n += 1;
+    }
+    (worst, peak)
+}
+
 fn downbursts(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
     let st = triple_ring_strengths();
     for ((f, g), want) in st.iter().zip([0.0761205, 0.2928932, 0.6173166]) {
@@ -300,6 +343,24 @@ fn downbursts(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
             basis: "model-spec.md §5 check 19".into(),
         });
     }
+    // the ring and its ground image against Biot–Savart's law integrated directly around
+    // the two filaments (independent of the elliptic-integral closed form)
+    let (rr, hr, gr) = (1200.0, 800.0, 25_000.0);
+    let ring =
+        DownburstCell::new(vec![squall::downburst::VortexRing::new(rr, hr, gr, CoreModel::None, 0.0)?], [0.0, 0.0])?;
+    let (worst, peak) = biot_savart_worst(&ring, rr, hr, gr);
+    checks.push(Check {
+        area: "downburst",
+        what: "ring + ground image vs direct Biot–Savart quadrature: largest ΔW (norm) at 400 points ≥ 50 m from the filaments (m/s)"
+            .into(),
+        measured: worst,
+        expected: 0.0,
+        tolerance: 1e-9 * peak,
+        basis: format!(
+            "1e-9 of the peak speed there ({peak:.2} m/s); trapezoid rule, 8192 points per filament (spectrally accurate \
+             for a periodic integrand)"
+        ),
+    });
     let cell = DownburstCell::new(triple_ring(1000.0, 500.0, 28_000.0, CoreModel::LambOseen, 100.0)?, [0.0, 0.0])?;
     let table = CellTable::build_default(&cell)?;
     let mut worst: f64 = 0.0;
@@ -399,6 +460,31 @@ fn aircraft(checks: &mut Vec<Check>) -> CliResult {
             basis: "aircraft-747.md §0.3 [derived from the same tables]".into(),
         });
     }
+    // the study's pilots are individuals: V− through SR1 spreads over seeds 1–6
+    let sr1 = crate::commands::sim::BUILT_IN.iter().find(|(n, _)| *n == "downburst-sr1.toml").map(|(_, t)| *t);
+    let sc = squall_sim::scenario::parse(sr1.unwrap_or_default(), "built-in downburst-sr1.toml")?;
+    let mut v_minus = Vec::new();
+    for seed in 1..=6 {
+        let r = sc
+            .build(seed, std::path::Path::new("."))
+            .and_then(|s| s.run())
+            .map_err(|e| CliError(format!("SR1: {e}")))?;
+        v_minus.push(r.summary.v_minus_m_s.unwrap_or(f64::NAN));
+    }
+    let n = v_minus.len() as f64;
+    let m = v_minus.iter().sum::<f64>() / n;
+    let sd = (v_minus.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    checks.push(Check {
+        area: "pilots",
+        what: "pilot population: SD over the mean magnitude of V− through SR1, six study pilots".into(),
+        measured: sd / m.abs(),
+        expected: 0.5,
+        tolerance: 0.45,
+        basis: format!(
+            "within [5 %, 95 %]: the pilots must differ (±15 % gain dispersion gave 0.2 %) without a runaway; V− {}",
+            v_minus.iter().map(|v| format!("{v:.2}")).collect::<Vec<_>>().join(", ")
+        ),
+    });
     // FPDP sine test (model-spec.md §4.1): V = V_A + A sin ωt over whole periods → V± = ±2A/π
     let samples: Vec<_> = (0..=40_000)
         .map(|i| {
@@ -421,6 +507,70 @@ fn aircraft(checks: &mut Vec<Check>) -> CliResult {
         tolerance: 1e-3,
         basis: "model-spec.md §4.1: 2A/π".into(),
     });
+    // GS±, V− and the window: H = H_G/S (1 + a sin ωt), V = V_A + A sin ωt over whole periods
+    // while H_G/S ≥ 30 m and before the go-around, then samples that must not count (H_G/S
+    // below the window with H = 2 H_G/S, and a go-around with H = 3 H_G/S, V = V_A − 30)
+    let (a_gs, a_v) = (0.1, 5.0);
+    let mut hist: Vec<_> = (0..=40_000)
+        .map(|i| {
+            let t = i as f64 * 0.01;
+            let s = (2.0 * std::f64::consts::PI * t / 40.0).sin();
+            squall_sim::metrics::ApproachSample {
+                t_s: t,
+                height_m: 100.0 * (1.0 + a_gs * s),
+                glide_slope_height_m: 100.0,
+                airspeed_m_s: 77.0 + a_v * s,
+                go_around: false,
+            }
+        })
+        .collect();
+    let t_end = 400.0;
+    hist.extend((1..=1000).map(|i| squall_sim::metrics::ApproachSample {
+        t_s: t_end + i as f64 * 0.01,
+        height_m: 40.0,
+        glide_slope_height_m: 20.0,
+        airspeed_m_s: 77.0,
+        go_around: false,
+    }));
+    hist.extend((1..=1000).map(|i| squall_sim::metrics::ApproachSample {
+        t_s: t_end + 10.0 + i as f64 * 0.01,
+        height_m: 300.0,
+        glide_slope_height_m: 100.0,
+        airspeed_m_s: 47.0,
+        go_around: true,
+    }));
+    let f = squall_sim::metrics::fpdp(&hist, 77.0, Default::default());
+    let two_over_pi = 2.0 / std::f64::consts::PI;
+    // each crossing sample (value exactly at the threshold) falls in one condition, so the
+    // time in a condition is off by up to one step per half period: dt/(T/2) = 5e-4 of the
+    // deviation from the threshold
+    let rel = 0.01 / 20.0;
+    for (what, m, e, tol) in [
+        (
+            "FPDP GS+ for H/H_G/S = 1 + 0.1 sin ωt, with excluded low and go-around samples",
+            f.gs_plus,
+            1.0 + a_gs * two_over_pi,
+            rel * a_gs * two_over_pi,
+        ),
+        ("FPDP GS− (same history)", f.gs_minus, 1.0 - a_gs * two_over_pi, rel * a_gs * two_over_pi),
+        (
+            "FPDP V− for V = 77 + 5 sin ωt, same window (m/s)",
+            f.v_minus_m_s,
+            -a_v * two_over_pi,
+            rel * a_v * two_over_pi,
+        ),
+    ] {
+        checks.push(Check {
+            area: "metrics",
+            what: what.into(),
+            measured: m.unwrap_or(f64::NAN),
+            expected: e,
+            tolerance: tol,
+            basis: "Eqs. 19–22 in closed form: 1 ± 2a/π, −2A/π, within dt/(T/2) of the deviation; the window drops \
+                    H_G/S < 30 m and the go-around"
+                .into(),
+        });
+    }
     Ok(())
 }
 
