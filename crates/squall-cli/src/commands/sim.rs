@@ -450,7 +450,8 @@ fn report(a: &DemoArgs, rt: &ShardResult, rd: &ShardResult, secs: f64, coverage:
         "| FPDP | subjects F | subjects P(x>F) % | shears F | shears P(x>F) % | spread (SD/mean) | spread of the deterioration GS± − 1 |"
     );
     let _ = writeln!(s, "|---|---|---|---|---|---|---|");
-    let pick: [(&str, fn(&Summary) -> Option<f64>, bool); 4] = [
+    type Fpdp = fn(&Summary) -> Option<f64>;
+    let pick: [(&str, Fpdp, bool); 4] = [
         ("GS+", |r| r.gs_plus, true),
         ("GS−", |r| r.gs_minus, true),
         ("V+", |r| r.v_plus_m_s, false),
