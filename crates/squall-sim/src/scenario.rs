@@ -416,6 +416,7 @@ impl AtmosphereConfig {
     ) -> Result<Atmosphere> {
         let mut field = FieldSum::new();
         let mut surface_wind = 8.0;
+        let mut mean_profile = None;
         if let Some(m) = &self.mean_wind {
             require_within("atmosphere.mean_wind.speed_m_s", m.speed_m_s, 0.0, 50.0, "within [0, 50] m/s")?;
             require_within(
@@ -429,12 +430,10 @@ impl AtmosphereConfig {
             require_within("atmosphere.mean_wind.exponent", exponent, 0.0, 1.0, "within [0, 1]")?;
             let from = m.from_direction_rad.unwrap_or(ils.runway_heading_rad);
             require_within("atmosphere.mean_wind.from_direction_rad", from, -7.0, 7.0, "within ±2π rad")?;
-            field.push(Box::new(MeanWindProfile::new(
-                m.speed_m_s,
-                m.reference_height_m,
-                MeanWindLaw::PowerLaw { exponent },
-                from,
-            )?));
+            let profile =
+                MeanWindProfile::new(m.speed_m_s, m.reference_height_m, MeanWindLaw::PowerLaw { exponent }, from)?;
+            field.push(Box::new(profile));
+            mean_profile = Some(profile);
             surface_wind = m.speed_m_s.max(0.5);
         }
         for (i, d) in self.downburst.iter().enumerate() {
@@ -463,7 +462,14 @@ impl AtmosphereConfig {
         }
         let gusts = match &self.turbulence {
             None => None,
-            Some(t) => Some(turbulence_source(t, aircraft, sim, seed, start_ned_m, start_airspeed_m_s, surface_wind)?),
+            Some(t) => Some(turbulence_source(
+                t,
+                aircraft,
+                sim,
+                seed,
+                (start_ned_m, start_airspeed_m_s),
+                MeanWind { profile: mean_profile, surface_speed_m_s: surface_wind },
+            )?),
         };
         let field: Box<dyn WindField> = if field.is_empty() { Box::new(squall::field::Calm) } else { Box::new(field) };
         let turbulence_profile = match &self.turbulence {
@@ -500,16 +506,22 @@ fn intensity_of(t: &TurbulenceConfig, surface_wind_m_s: f64) -> Result<Intensity
     })
 }
 
+/// The mean wind as the turbulence needs it: the profile that carries a box, and the
+/// surface speed that sets the ESDU intensities.
+struct MeanWind {
+    profile: Option<MeanWindProfile>,
+    surface_speed_m_s: f64,
+}
+
 fn turbulence_source(
     t: &TurbulenceConfig,
     aircraft: &AircraftData,
     sim: &SimSettings,
     seed: u64,
-    start: Vec3,
-    v0: f64,
-    surface_wind_m_s: f64,
+    (start, v0): (Vec3, f64),
+    mean_wind: MeanWind,
 ) -> Result<Box<dyn GustSource>> {
-    let intensity = intensity_of(t, surface_wind_m_s)?;
+    let intensity = intensity_of(t, mean_wind.surface_speed_m_s)?;
     let settings = TimeDomainSettings {
         span_m: aircraft.span_m,
         tail_arm_m: aircraft.tail_arm_m,
@@ -552,7 +564,12 @@ fn turbulence_source(
                 profile: intensity,
             };
             let geometry = squall::coupling::FourPointGeometry::new(0.0, aircraft.span_m / 2.0, aircraft.tail_arm_m)?;
-            Box::new(BoxGusts::new(field, geometry, t.kurtosis, t.patch_time_constant_s, dt, seed)?)
+            // the box is frozen in the air: carried by the mean wind (Taylor's hypothesis)
+            let gusts = BoxGusts::new(field, geometry, t.kurtosis, t.patch_time_constant_s, dt, seed)?;
+            Box::new(match mean_wind.profile {
+                Some(w) => gusts.carried_by(Box::new(w)),
+                None => gusts,
+            })
         }
     })
 }

@@ -1375,10 +1375,21 @@ pub struct SevenSeries {
 }
 
 /// Samples a box field through the four-point model and applies σ(t).
+///
+/// **Frozen in the air** ([`BoxGusts::carried_by`]): with a mean wind given, the box is
+/// carried by it (Taylor's hypothesis, as the paper's frozen field): each frame the box's
+/// offset advances by the mean wind at the aircraft's height times the step, `o ← o + W̄(p) Δt`,
+/// and the box is sampled at `p − o`. The aircraft then crosses the eddies at its
+/// airspeed, as the time-domain models M1/M2 assume, instead of at its ground speed. The
+/// offset integrates the mean wind along the flight (so a height-varying mean wind shears
+/// the pattern only through the path flown: a documented approximation of a box that has
+/// one advection velocity).
 pub struct BoxGusts<F: WindField> {
     field: F,
     model: crate::coupling::FourPointModel,
     modulator: crate::turbulence::PatchModulator,
+    /// The mean wind that carries the box, and the box's offset in F_E, m.
+    carrier: Option<(Box<dyn WindField>, Vec3)>,
 }
 
 impl<F: WindField> BoxGusts<F> {
@@ -1405,14 +1416,34 @@ impl<F: WindField> BoxGusts<F> {
             field,
             model: crate::coupling::FourPointModel::new(geometry, crate::coupling::GustRateMethod::FourPoint),
             modulator,
+            carrier: None,
         })
     }
 
-    /// Advance σ(t) by `dt_s` and return the seven series for the aircraft state `kin` at
-    /// time `t_s`.
+    /// Carry the box with `mean_wind` (a mean-wind profile, sampled at the aircraft's
+    /// c.g. each frame): the box is frozen in the air rather than in the ground (type docs).
+    pub fn carried_by(mut self, mean_wind: Box<dyn WindField>) -> Self {
+        self.carrier = Some((mean_wind, Vec3::zeros()));
+        self
+    }
+
+    /// The box's offset in F_E carried by the mean wind so far, m (zero without a carrier).
+    pub fn offset_ned_m(&self) -> Vec3 {
+        self.carrier.as_ref().map_or(Vec3::zeros(), |(_, o)| *o)
+    }
+
+    /// Advance σ(t) (and the box's offset) by `dt_s` and return the seven series for the
+    /// aircraft state `kin` at time `t_s`.
     pub fn step(&mut self, kin: &crate::coupling::AircraftKinematics, t_s: f64, dt_s: f64) -> SevenSeries {
         let m = self.modulator.step(dt_s);
-        let d = self.model.evaluate(&self.field, kin, t_s);
+        let mut at = *kin;
+        if let Some((wind, offset)) = &mut self.carrier {
+            if dt_s.is_finite() && dt_s > 0.0 {
+                *offset += wind.sample(kin.position_ned_m, t_s).wind_ned_m_s * dt_s;
+            }
+            at.position_ned_m -= *offset;
+        }
+        let d = self.model.evaluate(&self.field, &at, t_s);
         let g = d.gust_rates;
         SevenSeries {
             wind_body_m_s: [d.wind_body_m_s.x * m, d.wind_body_m_s.y * m, d.wind_body_m_s.z * m],

@@ -660,3 +660,45 @@ fn the_study_box_flies_at_the_intended_intensity() {
         );
     }
 }
+
+/// The box is frozen in the air: carried by an 8 m/s mean wind, a probe fixed in the
+/// ground sees the turbulence pass (its SD over 20 minutes, 9.6 km of box, is that of the
+/// box, ≈ σ: between 0.5σ and 1.5σ for one seed), while a probe drifting with the mean wind
+/// sees the same eddy all along (SD < 0.1σ; exactly constant up to the rounding of the
+/// summed offset).
+#[test]
+fn a_carried_box_passes_a_fixed_probe_and_moves_with_a_drifting_one() {
+    use squall::coupling::{AircraftKinematics, FourPointGeometry};
+    use squall::field::SteadyWind;
+    use squall::field3d::BoxGusts;
+    let plan = BoxPlan::new(BoxSpec {
+        low_wavenumber_correction: LowWavenumberCorrection::Auto,
+        ..spec([1024, 32, 32], 10.0, 300.0, BoxComponents::Correlated)
+    })
+    .unwrap();
+    let boxed = Arc::new(plan.realise(3));
+    let wind = Vec3::new(8.0, 0.0, 0.0);
+    let geometry = FourPointGeometry::new(0.0, 30.0, 30.0).unwrap();
+    let (dt, steps) = (0.5, 2400);
+    let sd_of = |drift: bool| {
+        let mut g = BoxGusts::new(BoxField::new(boxed.clone(), Vec3::zeros()), geometry, 3.0, 60.0, dt, 1)
+            .unwrap()
+            .carried_by(Box::new(SteadyWind::new(wind)));
+        let mut w = Vec::with_capacity(steps);
+        for i in 0..steps {
+            let t = i as f64 * dt;
+            let p = Vec3::new(100.0, 50.0, -150.0) + if drift { wind * (t + dt) } else { Vec3::zeros() };
+            let kin = AircraftKinematics {
+                position_ned_m: p,
+                velocity_ned_m_s: if drift { wind } else { Vec3::zeros() },
+                dcm_ned_to_body: squall::Mat3::identity(),
+                body_rates_rad_s: Vec3::zeros(),
+            };
+            w.push(g.step(&kin, t, dt).wind_body_m_s[2]);
+        }
+        Moments::of(&w).unwrap().std_dev()
+    };
+    let (fixed, drifting) = (sd_of(false), sd_of(true));
+    assert!((0.5..1.5).contains(&fixed), "fixed probe SD {fixed}");
+    assert!(drifting < 0.1, "drifting probe SD {drifting}");
+}

@@ -7,6 +7,7 @@ use crate::plot::{Panel, Series, Style, draw};
 use squall_sim::campaign::{Campaign, Shard, ShardResult, merge};
 use squall_sim::scenario::{Scenario, load, parse};
 use squall_sim::sim::{Row, RunResult, Summary};
+use squall::field::Vec3;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -316,17 +317,31 @@ fn box_coverage(scenario: &Scenario, rows: &[Row]) -> String {
         return String::new();
     };
     let extent = [0, 1, 2].map(|a| t.box_points[a] as f64 * t.box_spacing_m[a]);
-    let range = |f: &dyn Fn(&Row) -> f64| {
-        rows.iter().map(f).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)))
-    };
-    let (n, e, h) = (range(&|r| r.north_m), range(&|r| r.east_m), range(&|r| r.height_m));
-    let span = [n.1 - n.0, e.1 - e.0, h.1 - h.0];
+    // the path relative to the air mass: position minus the integrated (mean) wind, as the
+    // box's offset integrates it (rows of the calm-air run carry the mean wind only)
+    let mut drift = Vec3::zeros();
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for (k, r) in rows.iter().enumerate() {
+        if k > 0 {
+            let q = &rows[k - 1];
+            let w = |r: &Row| Vec3::new(r.wind_north_m_s, r.wind_east_m_s, r.wind_down_m_s);
+            drift += (w(r) + w(q)) * 0.5 * (r.t_s - q.t_s);
+        }
+        let p = [r.north_m - drift.x, r.east_m - drift.y, r.height_m];
+        for a in 0..3 {
+            lo[a] = lo[a].min(p[a]);
+            hi[a] = hi[a].max(p[a]);
+        }
+    }
+    let span = [0, 1, 2].map(|a| hi[a] - lo[a]);
+    let carried = scenario.atmosphere.mean_wind.is_some();
     format!(
         "How the M3/M4 box covers the flight: the box is {:.0} m × {:.0} m × {:.0} m (north × east × down, {}×{}×{} \
-         points at {} m) and periodic, fixed to the ground; the full task spans {:.0} m north, {:.0} m east and {:.0} m \
+         points at {} m) and periodic, {}; relative to {} the full task spans {:.0} m north, {:.0} m east and {:.0} m \
          in height, so the aircraft wraps through the box {:.1} times along, {:.1} times across and {:.1} times \
          vertically. Across and vertically it therefore meets the same eddies again (a period of {:.0} m, about {:.1} L \
-         for L = {:.0} m); along the flight the period is longer than the path.",
+         for L = {:.0} m).",
         extent[0],
         extent[1],
         extent[2],
@@ -334,6 +349,13 @@ fn box_coverage(scenario: &Scenario, rows: &[Row]) -> String {
         t.box_points[1],
         t.box_points[2],
         t.box_spacing_m[0],
+        if carried {
+            "carried by the mean wind at the aircraft's height (frozen in the air: the aircraft crosses it at its \
+             airspeed)"
+        } else {
+            "fixed to the ground (no mean wind)"
+        },
+        if carried { "the air mass" } else { "the ground" },
         span[0],
         span[1],
         span[2],
