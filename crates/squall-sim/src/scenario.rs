@@ -178,6 +178,9 @@ pub struct AtmosphereConfig {
     pub downburst: Vec<DownburstConfig>,
     /// Measured gridded wind (`[atmosphere.grid]`).
     pub grid: Option<GridConfig>,
+    /// Discrete gusts (`[[atmosphere.gust]]`: MIL-F-8785C 1 − cosine or ramp, see
+    /// [`squall::gust`]).
+    pub gust: Vec<squall::gust::DiscreteGust>,
 }
 
 /// `[atmosphere.mean_wind]`: power law (the paper: 8 m/s at 10 m, on a reciprocal heading
@@ -476,7 +479,12 @@ impl AtmosphereConfig {
             Some(t) => Some(intensity_of(t, surface_wind)?),
             None => None,
         };
-        Ok(Atmosphere { field, gusts, turbulence_profile })
+        let discrete = if self.gust.is_empty() {
+            None
+        } else {
+            Some(squall::gust::DiscreteGusts::new(&self.gust).map_err(|e| Error::Invalid(format!("atmosphere.{e}")))?)
+        };
+        Ok(Atmosphere { field, gusts, turbulence_profile, discrete })
     }
 }
 

@@ -77,6 +77,8 @@ pub struct Atmosphere {
     /// The intensity profile the gusts were built for (σ_u, σ_v, σ_w against height), for
     /// the runs' statistics of the turbulence actually flown against the intended one.
     pub turbulence_profile: Option<squall::turbulence::Intensity>,
+    /// Discrete gusts, added to the per-frame gusts.
+    pub discrete: Option<squall::gust::DiscreteGusts>,
 }
 
 /// Run settings.
@@ -456,7 +458,7 @@ impl Simulation {
             let c = self.state.dcm_ned_to_body();
             let pos = self.state.position_ned_m();
             // 1. atmosphere
-            if let Some(src) = self.atmosphere.gusts.as_mut() {
+            if self.atmosphere.gusts.is_some() || self.atmosphere.discrete.is_some() {
                 let v_ned = last_out
                     .map(|o| o.velocity_ned_m_s)
                     .unwrap_or_else(|| c.transpose() * self.state.velocity_body_m_s());
@@ -467,7 +469,18 @@ impl Simulation {
                     body_rates_rad_s: self.state.body_rates_rad_s(),
                 };
                 let airspeed = last_out.map(|o| o.airspeed_m_s).unwrap_or(self.trim.airspeed_m_s);
-                let new = src.step(&kin, airspeed, -pos.z, t, dt);
+                let mut new = match self.atmosphere.gusts.as_mut() {
+                    Some(src) => src.step(&kin, airspeed, -pos.z, t, dt),
+                    None => FrameGusts::default(),
+                };
+                if let Some(d) = self.atmosphere.discrete.as_mut() {
+                    let g = d.step(&kin, airspeed, dt);
+                    new.wind_body_m_s += g.wind_body_m_s;
+                    new.rates.p_g_rad_s += g.rates.p_g_rad_s;
+                    new.rates.q_g_rad_s += g.rates.q_g_rad_s;
+                    new.rates.r1_g_rad_s += g.rates.r1_g_rad_s;
+                    new.rates.r2_g_rad_s += g.rates.r2_g_rad_s;
+                }
                 if st.eom_form != EomForm::Inertial {
                     let v = self.state.velocity_body_m_s() - (new.wind_body_m_s - gusts.wind_body_m_s);
                     self.state.set_velocity_body_m_s(v);

@@ -88,7 +88,7 @@ fn approach(field: Box<dyn WindField>, form: EomForm, trigger: Trigger) -> RunRe
     let recovery = Recovery { trigger, ..Default::default() };
     let sim = Simulation::new(
         aircraft(),
-        Atmosphere { field, gusts: None, turbulence_profile: None },
+        Atmosphere { field, gusts: None, turbulence_profile: None, discrete: None },
         PilotGains::pilot_like(),
         recovery,
         task,
@@ -190,7 +190,7 @@ fn autopilot_variant_tracks_tighter_than_the_pilot_variant() {
         let recovery = Recovery { trigger: Trigger::Never, ..Default::default() };
         let sim = Simulation::new(
             aircraft(),
-            Atmosphere { field: Box::new(ring_cell(15_000.0)), gusts: None, turbulence_profile: None },
+            Atmosphere { field: Box::new(ring_cell(15_000.0)), gusts: None, turbulence_profile: None, discrete: None },
             gains,
             recovery,
             task,
@@ -214,7 +214,7 @@ fn recovery_at_a_given_time_and_crosswind_localizer_tracking() {
     let recovery = Recovery { trigger: Trigger::AtTime, at_time_s: 40.0, ..Default::default() };
     let sim = Simulation::new(
         aircraft(),
-        Atmosphere { field: Box::new(Calm), gusts: None, turbulence_profile: None },
+        Atmosphere { field: Box::new(Calm), gusts: None, turbulence_profile: None, discrete: None },
         PilotGains::pilot_like(),
         recovery,
         task,
@@ -244,6 +244,7 @@ fn recovery_at_a_given_time_and_crosswind_localizer_tracking() {
             field: Box::new(SteadyWind::new(Vec3::new(0.0, -10.0, 0.0))),
             gusts: None,
             turbulence_profile: None,
+            discrete: None,
         },
         PilotGains::pilot_like(),
         Recovery::default(),
@@ -263,7 +264,7 @@ fn full_task_flies_zones_1_to_7_in_order_and_lands() {
     let task = Task::new(TaskKind::Full(Default::default()), IlsGeometry::default(), 77.0).unwrap();
     let sim = Simulation::new(
         aircraft(),
-        Atmosphere { field: Box::new(Calm), gusts: None, turbulence_profile: None },
+        Atmosphere { field: Box::new(Calm), gusts: None, turbulence_profile: None, discrete: None },
         PilotGains::pilot_like(),
         Recovery { trigger: Trigger::Never, ..Default::default() },
         task,
@@ -313,4 +314,40 @@ fn the_study_pilots_are_individuals() {
     same.pilot.population = None;
     let (a, b) = (same.build(1, &dir).unwrap().run().unwrap(), same.build(2, &dir).unwrap().run().unwrap());
     assert_eq!(a.summary, b.summary);
+}
+
+/// A scenario's `[[atmosphere.gust]]` reaches the aircraft: a 1 − cos downdraft of 5 m/s
+/// over 150 m from t = 10 s, in calm air on the approach, appears in the logged wind as
+/// MIL-F-8785C's closed form at the distance flown through the air (integrated from the
+/// logged airspeed), within 0.05 m/s.
+#[test]
+fn a_discrete_gust_is_flown_as_its_closed_form() {
+    let text = "name = \"gust\"\n[task]\nkind = \"approach\"\nstart_distance_m = 9000.0\n[sim]\nlog_every = 1\n\
+                max_time_s = 30.0\n[pilot.recovery]\ntrigger = \"never\"\n[[atmosphere.gust]]\n\
+                shape = \"one-minus-cosine\"\ncomponent = \"down\"\namplitude_m_s = 5.0\n\
+                gradient_distance_m = 150.0\nstart_time_s = 10.0\n";
+    let sc = squall_sim::scenario::parse(text, "gust.toml").unwrap();
+    let r = sc.build(1, std::path::Path::new(".")).unwrap().run().unwrap();
+    let (mut x, mut worst, mut seen) = (0.0f64, 0.0f64, 0.0f64);
+    let dt = 0.01;
+    for w in r.rows.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        // the source advances over [t_a, t_b] with the airspeed sensed at t_a, and the gust
+        // of t_b is held over the frame starting at t_b
+        if b.t_s > 10.0 {
+            x += a.airspeed_m_s * (b.t_s - a.t_s.max(10.0));
+        }
+        let want = if x <= 0.0 {
+            0.0
+        } else if x >= 150.0 {
+            5.0
+        } else {
+            2.5 * (1.0 - (std::f64::consts::PI * x / 150.0).cos())
+        };
+        worst = worst.max((b.wind_down_m_s - want).abs());
+        seen = seen.max(b.wind_down_m_s);
+        assert!((b.t_s - a.t_s - dt).abs() < 1e-9);
+    }
+    assert!(seen > 4.9, "the gust never reached full strength: {seen}");
+    assert!(worst < 0.05, "worst {worst} m/s");
 }

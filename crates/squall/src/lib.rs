@@ -64,6 +64,7 @@ pub mod field;
 pub mod field3d;
 pub mod filters;
 pub mod frames;
+pub mod gust;
 pub mod profile;
 pub mod rng;
 pub mod spectra;

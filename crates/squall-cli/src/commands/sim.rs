@@ -4,10 +4,10 @@
 use crate::args::{CampaignCommand, DemoArgs, RunArgs};
 use crate::error::{CliError, CliResult, fail};
 use crate::plot::{Panel, Series, Style, draw};
+use squall::field::Vec3;
 use squall_sim::campaign::{Campaign, Shard, ShardResult, merge};
 use squall_sim::scenario::{Scenario, load, parse};
 use squall_sim::sim::{Row, RunResult, Summary};
-use squall::field::Vec3;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
