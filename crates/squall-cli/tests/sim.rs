@@ -37,7 +37,11 @@ fn run_writes_history_summary_and_plots_without_nan() {
     assert!(csv.lines().count() > 1000);
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    assert_eq!(summary["outcome"], "landed");
+    // pilot 1 of the study's population goes around in SR1 (an individual with a tight
+    // speed-loss threshold); either way the run is complete and consistent
+    let outcome = summary["outcome"].as_str().unwrap();
+    assert!(outcome == "landed" || outcome == "go-around", "{outcome}");
+    assert_eq!(outcome == "go-around", !summary["recovery_time_s"].is_null());
     assert!(summary["gs_plus"].as_f64().unwrap() > 1.0);
     for f in ["approach.png", "wind.png"] {
         assert!(std::fs::metadata(out.join(f)).unwrap().len() > 10_000, "{f}");
@@ -120,7 +124,14 @@ fn verify_writes_a_passing_report_and_its_plots() {
     let o = squall(&["verify", "--out", d.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let md = std::fs::read_to_string(d.join("verification.md")).unwrap();
-    assert!(md.contains("30 checks, 0 failed"), "{md}");
+    let line = md.lines().find(|l| l.contains(" checks, ")).unwrap_or_default();
+    let n: usize = line
+        .split(" checks")
+        .next()
+        .and_then(|h| h.split_whitespace().last())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0);
+    assert!(n >= 39 && line.contains(" checks, 0 failed"), "{line}");
     for f in ["psd-dryden.png", "psd-von.png", "psd-m1.png", "psd-m2.png", "box-spectra.png", "downburst-profiles.png"]
     {
         assert!(std::fs::metadata(d.join(f)).unwrap().len() > 10_000, "{f}");
