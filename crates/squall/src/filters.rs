@@ -137,7 +137,12 @@ impl FixedStateSpace {
         Ok(Self { n, m, a: [[0.0; MAX_STATES]; MAX_STATES], b: [0.0; MAX_STATES], c: [[0.0; MAX_STATES]; MAX_OUTPUTS] })
     }
 
-    /// Controllable canonical realisation of the strictly proper `tf`.
+    /// Controllable canonical realisation of the strictly proper `tf`, balanced by the
+    /// diagonal similarity `x'_i = τ^i x_i` with the filter's time scale
+    /// `τ = |d_0/d_N|^{1/N}` (so every entry of A is of order 1/τ whatever the scale: the
+    /// plain companion form of `1 + c_1 T s + … + c_N T^N s^N` has entries up to `1/T^N`,
+    /// which at `T = L/V` of 1e-3 s or 1e4 s left the Van Loan exponential and the
+    /// stationary covariance to round-off).
     pub fn from_transfer_function(tf: &TransferFunction) -> Result<Self> {
         let (num, den) = (tf.num(), tf.den());
         let n = den.len().saturating_sub(1);
@@ -148,16 +153,29 @@ impl FixedStateSpace {
             )));
         }
         let dn = den[n];
+        let tau = (den[0] / dn).abs().powf(1.0 / n as f64);
+        let tau = if tau.is_finite() && tau > 0.0 { tau } else { 1.0 };
+        // τ^k for k = 0..n
+        let mut pw = [1.0; TF_CAP];
+        for k in 1..=n {
+            pw[k] = pw[k - 1] * tau;
+        }
         let mut s = Self::zeros(n, 1)?;
         for i in 0..n - 1 {
-            s.a[i][i + 1] = 1.0;
+            s.a[i][i + 1] = 1.0 / tau;
         }
         for j in 0..n {
-            s.a[n - 1][j] = -den[j] / dn;
+            // −(d_j/d_N) τ^{n−1}/τ^j
+            s.a[n - 1][j] = -den[j] / dn * pw[n - 1] / pw[j];
         }
-        s.b[n - 1] = 1.0;
+        s.b[n - 1] = pw[n - 1];
         for (j, v) in num.iter().enumerate() {
-            s.c[0][j] = v / dn;
+            s.c[0][j] = v / dn / pw[j];
+        }
+        if s.a.iter().flatten().chain(&s.b).chain(s.c.iter().flatten()).any(|v| !v.is_finite()) {
+            return Err(Error::Invalid(format!(
+                "a shaping filter's realisation overflows (time scale {tau:e} s): its coefficients are out of range"
+            )));
         }
         Ok(s)
     }
@@ -373,19 +391,37 @@ macro_rules! discretise_sized {
                 let mut g = SMatrix::<f64, N, N>::zeros();
                 let (phi, r) = match $method {
                     Discretisation::Exact => {
+                        // Van Loan's block exponential holds e^{−AΔt}, which grows like
+                        // e^{|λ|Δt}: Q = Φ F12 then cancels catastrophically (the coarse-step
+                        // blow-ups, w of 1e22 m/s at ‖A‖Δt ≈ 100) or overflows. So: Van Loan
+                        // on h = Δt/2^k with ‖A‖h ≤ 1/2, then k doublings
+                        // Φ_{2h} = Φ_h², Q_{2h} = Q_h + Φ_h Q_h Φ_hᵀ (sums of positive
+                        // semi-definite terms: no cancellation, exact in exact arithmetic).
+                        let norm = a.abs().row_sum().max() * dt;
+                        let k = if norm > 0.5 { (norm / 0.5).log2().ceil().min(1100.0) as i32 } else { 0 };
+                        let h = dt / 2f64.powi(k);
                         let mut m = SMatrix::<f64, $m, $m>::zeros();
                         for i in 0..N {
                             for j in 0..N {
-                                m[(i, j)] = -a[(i, j)] * dt;
-                                m[(i, N + j)] = b[i] * b[j] * dt;
-                                m[(N + i, N + j)] = a[(j, i)] * dt;
+                                m[(i, j)] = -a[(i, j)] * h;
+                                m[(i, N + j)] = b[i] * b[j] * h;
+                                m[(N + i, N + j)] = a[(j, i)] * h;
                             }
                         }
                         let e = m.exp();
                         let f12: SMatrix<f64, N, N> = e.fixed_view::<N, N>(0, N).into_owned();
                         let f22: SMatrix<f64, N, N> = e.fixed_view::<N, N>(N, N).into_owned();
-                        let phi = f22.transpose();
-                        let q = phi * f12;
+                        let mut phi = f22.transpose();
+                        let mut q = phi * f12;
+                        for _ in 0..k {
+                            q += phi * q * phi.transpose();
+                            phi = phi * phi;
+                        }
+                        if phi.iter().chain(q.iter()).any(|v| !v.is_finite()) {
+                            return Err(Error::Invalid(format!(
+                                "the exact discretisation of a shaping filter is not finite (‖A‖Δt = {norm:e})"
+                            )));
+                        }
                         let q = (q + q.transpose()) * 0.5;
                         // G with G Gᵀ = Q from the symmetric eigen-decomposition, dropping
                         // directions below 1e-15 of the largest (below double-precision

@@ -64,6 +64,8 @@ pub mod field;
 pub mod field3d;
 pub mod filters;
 pub mod frames;
+pub mod ladder;
+mod ladder_table;
 pub mod profile;
 pub mod rng;
 pub mod spectra;

@@ -32,6 +32,7 @@
 
 use crate::error::{Error, Result, require_positive, require_within};
 use crate::filters::{DiscreteShaping, Discretisation, FixedStateSpace, TransferFunction, tf};
+use crate::ladder::{LadderBank, LadderShape, LadderSpec, RateFactor};
 use crate::profile::{TurbulenceProfile, TurbulenceScales};
 use crate::rng::{NoiseRng, stream};
 use rand::RngExt;
@@ -59,9 +60,28 @@ pub struct GustSample {
 /// A time-domain turbulence generator stepped once per simulator frame.
 pub trait TurbulenceModel: Send {
     /// Advance by `dt_s` (> 0) at airspeed `airspeed_m_s` (≥ 0) and height `height_m` above
-    /// ground, and return the gusts. Never fails; documented results for degenerate inputs
-    /// (below [`HOLD_AIRSPEED_M_S`] the frozen field is not traversed: the gusts hold).
+    /// ground, and return the gusts. Documented results for degenerate inputs (below
+    /// [`HOLD_AIRSPEED_M_S`] the frozen field is not traversed: the gusts hold). Does not
+    /// return an error: if re-tuning the filters for new inputs fails, the model records the
+    /// error (sticky: [`TurbulenceModel::error`]), keeps stepping the filters of its last
+    /// good tuning and stops retuning; use [`TurbulenceModel::try_step`] to see the failure
+    /// at the frame it happens.
     fn step(&mut self, airspeed_m_s: f64, height_m: f64, dt_s: f64) -> GustSample;
+
+    /// The first error a step has met (a failed retune), if any. Once set it stays set.
+    fn error(&self) -> Option<&Error> {
+        None
+    }
+
+    /// [`TurbulenceModel::step`], then `Err` if the model has recorded an error (this
+    /// frame's or an earlier one's).
+    fn try_step(&mut self, airspeed_m_s: f64, height_m: f64, dt_s: f64) -> Result<GustSample> {
+        let g = self.step(airspeed_m_s, height_m, dt_s);
+        match self.error() {
+            Some(e) => Err(e.clone()),
+            None => Ok(g),
+        }
+    }
 }
 
 /// Below this airspeed (m/s) a frozen turbulence field is not traversed: filter states,
@@ -79,6 +99,23 @@ pub enum PitchGust {
     TailDelay,
     /// MIL-F-8785C q filter on the w source.
     MilFilter,
+}
+
+/// Which shaping filters the MIL-F-8785C von Kármán model uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum VonKarmanFilter {
+    /// Band-limited filters fitted to the exact von Kármán spectra ([`crate::ladder`]): the
+    /// discrete PSD of u, v, w, p, q, r is the exact MIL-F-8785C PSD from 0 to the frame's
+    /// Nyquist frequency within ±2.7 % (plus the q/r factor's warping, module docs), with
+    /// no aliasing excess; one normal draw per component group and step.
+    #[default]
+    Accurate,
+    /// The MIL-HDBK-1797 rational approximations (2nd-order u, 3rd-order v, w; variance
+    /// normalised to σ²) with the exact discretisation, as in JSBSim and the MATLAB
+    /// Aerospace Blockset: the PSD rolls off as f⁻² instead of f⁻⁵ᐟ³ (20–60 % low above
+    /// ~1 Hz at L = 533 m, V = 77 m/s).
+    MilHdbk1797,
 }
 
 /// Settings common to the time-domain models.
@@ -99,6 +136,9 @@ pub struct TimeDomainSettings {
     pub retune_tolerance: f64,
     /// Pitch gust method for M1 and M2.
     pub pitch_gust: PitchGust,
+    /// Shaping filters of the von Kármán model.
+    #[serde(default)]
+    pub von_karman_filter: VonKarmanFilter,
 }
 
 impl Default for TimeDomainSettings {
@@ -111,6 +151,7 @@ impl Default for TimeDomainSettings {
             discretisation: Discretisation::Exact,
             retune_tolerance: 0.01,
             pitch_gust: PitchGust::TailDelay,
+            von_karman_filter: VonKarmanFilter::Accurate,
         }
     }
 }
@@ -142,6 +183,8 @@ pub struct PatchModulator {
     dt_s: f64,
     time_constant_s: f64,
     method: Discretisation,
+    /// The first failed retune (sticky; retunes stop).
+    error: Option<Error>,
 }
 
 impl PatchModulator {
@@ -179,7 +222,7 @@ impl PatchModulator {
             filters.push(f);
             rngs.push(rng);
         }
-        Ok(Self { n, c, filters, rngs, dt_s, time_constant_s, method })
+        Ok(Self { n, c, filters, rngs, dt_s, time_constant_s, method, error: None })
     }
 
     /// Unit-variance `y` filter `2√T/(1 + T s)²`, `R_yy(τ) = (1 + |τ|/T) e^{−|τ|/T}`.
@@ -202,18 +245,24 @@ impl PatchModulator {
         if self.c == 0.0 {
             return 1.0;
         }
-        if dt_s != self.dt_s {
-            if let Ok(ss) = Self::shaping(self.time_constant_s) {
-                for f in &mut self.filters {
-                    let _ = f.retune_fixed(&ss, dt_s, self.method);
-                }
+        if dt_s != self.dt_s && self.error.is_none() {
+            let retuned = Self::shaping(self.time_constant_s)
+                .and_then(|ss| self.filters.iter_mut().try_for_each(|f| f.retune_fixed(&ss, dt_s, self.method)));
+            match retuned {
+                Ok(()) => self.dt_s = dt_s,
+                Err(e) => self.error = Some(e),
             }
-            self.dt_s = dt_s;
         }
         for (f, r) in self.filters.iter_mut().zip(&mut self.rngs) {
             f.step(r);
         }
         self.factor()
+    }
+
+    /// The first failed retune, if any (sticky: the modulator then keeps its last good
+    /// tuning).
+    pub fn error(&self) -> Option<&Error> {
+        self.error.as_ref()
     }
 }
 
@@ -318,6 +367,30 @@ fn von_karman_normalisation() -> (f64, f64) {
     })
 }
 
+/// Stationary variance of one output of the accurate von Kármán model
+/// ([`VonKarmanFilter::Accurate`]) at step `dt_s`, from the ladder's coefficients: the
+/// in-band variance `∫₀^{1/(2Δt)} S(f) df` of the exact spectrum within the design accuracy
+/// ([`crate::ladder`]).
+pub fn accurate_von_karman_variance(
+    c: crate::spectra::Component,
+    scales: &TurbulenceScales,
+    airspeed_m_s: f64,
+    span_m: f64,
+    dt_s: f64,
+) -> Result<f64> {
+    use crate::spectra::Component as C;
+    let (outs, i, sigma): (&[Out], usize, f64) = match c {
+        C::U => (&[Out::VonKarmanU], 0, scales.sigma_u_m_s),
+        C::V => (&[Out::VonKarmanV, Out::YawFromV(true)], 0, scales.sigma_v_m_s),
+        C::R => (&[Out::VonKarmanV, Out::YawFromV(true)], 1, scales.sigma_v_m_s),
+        C::W => (&[Out::VonKarmanW, Out::PitchFromW(true)], 0, scales.sigma_w_m_s),
+        C::Q => (&[Out::VonKarmanW, Out::PitchFromW(true)], 1, scales.sigma_w_m_s),
+        C::P => (&[Out::Roll], 0, scales.sigma_w_m_s),
+    };
+    let bank = LadderBank::new(&ladder_spec(outs, airspeed_m_s, scales.lengths_m(), span_m)?, dt_s)?;
+    Ok(bank.variance(i) * sigma * sigma)
+}
+
 /// Stationary variance of one output of the MIL models' filters as implemented (σ and
 /// scales from `scales`, airspeed `airspeed_m_s`, span `span_m`), from the Lyapunov
 /// equation of the shaping filter. Equals [`crate::spectra::Spectra1d::variance`] for the
@@ -357,8 +430,81 @@ struct FilterGroup {
     outs: Vec<Out>,
     /// Per output: (index into the sample array u v w p q r, index of its σ in σ_u σ_v σ_w).
     map: Vec<(usize, usize)>,
-    filter: DiscreteShaping,
+    filter: GroupFilter,
     rng: NoiseRng,
+}
+
+/// The recursion of a filter group: a discretised state-space system, or a band-limited
+/// von Kármán ladder ([`crate::ladder`]).
+#[derive(Debug, Clone)]
+enum GroupFilter {
+    Shaping(DiscreteShaping),
+    Ladder(LadderBank),
+}
+
+impl GroupFilter {
+    /// Discretise the group `outs` (a ladder if `ladder`).
+    fn new(outs: &[Out], ladder: bool, v: f64, l: [f64; 3], b: f64, dt: f64, method: Discretisation) -> Result<Self> {
+        Ok(if ladder {
+            GroupFilter::Ladder(LadderBank::new(&ladder_spec(outs, v, l, b)?, dt)?)
+        } else {
+            GroupFilter::Shaping(DiscreteShaping::from_fixed(&group_system(outs, v, l, b)?, dt, method)?)
+        })
+    }
+
+    fn retune(&mut self, outs: &[Out], v: f64, l: [f64; 3], b: f64, dt: f64, method: Discretisation) -> Result<()> {
+        match self {
+            GroupFilter::Ladder(f) => f.retune(&ladder_spec(outs, v, l, b)?, dt),
+            GroupFilter::Shaping(f) => f.retune_fixed(&group_system(outs, v, l, b)?, dt, method),
+        }
+    }
+
+    fn initialise_stationary(&mut self, rng: &mut NoiseRng) {
+        match self {
+            GroupFilter::Ladder(f) => f.initialise_stationary(rng),
+            GroupFilter::Shaping(f) => f.initialise_stationary(rng),
+        }
+    }
+
+    #[inline]
+    fn step(&mut self, rng: &mut NoiseRng) {
+        match self {
+            GroupFilter::Ladder(f) => f.step(rng),
+            GroupFilter::Shaping(f) => f.step(rng),
+        }
+    }
+
+    #[inline]
+    fn output(&self, i: usize) -> f64 {
+        match self {
+            GroupFilter::Ladder(f) => f.output(i),
+            GroupFilter::Shaping(f) => f.output(i),
+        }
+    }
+}
+
+/// The ladder of an accurate von Kármán group: `[VonKarmanU]`, `[VonKarmanV, YawFromV]`,
+/// `[VonKarmanW, PitchFromW]` or `[Roll]` (unit σ; p with MIL-F-8785C's gain
+/// `Φ_p(ω) = (σ_w²/(L_w V)) 0.8 (πL_w/(4b))^{1/3}/(1 + (τ_p ω)²)`, τ_p = 4b/(πV)).
+fn ladder_spec(outs: &[Out], v: f64, l: [f64; 3], b: f64) -> Result<LadderSpec> {
+    let base = |shape, t| LadderSpec { shape, time_scale_s: t, gain: 1.0, airspeed_m_s: v, rate: None };
+    let rate = |sign: f64, tau: f64| Some(RateFactor { sign, tau_s: tau });
+    Ok(match outs {
+        [Out::VonKarmanU] => base(LadderShape::Longitudinal, l[0] / v),
+        [Out::VonKarmanV, Out::YawFromV(true)] => {
+            LadderSpec { rate: rate(1.0, 3.0 * b / (PI * v)), ..base(LadderShape::Lateral, l[1] / v) }
+        }
+        [Out::VonKarmanW, Out::PitchFromW(true)] => {
+            LadderSpec { rate: rate(-1.0, 4.0 * b / (PI * v)), ..base(LadderShape::Lateral, l[2] / v) }
+        }
+        [Out::Roll] => {
+            let tau = 4.0 * b / (PI * v);
+            let lw = l[2];
+            let gain = (0.8 * (PI * lw / (4.0 * b)).powf(1.0 / 3.0) / (lw * v) * PI / (2.0 * tau)).sqrt();
+            LadderSpec { gain, ..base(LadderShape::FirstOrder, tau) }
+        }
+        _ => return Err(Error::Invalid(format!("no von Kármán ladder for the filter group {outs:?}"))),
+    })
 }
 
 /// The shared-noise system of a filter group, in fixed storage (no allocation: this runs at
@@ -405,12 +551,18 @@ struct FilterBank {
     tuning: Tuning,
     settings: TimeDomainSettings,
     modulator: PatchModulator,
+    /// The first failed retune (sticky: retunes stop, the last good filters keep running).
+    error: Option<Error>,
 }
+
+/// One filter group of a bank layout: stream name, outputs, and whether it is an accurate
+/// von Kármán ladder.
+type GroupLayout<'a> = (&'a str, Vec<Out>, bool);
 
 impl FilterBank {
     /// `prefix` names the modulator's streams (`"{prefix}/sigma/i"`).
     fn new(
-        layout: &[(&str, Vec<Out>)],
+        layout: &[GroupLayout<'_>],
         scales: &TurbulenceScales,
         v: f64,
         dt: f64,
@@ -421,10 +573,9 @@ impl FilterBank {
         let v = v.max(HOLD_AIRSPEED_M_S);
         let l = scales.lengths_m();
         let mut groups = Vec::with_capacity(layout.len());
-        for (name, outs) in layout {
-            let ss = group_system(outs, v, l, settings.span_m)?;
+        for (name, outs, ladder) in layout {
             let mut rng = stream(seed, name);
-            let mut filter = DiscreteShaping::from_fixed(&ss, dt, settings.discretisation)?;
+            let mut filter = GroupFilter::new(outs, *ladder, v, l, settings.span_m, dt, settings.discretisation)?;
             filter.initialise_stationary(&mut rng);
             let map = outs
                 .iter()
@@ -443,7 +594,7 @@ impl FilterBank {
             seed,
             prefix,
         )?;
-        Ok(Self { groups, tuning: Tuning { v, l, dt }, settings, modulator })
+        Ok(Self { groups, tuning: Tuning { v, l, dt }, settings, modulator, error: None })
     }
 
     /// Advance the filters and the modulator and return the σ- and σ(t)-scaled outputs
@@ -452,6 +603,11 @@ impl FilterBank {
         let mut g = GustSample::default();
         self.step_filters(v, scales, dt, &mut g);
         let m = if dt > 0.0 && v >= HOLD_AIRSPEED_M_S { self.modulator.step(dt) } else { self.modulator.factor() };
+        if self.error.is_none()
+            && let Some(e) = self.modulator.error()
+        {
+            self.error = Some(e.clone());
+        }
         scale(&mut g, m);
         g
     }
@@ -460,14 +616,37 @@ impl FilterBank {
     fn step_filters(&mut self, v: f64, scales: &TurbulenceScales, dt: f64, g: &mut GustSample) {
         let l = scales.lengths_m();
         let moving = v >= HOLD_AIRSPEED_M_S && dt > 0.0;
-        if moving && self.tuning.needs_retune(v, l, dt, self.settings.retune_tolerance) {
-            for grp in &mut self.groups {
-                if let Ok(ss) = group_system(&grp.outs, v, l, self.settings.span_m) {
-                    // A failed retune (impossible for valid inputs) keeps the old filter.
-                    let _ = grp.filter.retune_fixed(&ss, dt, self.settings.discretisation);
+        if moving && self.error.is_none() && self.tuning.needs_retune(v, l, dt, self.settings.retune_tolerance) {
+            let (b, method) = (self.settings.span_m, self.settings.discretisation);
+            // every group retunes, or none does: a failure leaves the whole bank at its last
+            // good tuning and is recorded (sticky)
+            let mut next: [Option<GroupFilter>; 4] = [None, None, None, None];
+            let mut failed = None;
+            for (slot, grp) in next.iter_mut().zip(&self.groups) {
+                let mut f = grp.filter.clone();
+                match f.retune(&grp.outs, v, l, b, dt, method) {
+                    Ok(()) => *slot = Some(f),
+                    Err(e) => {
+                        failed = Some(e);
+                        break;
+                    }
                 }
             }
-            self.tuning = Tuning { v, l, dt };
+            match failed {
+                None => {
+                    for (grp, f) in self.groups.iter_mut().zip(next) {
+                        if let Some(f) = f {
+                            grp.filter = f;
+                        }
+                    }
+                    self.tuning = Tuning { v, l, dt };
+                }
+                Some(e) => {
+                    self.error = Some(Error::Invalid(format!(
+                        "turbulence filters could not be re-tuned for airspeed {v} m/s, L = {l:?} m, Δt = {dt} s: {e}"
+                    )))
+                }
+            }
         }
         let sig = scales.sigmas_m_s();
         let mut out = [g.u_m_s, g.v_m_s, g.w_m_s, g.p_rad_s, g.q_rad_s, g.r_rad_s];
@@ -547,11 +726,12 @@ impl<P: TurbulenceProfile> MilTurbulence<P> {
         } else {
             (Out::DrydenU, Out::DrydenV, Out::DrydenW)
         };
+        let ladder = von_karman && settings.von_karman_filter == VonKarmanFilter::Accurate;
         let layout = [
-            ("mil/u", vec![u]),
-            ("mil/v", vec![v, Out::YawFromV(von_karman)]),
-            ("mil/w", vec![w, Out::PitchFromW(von_karman)]),
-            ("mil/p", vec![Out::Roll]),
+            ("mil/u", vec![u], ladder),
+            ("mil/v", vec![v, Out::YawFromV(von_karman)], ladder),
+            ("mil/w", vec![w, Out::PitchFromW(von_karman)], ladder),
+            ("mil/p", vec![Out::Roll], ladder),
         ];
         let bank = FilterBank::new(&layout, &scales, airspeed_m_s, dt_s, settings, seed, "mil")?;
         Ok(Self { profile, bank })
@@ -563,6 +743,10 @@ impl<P: TurbulenceProfile> TurbulenceModel for MilTurbulence<P> {
         let (v, dt) = sanitise(airspeed_m_s, dt_s);
         let scales = self.profile.at_height(height_m);
         self.bank.step(v, &scales, dt)
+    }
+
+    fn error(&self) -> Option<&Error> {
+        self.bank.error.as_ref()
     }
 }
 
@@ -700,8 +884,11 @@ impl<P: TurbulenceProfile> M1<P> {
         if settings.pitch_gust == PitchGust::MilFilter {
             w_group.push(Out::PitchFromW(false));
         }
-        let layout =
-            [("m1/u-r1", vec![Out::DrydenU, Out::YawFromU]), ("m1/w-p", w_group), ("m1/v", vec![Out::DrydenV])];
+        let layout = [
+            ("m1/u-r1", vec![Out::DrydenU, Out::YawFromU], false),
+            ("m1/w-p", w_group, false),
+            ("m1/v", vec![Out::DrydenV], false),
+        ];
         let bank = FilterBank::new(&layout, &scales, airspeed_m_s, dt_s, settings, seed, "m1")?;
         Ok(Self { profile, bank, delay: DelayLine::new(), settings })
     }
@@ -719,6 +906,10 @@ impl<P: TurbulenceProfile> TurbulenceModel for M1<P> {
             g.q_rad_s = tail_delay_q(&mut self.delay, g.w_m_s, v, self.settings.tail_arm_m);
         }
         g
+    }
+
+    fn error(&self) -> Option<&Error> {
+        self.bank.error.as_ref()
     }
 }
 
@@ -1138,7 +1329,9 @@ pub fn model_psd_per_hz(
 }
 
 /// [`model_psd_per_hz`] for the process as sampled every `dt_s`: the continuous spectrum
-/// folded at `f_s = 1/dt` (Σ_k S(f + k f_s), |k| ≤ 40). For the Eq. 17 pitch gust the
+/// folded at `f_s = 1/dt` (Σ_k S(f + k f_s), |k| ≤ 40), except for the accurate von
+/// Kármán filters, which are band-limited by design ([`crate::ladder`]): for them it is
+/// the continuous spectrum itself (0 ≤ f ≤ 1/(2Δt)). For the Eq. 17 pitch gust the
 /// folding applies to w, which is what is sampled, and the delay filter
 /// `|1 − e^{−iωτ}|²/l_h²` multiplies the folded spectrum (linear interpolation of the delayed
 /// sample is neglected).
@@ -1162,6 +1355,10 @@ pub fn sampled_model_psd_per_hz(
         }
         Ok(s)
     };
+    if kind == TimeDomainKind::VonKarman && settings.von_karman_filter == VonKarmanFilter::Accurate {
+        // band-limited by design: the exact spectrum in band, nothing folded
+        return model_psd_per_hz(kind, c, scales, settings, airspeed_m_s, f_hz.abs());
+    }
     let delay_q = c == C::Q
         && (kind == TimeDomainKind::Sdg || (kind == TimeDomainKind::M1 && settings.pitch_gust == PitchGust::TailDelay));
     if delay_q {
