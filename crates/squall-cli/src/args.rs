@@ -175,6 +175,16 @@ pub enum PitchGustArg {
     MilFilter,
 }
 
+/// Shaping filters of the von Kármán model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum VonKarmanFilterArg {
+    /// Band-limited filters fitted to the exact spectra (up to the frame's Nyquist
+    /// frequency).
+    Accurate,
+    /// MIL-HDBK-1797 rational approximations (as JSBSim and MATLAB).
+    MilHdbk1797,
+}
+
 /// `squall turbulence`.
 #[derive(Debug, Args)]
 pub struct TurbulenceArgs {
@@ -228,6 +238,9 @@ pub struct TurbulenceArgs {
     /// Discretise the filters with Tustin's method instead of exactly.
     #[arg(long)]
     pub tustin: bool,
+    /// Shaping filters of --model von-karman.
+    #[arg(long, value_enum, default_value_t = VonKarmanFilterArg::Accurate)]
+    pub von_karman_filter: VonKarmanFilterArg,
     /// Output CSV (header t_s,u_m_s,v_m_s,w_m_s,p_rad_s,q_rad_s,r_rad_s, body axes).
     #[arg(long)]
     pub out: std::path::PathBuf,

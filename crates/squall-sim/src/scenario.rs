@@ -39,7 +39,7 @@ use squall::error::{Error, Result, require_positive, require_within};
 use squall::field::{FieldSum, Vec3, WindField};
 use squall::field3d::{BoxComponents, BoxField, BoxGusts, BoxPlan, BoxSpec, HeightScaledBox};
 use squall::profile::{Esdu85020, MeanWindLaw, MeanWindProfile, MilF8785c, Severity, SpectrumForm, TurbulenceScales};
-use squall::turbulence::{Intensity, PitchGust, TimeDomainKind, TimeDomainSettings};
+use squall::turbulence::{Intensity, PitchGust, TimeDomainKind, TimeDomainSettings, VonKarmanFilter};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -235,6 +235,11 @@ pub struct TurbulenceConfig {
     /// Pitch gust method for M1/M2.
     #[serde(default)]
     pub pitch_gust: PitchGust,
+    /// von Kármán shaping filters: "accurate" (default, the exact spectrum up to the
+    /// frame's Nyquist frequency) or "mil-hdbk1797" (the rational approximations of
+    /// JSBSim and MATLAB).
+    #[serde(default)]
+    pub von_karman_filter: VonKarmanFilter,
     /// M3/M4 box points (x, y, z).
     #[serde(default = "box_n")]
     pub box_points: [usize; 3],
@@ -484,6 +489,7 @@ fn turbulence_source(
         kurtosis: t.kurtosis,
         patch_time_constant_s: t.patch_time_constant_s,
         pitch_gust: t.pitch_gust,
+        von_karman_filter: t.von_karman_filter,
         ..Default::default()
     };
     settings.validate().map_err(|e| Error::Invalid(format!("atmosphere.turbulence: {e}")))?;

@@ -202,6 +202,34 @@ impl FixedStateSpace {
         Ok(s)
     }
 
+    /// The single-output system `parent` with a second output, the MIL rate filter
+    /// `sign (s/V)/(1 + τs)` applied to the parent's output (MIL-F-8785C q on w, r on v),
+    /// as a cascade: one extra state `x_f' = (y − x_f)/τ`, rate `= sign (y − x_f)/(Vτ)`.
+    /// A minimal realisation: the product transfer function realised next to its parent
+    /// (sharing the noise) duplicated the parent's states, which made the group's stationary
+    /// covariance singular and its Cholesky factor unbounded. An error if `parent` has more
+    /// than one output or [`MAX_STATES`] states, or V, τ are not finite and > 0.
+    pub fn with_rate_output(parent: &FixedStateSpace, sign: f64, v: f64, tau: f64) -> Result<Self> {
+        if parent.m != 1 || !(v.is_finite() && v > 0.0 && tau.is_finite() && tau > 0.0) {
+            return Err(Error::Invalid(format!(
+                "a rate filter needs a single-output parent and V, τ > 0 (got {} outputs, V = {v} m/s, τ = {tau} s)",
+                parent.m
+            )));
+        }
+        let n = parent.n;
+        let mut s = Self::zeros(n + 1, 2)?;
+        for i in 0..n {
+            s.a[i][..n].copy_from_slice(&parent.a[i][..n]);
+            s.b[i] = parent.b[i];
+            s.c[0][i] = parent.c[0][i];
+            s.a[n][i] = parent.c[0][i] / tau;
+            s.c[1][i] = sign * parent.c[0][i] / (v * tau);
+        }
+        s.a[n][n] = -1.0 / tau;
+        s.c[1][n] = -sign / (v * tau);
+        Ok(s)
+    }
+
     /// Number of states.
     pub fn states(&self) -> usize {
         self.n
@@ -355,16 +383,32 @@ fn discrete_lyapunov<const N: usize>(phi: SMatrix<f64, N, N>, q: SMatrix<f64, N,
     (p + p.transpose()) * 0.5
 }
 
-/// Lower Cholesky factor, with a relative jitter of up to 1e-10 for a covariance that
-/// round-off left barely indefinite.
+/// Lower Cholesky factor of a positive **semi**-definite covariance: a pivot whose
+/// remaining variance is below 1e-10 of its diagonal entry (a state that is, to 1e-5 in
+/// standard deviation, a combination of the earlier ones — as in a group whose q filter
+/// contains a copy of the w filter) gets a zero column. A plain Cholesky factor of such a
+/// matrix has entries of order `1/√(round-off)`, and `x = S η` then reproduced P only to
+/// `|S|² ε` — the frozen states of 40–150 σ (and more) at zero airspeed.
 fn cholesky_lower<const N: usize>(p: SMatrix<f64, N, N>) -> Result<SMatrix<f64, N, N>> {
-    let scale = p.amax().max(f64::MIN_POSITIVE);
-    for jitter in [0.0, 1e-14, 1e-12, 1e-10] {
-        if let Some(c) = (p + SMatrix::<f64, N, N>::identity() * (jitter * scale)).cholesky() {
-            return Ok(c.l());
+    if p.iter().any(|v| !v.is_finite()) {
+        return Err(Error::Invalid("shaping filter has a non-finite stationary covariance".into()));
+    }
+    let mut l = SMatrix::<f64, N, N>::zeros();
+    for j in 0..N {
+        let d = p[(j, j)] - (0..j).map(|k| l[(j, k)] * l[(j, k)]).sum::<f64>();
+        if p[(j, j)] < 0.0 || d < -1e-8 * p[(j, j)].abs().max(f64::MIN_POSITIVE) {
+            return Err(Error::Invalid("shaping filter has an indefinite stationary covariance".into()));
+        }
+        if d <= 1e-10 * p[(j, j)] {
+            continue;
+        }
+        let djj = d.sqrt();
+        l[(j, j)] = djj;
+        for i in j + 1..N {
+            l[(i, j)] = (p[(i, j)] - (0..j).map(|k| l[(i, k)] * l[(j, k)]).sum::<f64>()) / djj;
         }
     }
-    Err(Error::Invalid("shaping filter has a singular stationary covariance".into()))
+    Ok(l)
 }
 
 /// Copy an N × C static matrix into fixed storage with row stride MAX_STATES.
@@ -423,14 +467,14 @@ macro_rules! discretise_sized {
                             )));
                         }
                         let q = (q + q.transpose()) * 0.5;
-                        // G with G Gᵀ = Q from the symmetric eigen-decomposition, dropping
-                        // directions below 1e-15 of the largest (below double-precision
-                        // resolution of Q)
+                        // G with G Gᵀ = Q from the symmetric eigen-decomposition, keeping every
+                        // direction of positive variance (dropping those below 1e-15 of the
+                        // largest lost up to 6 % of q's variance at V = 0.1 m/s, Δt = 1 s: a
+                        // small but slowly decaying direction accumulates)
                         let eig = q.symmetric_eigen();
-                        let lmax = eig.eigenvalues.iter().cloned().fold(0.0, f64::max);
                         let mut k = 0;
                         for i in 0..N {
-                            if eig.eigenvalues[i] > 1e-15 * lmax {
+                            if eig.eigenvalues[i] > 0.0 {
                                 let s = eig.eigenvalues[i].sqrt();
                                 for row in 0..N {
                                     g[(row, k)] = eig.eigenvectors[(row, i)] * s;

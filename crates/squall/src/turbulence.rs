@@ -378,6 +378,32 @@ pub fn accurate_von_karman_variance(
     span_m: f64,
     dt_s: f64,
 ) -> Result<f64> {
+    let (bank, i, sigma) = accurate_bank(c, scales, airspeed_m_s, span_m, dt_s)?;
+    Ok(bank.variance(i) * sigma * sigma)
+}
+
+/// Exact one-sided PSD per Hz at `f_hz` of one output of the accurate von Kármán model
+/// ([`VonKarmanFilter::Accurate`]) at step `dt_s`, from the ladder's coefficients
+/// (`2Δt |H(e^{j2πfΔt})|²` σ²): what a record's Welch estimate converges to.
+pub fn accurate_von_karman_psd_per_hz(
+    c: crate::spectra::Component,
+    scales: &TurbulenceScales,
+    airspeed_m_s: f64,
+    span_m: f64,
+    dt_s: f64,
+    f_hz: f64,
+) -> Result<f64> {
+    let (bank, i, sigma) = accurate_bank(c, scales, airspeed_m_s, span_m, dt_s)?;
+    Ok(bank.psd_per_hz(i, f_hz, dt_s) * sigma * sigma)
+}
+
+fn accurate_bank(
+    c: crate::spectra::Component,
+    scales: &TurbulenceScales,
+    airspeed_m_s: f64,
+    span_m: f64,
+    dt_s: f64,
+) -> Result<(LadderBank, usize, f64)> {
     use crate::spectra::Component as C;
     let (outs, i, sigma): (&[Out], usize, f64) = match c {
         C::U => (&[Out::VonKarmanU], 0, scales.sigma_u_m_s),
@@ -388,7 +414,7 @@ pub fn accurate_von_karman_variance(
         C::P => (&[Out::Roll], 0, scales.sigma_w_m_s),
     };
     let bank = LadderBank::new(&ladder_spec(outs, airspeed_m_s, scales.lengths_m(), span_m)?, dt_s)?;
-    Ok(bank.variance(i) * sigma * sigma)
+    Ok((bank, i, sigma))
 }
 
 /// Stationary variance of one output of the MIL models' filters as implemented (σ and
@@ -514,6 +540,15 @@ fn group_system(outs: &[Out], v: f64, l: [f64; 3], b: f64) -> Result<FixedStateS
     if outs.len() > parts.len() {
         return Err(Error::Invalid(format!("a filter group has at most {} outputs", parts.len())));
     }
+    // a component and its rate filter (q on w, r on v): the minimal cascade realisation
+    if let [parent, rate @ (Out::PitchFromW(_) | Out::YawFromV(_))] = outs {
+        let (sign, tau) = match rate {
+            Out::PitchFromW(_) => (-1.0, 4.0 * b / (PI * v)),
+            _ => (1.0, 3.0 * b / (PI * v)),
+        };
+        let p = FixedStateSpace::from_transfer_function(&parent.transfer(v, l, b)?)?;
+        return FixedStateSpace::with_rate_output(&p, sign, v, tau);
+    }
     for (p, o) in parts.iter_mut().zip(outs) {
         *p = FixedStateSpace::from_transfer_function(&o.transfer(v, l, b)?)?;
     }
@@ -533,7 +568,8 @@ impl Tuning {
     /// Multiplications only: this runs every frame.
     #[inline]
     fn needs_retune(&self, v: f64, l: [f64; 3], dt: f64, tol: f64) -> bool {
-        if dt != self.dt {
+        if dt != self.dt || !l.iter().all(|x| x.is_finite() && *x > 0.0) {
+            // (an invalid scale retunes, so that the retune's error is recorded)
             return true;
         }
         if v == self.v && l == self.l {

@@ -1,4 +1,4 @@
-//! Statistical acceptance of the time-domain turbulence models (issue 3), with fixed
+//! Statistical acceptance of the time-domain turbulence models, with fixed
 //! seeds and tolerances derived from the record length (each derivation is written next to
 //! its assertion).
 //!
@@ -16,7 +16,8 @@ use squall::spectra::{Component, Spectra1d, integrate_0_inf, temporal_psd_per_hz
 use squall::stats::{Moments, Window, autocorrelation, cross_correlation, welch_psd};
 use squall::turbulence::{
     GustSample, M1, MilTurbulence, PatchModulator, PitchGust, SdgCalibration, StatisticalDiscreteGusts, TimeDomainKind,
-    TimeDomainSettings, TurbulenceModel, mil_filter_variance, sampled_model_psd_per_hz,
+    TimeDomainSettings, TurbulenceModel, VonKarmanFilter, accurate_von_karman_psd_per_hz, accurate_von_karman_variance,
+    mil_filter_variance, sampled_model_psd_per_hz,
 };
 
 const V: f64 = 77.0;
@@ -54,7 +55,8 @@ fn series(r: &[GustSample], c: Component) -> Vec<f64> {
 /// continuous process, whose spectrum folds at f_s/2).
 fn theory_psd(von_karman: bool, c: Component, f: f64, dt: f64) -> f64 {
     let kind = if von_karman { TimeDomainKind::VonKarman } else { TimeDomainKind::Dryden };
-    sampled_model_psd_per_hz(kind, c, &scales(), &TimeDomainSettings::default(), V, f, dt).unwrap()
+    let settings = TimeDomainSettings { von_karman_filter: VonKarmanFilter::MilHdbk1797, ..Default::default() };
+    sampled_model_psd_per_hz(kind, c, &scales(), &settings, V, f, dt).unwrap()
 }
 
 fn variance_se(sp: &Spectra1d, c: Component, n: usize, dt: f64) -> f64 {
@@ -73,7 +75,9 @@ fn mil_models_match_their_spectra() {
     let dt = 0.2;
     let n = 1 << 21;
     for von_karman in [false, true] {
-        let settings = TimeDomainSettings::default();
+        // the MIL-HDBK-1797 rational filters (continuous processes sampled exactly); the
+        // accurate, band-limited filters are tested below
+        let settings = TimeDomainSettings { von_karman_filter: VonKarmanFilter::MilHdbk1797, ..Default::default() };
         let mut m = MilTurbulence::new(von_karman, scales(), settings, V, 300.0, dt, 2024).unwrap();
         let r = record(&mut m, n, dt);
         let sp = if von_karman { Spectra1d::von_karman(scales(), B) } else { Spectra1d::dryden(scales(), B) };

@@ -1,6 +1,6 @@
 //! `squall turbulence`: a gust time history as CSV, and its PSD against theory.
 
-use crate::args::{PitchGustArg, ProfileModel, SeverityArg, TurbulenceArgs, TurbulenceModelArg};
+use crate::args::{PitchGustArg, ProfileModel, SeverityArg, TurbulenceArgs, TurbulenceModelArg, VonKarmanFilterArg};
 use crate::error::{CliError, CliResult, fail};
 use crate::plot::{self, Panel, Series, Style};
 use squall::filters::Discretisation;
@@ -8,7 +8,8 @@ use squall::profile::{Esdu85020, MilF8785c, Severity, SpectrumForm, TurbulencePr
 use squall::spectra::Component;
 use squall::stats::{Window, welch_psd};
 use squall::turbulence::{
-    GustSample, Intensity, PitchGust, SdgCalibration, TimeDomainKind, TimeDomainSettings, sampled_model_psd_per_hz,
+    GustSample, Intensity, PitchGust, SdgCalibration, TimeDomainKind, TimeDomainSettings, VonKarmanFilter,
+    sampled_model_psd_per_hz,
 };
 use std::io::Write;
 
@@ -89,6 +90,10 @@ pub fn run(a: &TurbulenceArgs, seed: u64) -> CliResult {
         patch_time_constant_s: a.patch_time_constant_s,
         discretisation: if a.tustin { Discretisation::Tustin } else { Discretisation::Exact },
         pitch_gust,
+        von_karman_filter: match a.von_karman_filter {
+            VonKarmanFilterArg::Accurate => VonKarmanFilter::Accurate,
+            VonKarmanFilterArg::MilHdbk1797 => VonKarmanFilter::MilHdbk1797,
+        },
         ..TimeDomainSettings::default()
     };
     let v = a.airspeed_m_s;
@@ -107,7 +112,8 @@ pub fn run(a: &TurbulenceArgs, seed: u64) -> CliResult {
     writeln!(w, "t_s,u_m_s,v_m_s,w_m_s,p_rad_s,q_rad_s,r_rad_s").map_err(werr)?;
     let mut kept: Vec<GustSample> = if a.plot.is_some() { Vec::with_capacity(steps) } else { Vec::new() };
     for k in 0..steps {
-        let g = model.step(v, height, a.dt_s);
+        let g =
+            model.try_step(v, height, a.dt_s).map_err(|e| CliError(format!("at t = {} s: {e}", k as f64 * a.dt_s)))?;
         let t = (k + 1) as f64 * a.dt_s;
         writeln!(w, "{t},{},{},{},{},{},{}", g.u_m_s, g.v_m_s, g.w_m_s, g.p_rad_s, g.q_rad_s, g.r_rad_s)
             .map_err(werr)?;
