@@ -139,7 +139,7 @@ impl FixedStateSpace {
 
     /// Controllable canonical realisation of the strictly proper `tf`, balanced by the
     /// diagonal similarity `x'_i = τ^i x_i` with the filter's time scale
-    /// `τ = |d_0/d_N|^{1/N}` (so every entry of A is of order 1/τ whatever the scale: the
+    /// `τ = |d_N/d_0|^{1/N}` (so every entry of A is of order 1/τ whatever the scale: the
     /// plain companion form of `1 + c_1 T s + … + c_N T^N s^N` has entries up to `1/T^N`,
     /// which at `T = L/V` of 1e-3 s or 1e4 s left the Van Loan exponential and the
     /// stationary covariance to round-off).
@@ -153,7 +153,7 @@ impl FixedStateSpace {
             )));
         }
         let dn = den[n];
-        let tau = (den[0] / dn).abs().powf(1.0 / n as f64);
+        let tau = (dn / den[0]).abs().powf(1.0 / n as f64);
         let tau = if tau.is_finite() && tau > 0.0 { tau } else { 1.0 };
         // τ^k for k = 0..n
         let mut pw = [1.0; TF_CAP];
