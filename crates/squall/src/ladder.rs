@@ -123,7 +123,7 @@ fn prototype(shape: LadderShape, beta: f64) -> ([f64; SECTIONS], [f64; SECTIONS]
     let i = (u.floor() as usize).min(GRID - 2);
     let w = u - i as f64;
     let row = |j: usize| table[i][j] * (1.0 - w) + table[i + 1][j] * w;
-    let lp = std::array::from_fn(|j| row(j));
+    let lp = std::array::from_fn(&row);
     let lz = std::array::from_fn(|j| row(SECTIONS + j));
     (lp, lz, row(2 * SECTIONS))
 }

@@ -463,6 +463,7 @@ struct FilterGroup {
 /// The recursion of a filter group: a discretised state-space system, or a band-limited
 /// von Kármán ladder ([`crate::ladder`]).
 #[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)] // unboxed: a retune copies it, and must not allocate
 enum GroupFilter {
     Shaping(DiscreteShaping),
     Ladder(LadderBank),

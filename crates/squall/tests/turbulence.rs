@@ -16,8 +16,7 @@ use squall::spectra::{Component, Spectra1d, integrate_0_inf, temporal_psd_per_hz
 use squall::stats::{Moments, Window, autocorrelation, cross_correlation, welch_psd};
 use squall::turbulence::{
     GustSample, M1, MilTurbulence, PatchModulator, PitchGust, SdgCalibration, StatisticalDiscreteGusts, TimeDomainKind,
-    TimeDomainSettings, TurbulenceModel, VonKarmanFilter, accurate_von_karman_psd_per_hz, accurate_von_karman_variance,
-    mil_filter_variance, sampled_model_psd_per_hz,
+    TimeDomainSettings, TurbulenceModel, VonKarmanFilter, mil_filter_variance, sampled_model_psd_per_hz,
 };
 
 const V: f64 = 77.0;
