@@ -137,7 +137,12 @@ impl FixedStateSpace {
         Ok(Self { n, m, a: [[0.0; MAX_STATES]; MAX_STATES], b: [0.0; MAX_STATES], c: [[0.0; MAX_STATES]; MAX_OUTPUTS] })
     }
 
-    /// Controllable canonical realisation of the strictly proper `tf`.
+    /// Controllable canonical realisation of the strictly proper `tf`, balanced by the
+    /// diagonal similarity `x'_i = τ^i x_i` with the filter's time scale
+    /// `τ = |d_N/d_0|^{1/N}` (so every entry of A is of order 1/τ whatever the scale: the
+    /// plain companion form of `1 + c_1 T s + … + c_N T^N s^N` has entries up to `1/T^N`,
+    /// which at `T = L/V` of 1e-3 s or 1e4 s left the Van Loan exponential and the
+    /// stationary covariance to round-off).
     pub fn from_transfer_function(tf: &TransferFunction) -> Result<Self> {
         let (num, den) = (tf.num(), tf.den());
         let n = den.len().saturating_sub(1);
@@ -148,16 +153,29 @@ impl FixedStateSpace {
             )));
         }
         let dn = den[n];
+        let tau = (dn / den[0]).abs().powf(1.0 / n as f64);
+        let tau = if tau.is_finite() && tau > 0.0 { tau } else { 1.0 };
+        // τ^k for k = 0..n
+        let mut pw = [1.0; TF_CAP];
+        for k in 1..=n {
+            pw[k] = pw[k - 1] * tau;
+        }
         let mut s = Self::zeros(n, 1)?;
         for i in 0..n - 1 {
-            s.a[i][i + 1] = 1.0;
+            s.a[i][i + 1] = 1.0 / tau;
         }
         for j in 0..n {
-            s.a[n - 1][j] = -den[j] / dn;
+            // −(d_j/d_N) τ^{n−1}/τ^j
+            s.a[n - 1][j] = -den[j] / dn * pw[n - 1] / pw[j];
         }
-        s.b[n - 1] = 1.0;
+        s.b[n - 1] = pw[n - 1];
         for (j, v) in num.iter().enumerate() {
-            s.c[0][j] = v / dn;
+            s.c[0][j] = v / dn / pw[j];
+        }
+        if s.a.iter().flatten().chain(&s.b).chain(s.c.iter().flatten()).any(|v| !v.is_finite()) {
+            return Err(Error::Invalid(format!(
+                "a shaping filter's realisation overflows (time scale {tau:e} s): its coefficients are out of range"
+            )));
         }
         Ok(s)
     }
@@ -181,6 +199,34 @@ impl FixedStateSpace {
             off += p.n;
             row += p.m;
         }
+        Ok(s)
+    }
+
+    /// The single-output system `parent` with a second output, the MIL rate filter
+    /// `sign (s/V)/(1 + τs)` applied to the parent's output (MIL-F-8785C q on w, r on v),
+    /// as a cascade: one extra state `x_f' = (y − x_f)/τ`, rate `= sign (y − x_f)/(Vτ)`.
+    /// A minimal realisation: the product transfer function realised next to its parent
+    /// (sharing the noise) duplicated the parent's states, which made the group's stationary
+    /// covariance singular and its Cholesky factor unbounded. An error if `parent` has more
+    /// than one output or [`MAX_STATES`] states, or V, τ are not finite and > 0.
+    pub fn with_rate_output(parent: &FixedStateSpace, sign: f64, v: f64, tau: f64) -> Result<Self> {
+        if parent.m != 1 || !(v.is_finite() && v > 0.0 && tau.is_finite() && tau > 0.0) {
+            return Err(Error::Invalid(format!(
+                "a rate filter needs a single-output parent and V, τ > 0 (got {} outputs, V = {v} m/s, τ = {tau} s)",
+                parent.m
+            )));
+        }
+        let n = parent.n;
+        let mut s = Self::zeros(n + 1, 2)?;
+        for i in 0..n {
+            s.a[i][..n].copy_from_slice(&parent.a[i][..n]);
+            s.b[i] = parent.b[i];
+            s.c[0][i] = parent.c[0][i];
+            s.a[n][i] = parent.c[0][i] / tau;
+            s.c[1][i] = sign * parent.c[0][i] / (v * tau);
+        }
+        s.a[n][n] = -1.0 / tau;
+        s.c[1][n] = -sign / (v * tau);
         Ok(s)
     }
 
@@ -337,16 +383,32 @@ fn discrete_lyapunov<const N: usize>(phi: SMatrix<f64, N, N>, q: SMatrix<f64, N,
     (p + p.transpose()) * 0.5
 }
 
-/// Lower Cholesky factor, with a relative jitter of up to 1e-10 for a covariance that
-/// round-off left barely indefinite.
+/// Lower Cholesky factor of a positive **semi**-definite covariance: a pivot whose
+/// remaining variance is below 1e-10 of its diagonal entry (a state that is, to 1e-5 in
+/// standard deviation, a combination of the earlier ones — as in a group whose q filter
+/// contains a copy of the w filter) gets a zero column. A plain Cholesky factor of such a
+/// matrix has entries of order `1/√(round-off)`, and `x = S η` then reproduced P only to
+/// `|S|² ε` — the frozen states of 40–150 σ (and more) at zero airspeed.
 fn cholesky_lower<const N: usize>(p: SMatrix<f64, N, N>) -> Result<SMatrix<f64, N, N>> {
-    let scale = p.amax().max(f64::MIN_POSITIVE);
-    for jitter in [0.0, 1e-14, 1e-12, 1e-10] {
-        if let Some(c) = (p + SMatrix::<f64, N, N>::identity() * (jitter * scale)).cholesky() {
-            return Ok(c.l());
+    if p.iter().any(|v| !v.is_finite()) {
+        return Err(Error::Invalid("shaping filter has a non-finite stationary covariance".into()));
+    }
+    let mut l = SMatrix::<f64, N, N>::zeros();
+    for j in 0..N {
+        let d = p[(j, j)] - (0..j).map(|k| l[(j, k)] * l[(j, k)]).sum::<f64>();
+        if p[(j, j)] < 0.0 || d < -1e-8 * p[(j, j)].abs().max(f64::MIN_POSITIVE) {
+            return Err(Error::Invalid("shaping filter has an indefinite stationary covariance".into()));
+        }
+        if d <= 1e-10 * p[(j, j)] {
+            continue;
+        }
+        let djj = d.sqrt();
+        l[(j, j)] = djj;
+        for i in j + 1..N {
+            l[(i, j)] = (p[(i, j)] - (0..j).map(|k| l[(i, k)] * l[(j, k)]).sum::<f64>()) / djj;
         }
     }
-    Err(Error::Invalid("shaping filter has a singular stationary covariance".into()))
+    Ok(l)
 }
 
 /// Copy an N × C static matrix into fixed storage with row stride MAX_STATES.
@@ -373,28 +435,46 @@ macro_rules! discretise_sized {
                 let mut g = SMatrix::<f64, N, N>::zeros();
                 let (phi, r) = match $method {
                     Discretisation::Exact => {
+                        // Van Loan's block exponential holds e^{−AΔt}, which grows like
+                        // e^{|λ|Δt}: Q = Φ F12 then cancels catastrophically (the coarse-step
+                        // blow-ups, w of 1e22 m/s at ‖A‖Δt ≈ 100) or overflows. So: Van Loan
+                        // on h = Δt/2^k with ‖A‖h ≤ 1/2, then k doublings
+                        // Φ_{2h} = Φ_h², Q_{2h} = Q_h + Φ_h Q_h Φ_hᵀ (sums of positive
+                        // semi-definite terms: no cancellation, exact in exact arithmetic).
+                        let norm = a.abs().row_sum().max() * dt;
+                        let k = if norm > 0.5 { (norm / 0.5).log2().ceil().min(1100.0) as i32 } else { 0 };
+                        let h = dt / 2f64.powi(k);
                         let mut m = SMatrix::<f64, $m, $m>::zeros();
                         for i in 0..N {
                             for j in 0..N {
-                                m[(i, j)] = -a[(i, j)] * dt;
-                                m[(i, N + j)] = b[i] * b[j] * dt;
-                                m[(N + i, N + j)] = a[(j, i)] * dt;
+                                m[(i, j)] = -a[(i, j)] * h;
+                                m[(i, N + j)] = b[i] * b[j] * h;
+                                m[(N + i, N + j)] = a[(j, i)] * h;
                             }
                         }
                         let e = m.exp();
                         let f12: SMatrix<f64, N, N> = e.fixed_view::<N, N>(0, N).into_owned();
                         let f22: SMatrix<f64, N, N> = e.fixed_view::<N, N>(N, N).into_owned();
-                        let phi = f22.transpose();
-                        let q = phi * f12;
+                        let mut phi = f22.transpose();
+                        let mut q = phi * f12;
+                        for _ in 0..k {
+                            q += phi * q * phi.transpose();
+                            phi = phi * phi;
+                        }
+                        if phi.iter().chain(q.iter()).any(|v| !v.is_finite()) {
+                            return Err(Error::Invalid(format!(
+                                "the exact discretisation of a shaping filter is not finite (‖A‖Δt = {norm:e})"
+                            )));
+                        }
                         let q = (q + q.transpose()) * 0.5;
-                        // G with G Gᵀ = Q from the symmetric eigen-decomposition, dropping
-                        // directions below 1e-15 of the largest (below double-precision
-                        // resolution of Q)
+                        // G with G Gᵀ = Q from the symmetric eigen-decomposition, keeping every
+                        // direction of positive variance (dropping those below 1e-15 of the
+                        // largest lost up to 6 % of q's variance at V = 0.1 m/s, Δt = 1 s: a
+                        // small but slowly decaying direction accumulates)
                         let eig = q.symmetric_eigen();
-                        let lmax = eig.eigenvalues.iter().cloned().fold(0.0, f64::max);
                         let mut k = 0;
                         for i in 0..N {
-                            if eig.eigenvalues[i] > 1e-15 * lmax {
+                            if eig.eigenvalues[i] > 0.0 {
                                 let s = eig.eigenvalues[i].sqrt();
                                 for row in 0..N {
                                     g[(row, k)] = eig.eigenvectors[(row, i)] * s;

@@ -65,6 +65,8 @@ pub mod field3d;
 pub mod filters;
 pub mod frames;
 pub mod gust;
+pub mod ladder;
+mod ladder_table;
 pub mod profile;
 pub mod rng;
 pub mod spectra;
