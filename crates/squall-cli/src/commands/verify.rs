@@ -133,7 +133,7 @@ fn spectra_per_component(checks: &mut Vec<Check>) -> CliResult {
     ] {
         let settings = TimeDomainSettings::default();
         let mut m = kind.build(Intensity::Fixed(scales), settings, v, 300.0, dt, 7)?;
-        let mut rec = vec![Vec::with_capacity(n); 6];
+        let mut rec: Vec<Vec<f64>> = (0..6).map(|_| Vec::with_capacity(n)).collect();
         for _ in 0..n {
             let g = m.step(v, 300.0, dt);
             for (r, x) in rec.iter_mut().zip([g.u_m_s, g.v_m_s, g.w_m_s, g.p_rad_s, g.q_rad_s, g.r_rad_s]) {
