@@ -106,7 +106,21 @@ fn paired_reproduces_table_3() {
     assert!((v["kendall_w"].as_f64().unwrap() - 0.12222).abs() < 1e-5);
     let text_out = ok(&squall(&["stats", "paired", f.to_str().unwrap()]));
     assert!(text_out.contains("Kendall's W = 0.1222"), "{text_out}");
-    assert!(text_out.contains("overall ranking (best - worst): M1-"), "{text_out}");
+    // M2 and M3 tie on rank sum (16); M2 beat M3 for five of the six pilots
+    assert!(text_out.contains("overall ranking (best - worst): M1-M2-M3-M4\n"), "{text_out}");
+    let places: Vec<u64> = v["places"].as_array().unwrap().iter().map(|x| x.as_u64().unwrap()).collect();
+    assert_eq!(places, vec![1, 2, 3, 4]);
+}
+
+/// A rank-sum tie that the head-to-head comparisons leave level is printed as tied, with
+/// a shared place: J1 A>B>C, J2 B>A>C.
+#[test]
+fn paired_ties_are_reported_as_tied() {
+    let text = "judge,winner,loser\nJ1,A,B\nJ1,A,C\nJ1,B,C\nJ2,B,A\nJ2,A,C\nJ2,B,C\n";
+    let f = write("paired-tie.csv", text);
+    let out = ok(&squall(&["stats", "paired", f.to_str().unwrap()]));
+    assert!(out.contains("overall ranking (best - worst): A=B-C (= tied: shared place)"), "{out}");
+    assert!(out.contains("places: 1 A, 1 B, 3 C"), "{out}");
 }
 
 #[test]

@@ -458,14 +458,40 @@ fn downburst_field(d: &DownburstConfig, ils: &IlsGeometry) -> Result<Box<dyn Win
     Ok(if d.lookup_table { Box::new(CellTable::build_default(&cell)?) } else { Box::new(cell) })
 }
 
-fn intensity_of(t: &TurbulenceConfig, surface_wind_m_s: f64) -> Result<Intensity> {
-    Ok(match t.intensity {
-        IntensityKind::Esdu => Intensity::Esdu(Esdu85020::new(0.03, surface_wind_m_s, 10.0, 43.7f64.to_radians())?),
-        IntensityKind::MilLight => Intensity::Mil(MilF8785c::new(Severity::Light, SpectrumForm::VonKarman)),
-        IntensityKind::MilModerate => Intensity::Mil(MilF8785c::new(Severity::Moderate, SpectrumForm::VonKarman)),
-        IntensityKind::MilSevere => Intensity::Mil(MilF8785c::new(Severity::Severe, SpectrumForm::VonKarman)),
-        IntensityKind::Fixed => Intensity::Fixed(TurbulenceScales::isotropic(t.sigma_m_s, t.length_scale_m)?),
-    })
+impl TurbulenceConfig {
+    /// The time-domain model of `model`, `None` for the boxes (M3, M4).
+    pub fn time_domain_kind(&self) -> Option<TimeDomainKind> {
+        match self.model {
+            TurbulenceKind::M1 => Some(TimeDomainKind::M1),
+            TurbulenceKind::M2 => Some(TimeDomainKind::Sdg),
+            TurbulenceKind::Dryden => Some(TimeDomainKind::Dryden),
+            TurbulenceKind::VonKarman => Some(TimeDomainKind::VonKarman),
+            TurbulenceKind::M3 | TurbulenceKind::M4 => None,
+        }
+    }
+
+    /// The MIL-F-8785C spectral form whose length scales this model uses — the form
+    /// follows the model: [`TimeDomainKind::spectrum_form`] for the time-domain models
+    /// (the rule `squall turbulence` uses too), the box spectrum for M3/M4 (von Kármán
+    /// unless `box_spectrum = "dryden"`).
+    pub fn spectrum_form(&self) -> SpectrumForm {
+        match self.time_domain_kind() {
+            Some(k) => k.spectrum_form(),
+            None => self.box_spectrum.spectrum_form(),
+        }
+    }
+
+    /// The intensity and scale source, with `surface_wind_m_s` at 10 m for ESDU 85020.
+    pub fn intensity(&self, surface_wind_m_s: f64) -> Result<Intensity> {
+        let form = self.spectrum_form();
+        Ok(match self.intensity {
+            IntensityKind::Esdu => Intensity::Esdu(Esdu85020::new(0.03, surface_wind_m_s, 10.0, 43.7f64.to_radians())?),
+            IntensityKind::MilLight => Intensity::Mil(MilF8785c::new(Severity::Light, form)),
+            IntensityKind::MilModerate => Intensity::Mil(MilF8785c::new(Severity::Moderate, form)),
+            IntensityKind::MilSevere => Intensity::Mil(MilF8785c::new(Severity::Severe, form)),
+            IntensityKind::Fixed => Intensity::Fixed(TurbulenceScales::isotropic(self.sigma_m_s, self.length_scale_m)?),
+        })
+    }
 }
 
 fn turbulence_source(
@@ -477,7 +503,7 @@ fn turbulence_source(
     v0: f64,
     surface_wind_m_s: f64,
 ) -> Result<Box<dyn GustSource>> {
-    let intensity = intensity_of(t, surface_wind_m_s)?;
+    let intensity = t.intensity(surface_wind_m_s)?;
     let settings = TimeDomainSettings {
         span_m: aircraft.span_m,
         tail_arm_m: aircraft.tail_arm_m,
@@ -491,12 +517,7 @@ fn turbulence_source(
     let dt = sim.dt_s;
     Ok(match t.model {
         TurbulenceKind::M1 | TurbulenceKind::M2 | TurbulenceKind::Dryden | TurbulenceKind::VonKarman => {
-            let kind = match t.model {
-                TurbulenceKind::M1 => TimeDomainKind::M1,
-                TurbulenceKind::M2 => TimeDomainKind::Sdg,
-                TurbulenceKind::Dryden => TimeDomainKind::Dryden,
-                _ => TimeDomainKind::VonKarman,
-            };
+            let kind = t.time_domain_kind().ok_or_else(|| Error::Invalid("not a time-domain model".into()))?;
             Box::new(TimeDomainGusts(kind.build(intensity, settings, v0, h, dt, seed)?))
         }
         TurbulenceKind::M3 | TurbulenceKind::M4 => {

@@ -73,6 +73,16 @@ pub enum BoxSpectrum {
     Dryden,
 }
 
+impl BoxSpectrum {
+    /// The MIL-F-8785C spectral form whose length scales go with this box spectrum.
+    pub fn spectrum_form(self) -> crate::profile::SpectrumForm {
+        match self {
+            BoxSpectrum::VonKarman => crate::profile::SpectrumForm::VonKarman,
+            BoxSpectrum::Dryden => crate::profile::SpectrumForm::Dryden,
+        }
+    }
+}
+
 /// E(k) of `spectrum` for the wavenumber magnitude `k_cyc_m` (cycles/m), σ (m/s) and L (m),
 /// in m³/s² per (cycle/m); `∫₀^∞ E dk = 1.5 σ²` for both.
 pub fn energy_spectrum(spectrum: BoxSpectrum, k_cyc_m: f64, sigma_m_s: f64, length_scale_m: f64) -> f64 {

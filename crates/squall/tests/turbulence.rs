@@ -448,16 +448,122 @@ fn intensities_follow_height_without_a_variance_jump() {
     assert!((rw - 1.0).abs() < 0.126, "w variance ratio {rw}");
 }
 
-/// A gust length far below the distance flown per step (here L = 1 mm at 77 m/s, 1 s steps)
-/// does not hang the SDG trains: arrivals beyond 1e4 per step are skipped and counted.
+/// Batch means of per-batch statistics: the record is cut into 32 consecutive batches;
+/// for each, the variance and kurtosis about zero (the trains have mean zero) are computed;
+/// the standard error of the whole-record statistic is the batch spread / √32 (honest for
+/// correlated, patchy records as long as a batch is many correlation lengths).
+fn batch_moments(x: &[f64]) -> ((f64, f64), (f64, f64)) {
+    let batches = 32;
+    let per = x.len() / batches;
+    let (mut vars, mut kurts) = (Vec::new(), Vec::new());
+    for b in 0..batches {
+        let s = &x[b * per..(b + 1) * per];
+        let m2 = s.iter().map(|v| v * v).sum::<f64>() / per as f64;
+        let m4 = s.iter().map(|v| v.powi(4)).sum::<f64>() / per as f64;
+        vars.push(m2);
+        kurts.push(m4 / (m2 * m2));
+    }
+    let mean_se = |xs: &[f64]| {
+        let m = xs.iter().sum::<f64>() / xs.len() as f64;
+        let sd = (xs.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (xs.len() - 1) as f64).sqrt();
+        (m, sd / (xs.len() as f64).sqrt())
+    };
+    (mean_se(&vars), mean_se(&kurts))
+}
+
+/// M2's rotary gusts (default gradient trains): p, q and r have the paper's kurtosis 5
+/// (within ±0.3) and the MIL-F-8785C Dryden variances of the same σ, L and span. Fixed
+/// seed, 2^21 steps of 15.4 m (3.2e7 m, ≥ 1e5 lengths L_w); each check is at 4 batch-means
+/// standard errors, and the SE must be small enough that 4 SE resolves the requirement
+/// (kurtosis ±0.3, variance ±5 %).
 #[test]
-fn sdg_with_tiny_gusts_terminates() {
+fn sdg_rotary_gusts_have_kurtosis_5_and_mil_variances() {
+    use squall::turbulence::sdg_rotary_reference;
+    let settings = TimeDomainSettings { kurtosis: 5.0, ..TimeDomainSettings::default() };
+    let dt = 0.2;
+    let n = 1 << 21;
+    let mut m = StatisticalDiscreteGusts::new(scales(), settings, 300.0, 77).unwrap();
+    let r = record(&mut m, n, dt);
+    assert_eq!(m.dropped_gusts(), 0);
+    for c in [Component::P, Component::Q, Component::R] {
+        let want = sdg_rotary_reference(c, &scales(), B).unwrap().variance_rad2_s2;
+        let ((var, se_v), (kurt, se_k)) = batch_moments(&series(&r, c));
+        let (rv, se_rv) = (var / want, se_v / want);
+        assert!((rv - 1.0).abs() < 4.0 * se_rv, "{c:?}: variance/MIL {rv} ± {se_rv}");
+        assert!(4.0 * se_rv < 0.05, "{c:?}: variance SE {se_rv} too large to resolve 5 %");
+        assert!((kurt - 5.0).abs() < 4.0 * se_k, "{c:?}: kurtosis {kurt} ± {se_k}");
+        assert!(4.0 * se_k <= 0.3, "{c:?}: kurtosis SE {se_k} too large to resolve ±0.3");
+    }
+}
+
+/// The paper's wingtip construction, kept as an option, behaves as its theory says: the
+/// difference of two independent kurtosis-5 trains has kurtosis 4 and variance 2σ²/b²
+/// (here 5–7 times MIL's) — the reason it is not the default. Same record and SE rule as
+/// above.
+#[test]
+fn sdg_paper_wingtip_option_has_halved_excess_kurtosis() {
+    use squall::turbulence::{SdgRotary, sdg_rotary_reference};
+    let settings =
+        TimeDomainSettings { kurtosis: 5.0, sdg_rotary: SdgRotary::PaperWingtips, ..TimeDomainSettings::default() };
+    let dt = 0.2;
+    let n = 1 << 21;
+    let mut m = StatisticalDiscreteGusts::new(scales(), settings, 300.0, 77).unwrap();
+    let r = record(&mut m, n, dt);
+    for (c, sigma) in [(Component::P, 1.3), (Component::R, 2.0)] {
+        let want = 2.0 * sigma * sigma / (B * B);
+        let ((var, se_v), (kurt, se_k)) = batch_moments(&series(&r, c));
+        assert!((var / want - 1.0).abs() < 4.0 * se_v / want, "{c:?}: variance {var} vs 2σ²/b² {want}");
+        assert!((kurt - 4.0).abs() < 4.0 * se_k && 4.0 * se_k < 0.3, "{c:?}: kurtosis {kurt} ± {se_k}");
+        let mil = sdg_rotary_reference(c, &scales(), B).unwrap().variance_rad2_s2;
+        assert!(var / mil > 3.0, "{c:?}: wingtip variance only {} × MIL", var / mil);
+    }
+}
+
+/// The closed-form MIL rate variances behind the rotary trains equal the numerical
+/// integrals of the Dryden spectra (`Spectra1d::variance`), and each rotary calibration
+/// has unit variance and the asked kurtosis by Campbell's theorem, and its Campbell PSD
+/// integrates to 1.
+#[test]
+fn sdg_rotary_references_and_calibrations_are_exact() {
+    use squall::turbulence::{SdgRotaryCalibration, sdg_rotary_reference};
+    for (sc, b) in [
+        (scales(), B),
+        (TurbulenceScales::isotropic(1.0, 30.0).unwrap(), 60.0),
+        (scales(), std::f64::consts::PI * 150.0 / 4.0),
+    ] {
+        let sp = Spectra1d::dryden(sc, b);
+        for c in [Component::P, Component::Q, Component::R] {
+            let r = sdg_rotary_reference(c, &sc, b).unwrap();
+            let num = sp.variance(c);
+            assert!((r.variance_rad2_s2 / num - 1.0).abs() < 1e-6, "{c:?} b = {b}: {} vs {num}", r.variance_rad2_s2);
+            for k in [4.0, 5.0, 7.5] {
+                let cal = SdgRotaryCalibration::new(k, r.separation_m, r.length_scale_m).unwrap();
+                let (var, kurt) = cal.moments();
+                assert!((var - 1.0).abs() < 1e-12 && (kurt - k).abs() < 1e-12, "{c:?}: {var} {kurt}");
+            }
+            let cal = SdgRotaryCalibration::new(5.0, r.separation_m, r.length_scale_m).unwrap();
+            let var = integrate_0_inf(|om| cal.unit_psd(r.length_scale_m, om));
+            assert!((var - 1.0).abs() < 1e-5, "{c:?}: PSD integrates to {var}");
+        }
+    }
+    assert!(sdg_rotary_reference(Component::W, &scales(), B).is_none());
+    assert!(SdgRotaryCalibration::new(3.0, 10.0, 100.0).is_err());
+    assert!(SdgRotaryCalibration::new(5.0, 0.0, 100.0).is_err());
+}
+
+/// Steps far longer than the gusts are exact, not lossy: with L = 1 mm and 77 m per step
+/// (77 000 L) no gust is dropped and the samples (independent at this spacing) have
+/// variance σ² — SE of a variance from n independent samples of kurtosis 5: σ²√(4/n),
+/// 4 SE bound with n = 40 000: 4 %.
+#[test]
+fn sdg_with_tiny_gusts_is_exact_at_long_steps() {
     let s = TurbulenceScales::isotropic(1.0, 1e-3).unwrap();
     let settings = TimeDomainSettings { kurtosis: 5.0, ..TimeDomainSettings::default() };
     let mut m = StatisticalDiscreteGusts::new(s, settings, 100.0, 1).unwrap();
-    for _ in 0..10 {
-        let g = m.step(V, 100.0, 1.0);
-        assert!(g.u_m_s.is_finite());
-    }
-    assert!(m.dropped_gusts() > 0);
+    let n = 40_000;
+    let w: Vec<f64> = (0..n).map(|_| m.step(V, 100.0, 1.0).w_m_s).collect();
+    assert_eq!(m.dropped_gusts(), 0);
+    let var = w.iter().map(|x| x * x).sum::<f64>() / n as f64;
+    let se = (4.0 / n as f64).sqrt();
+    assert!((var - 1.0).abs() < 4.0 * se, "variance {var} (SE {se})");
 }

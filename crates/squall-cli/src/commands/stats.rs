@@ -186,8 +186,18 @@ fn paired(a: &StatsFileArgs) -> CliResult {
         r.objects.len() - 1,
         r.p_percent
     );
-    let order: Vec<&str> = r.ranking.iter().map(|&i| r.objects[i].as_str()).collect();
-    println!("overall ranking (best - worst): {}", order.join("-"));
+    // tied objects (same place) are joined by "=" and flagged "(tied)"
+    let mut order = String::new();
+    for (k, &i) in r.ranking.iter().enumerate() {
+        if k > 0 {
+            order.push_str(if r.places[i] == r.places[r.ranking[k - 1]] { "=" } else { "-" });
+        }
+        order.push_str(&r.objects[i]);
+    }
+    let tied = r.ranking.windows(2).any(|w| r.places[w[0]] == r.places[w[1]]);
+    println!("overall ranking (best - worst): {order}{}", if tied { " (= tied: shared place)" } else { "" });
+    let places: Vec<String> = r.ranking.iter().map(|&i| format!("{} {}", r.places[i], r.objects[i])).collect();
+    println!("places: {}", places.join(", "));
     Ok(())
 }
 

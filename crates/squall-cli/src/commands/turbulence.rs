@@ -4,7 +4,7 @@ use crate::args::{PitchGustArg, ProfileModel, SeverityArg, TurbulenceArgs, Turbu
 use crate::error::{CliError, CliResult, fail};
 use crate::plot::{self, Panel, Series, Style};
 use squall::filters::Discretisation;
-use squall::profile::{Esdu85020, MilF8785c, Severity, SpectrumForm, TurbulenceProfile, TurbulenceScales};
+use squall::profile::{Esdu85020, MilF8785c, Severity, TurbulenceProfile, TurbulenceScales};
 use squall::spectra::Component;
 use squall::stats::{Window, welch_psd};
 use squall::turbulence::{
@@ -92,12 +92,7 @@ pub fn run(a: &TurbulenceArgs, seed: u64) -> CliResult {
         ..TimeDomainSettings::default()
     };
     let v = a.airspeed_m_s;
-    let kind = match a.model {
-        TurbulenceModelArg::Dryden => TimeDomainKind::Dryden,
-        TurbulenceModelArg::VonKarman => TimeDomainKind::VonKarman,
-        TurbulenceModelArg::M1 => TimeDomainKind::M1,
-        TurbulenceModelArg::Sdg => TimeDomainKind::Sdg,
-    };
+    let kind = kind_of(a.model);
     let mut model = kind.build(intensity, settings, v, height, a.dt_s, seed)?;
 
     let file =
@@ -117,12 +112,34 @@ pub fn run(a: &TurbulenceArgs, seed: u64) -> CliResult {
     }
     w.flush().map_err(werr)?;
     eprintln!("wrote {steps} samples to {}", a.out.display());
+    if let Some(warning) = dropped_gusts_warning(model.dropped_gusts()) {
+        eprintln!("{warning}");
+    }
 
     if let Some(p) = &a.plot {
         psd_plot(p, &kept, kind, &intensity.at_height(height), &settings, v, a.dt_s, a.model)?;
         eprintln!("wrote {}", p.display());
     }
     Ok(())
+}
+
+/// The warning printed when a discrete-gust model could not represent some gust elements
+/// (a full ramp buffer: expected never), `None` when it represented all.
+pub(crate) fn dropped_gusts_warning(dropped: u64) -> Option<String> {
+    (dropped > 0).then(|| {
+        format!(
+            "warning: {dropped} gust element(s) were dropped (a ramp buffer was full); the record lacks them and its variance is low"
+        )
+    })
+}
+
+fn kind_of(m: TurbulenceModelArg) -> TimeDomainKind {
+    match m {
+        TurbulenceModelArg::Dryden => TimeDomainKind::Dryden,
+        TurbulenceModelArg::VonKarman => TimeDomainKind::VonKarman,
+        TurbulenceModelArg::M1 => TimeDomainKind::M1,
+        TurbulenceModelArg::Sdg => TimeDomainKind::Sdg,
+    }
 }
 
 fn intensity(a: &TurbulenceArgs) -> CliResult<(Intensity, f64)> {
@@ -144,12 +161,8 @@ fn intensity(a: &TurbulenceArgs) -> CliResult<(Intensity, f64)> {
                         SeverityArg::Moderate => Severity::Moderate,
                         SeverityArg::Severe => Severity::Severe,
                     };
-                    let form = if a.model == TurbulenceModelArg::VonKarman {
-                        SpectrumForm::VonKarman
-                    } else {
-                        SpectrumForm::Dryden
-                    };
-                    Intensity::Mil(MilF8785c::new(sev, form))
+                    // the form follows the model (the rule the scenarios use too)
+                    Intensity::Mil(MilF8785c::new(sev, kind_of(a.model).spectrum_form()))
                 }
                 ProfileModel::Esdu85020 => {
                     let e = Esdu85020::new(0.03, 8.0, 10.0, 43.7f64.to_radians())?;
@@ -239,4 +252,54 @@ pub(crate) fn psd_plot(
         settings.kurtosis
     );
     plot::draw(path, &title, &panels, 3)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::args::{Cli, Command};
+    use clap::Parser;
+    use squall::profile::SpectrumForm;
+    use squall_sim::scenario::TurbulenceConfig;
+
+    /// One rule for the MIL-F-8785C length scales: at 900 m (above 2000 ft, where the
+    /// Dryden and von Kármán scales differ: 1750 ft vs 2500 ft) `squall turbulence` and a
+    /// scenario with `intensity = "mil-moderate"` give the same σ and L for each model.
+    #[test]
+    fn cli_and_scenario_use_the_same_mil_scales() {
+        let h = 900.0;
+        let (dry, vk) = (
+            MilF8785c::new(Severity::Moderate, SpectrumForm::Dryden).at_height(h),
+            MilF8785c::new(Severity::Moderate, SpectrumForm::VonKarman).at_height(h),
+        );
+        assert!((vk.length_w_m - dry.length_w_m).abs() > 100.0, "the forms must differ here");
+        for (cli, scenario, want) in
+            [("dryden", "dryden", dry), ("von-karman", "von-karman", vk), ("m1", "m1", dry), ("sdg", "m2", dry)]
+        {
+            let parsed =
+                Cli::try_parse_from(["squall", "turbulence", "--model", cli, "--height-m", "900", "--out", "x.csv"])
+                    .unwrap();
+            let Command::Turbulence(a) = parsed.command else { panic!("not a turbulence command") };
+            let (i, _) = intensity(&a).unwrap();
+            let t: TurbulenceConfig =
+                serde_json::from_str(&format!("{{\"model\": \"{scenario}\", \"intensity\": \"mil-moderate\"}}"))
+                    .unwrap();
+            let s = t.intensity(8.0).unwrap();
+            assert_eq!(i.at_height(h), s.at_height(h), "{cli} vs {scenario}");
+            assert_eq!(i.at_height(h), want, "{cli}");
+        }
+        // (the scenario's rule for the boxes)
+        for m in ["m3", "m4"] {
+            let t: TurbulenceConfig =
+                serde_json::from_str(&format!("{{\"model\": \"{m}\", \"intensity\": \"mil-moderate\"}}")).unwrap();
+            assert_eq!(t.intensity(8.0).unwrap().at_height(h), vk, "{m}");
+        }
+    }
+
+    #[test]
+    fn dropped_gusts_are_reported() {
+        assert_eq!(dropped_gusts_warning(0), None);
+        let w = dropped_gusts_warning(3).unwrap();
+        assert!(w.starts_with("warning: 3 gust element(s) were dropped"), "{w}");
+    }
 }

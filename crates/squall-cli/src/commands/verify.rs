@@ -11,7 +11,8 @@ use squall::downburst::{CellTable, CoreModel, DownburstCell, triple_ring, triple
 use squall::field::{Vec3, WindField};
 use squall::field3d::{BoxComponents, BoxPlan, BoxSpec};
 use squall::profile::TurbulenceScales;
-use squall::turbulence::{GustSample, Intensity, TimeDomainKind, TimeDomainSettings};
+use squall::spectra::Component;
+use squall::turbulence::{GustSample, Intensity, TimeDomainKind, TimeDomainSettings, sdg_rotary_reference};
 use std::fmt::Write as _;
 
 struct Check {
@@ -103,6 +104,47 @@ fn time_domain(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
                 expected: 5.0,
                 tolerance: 4.0 * se4 / (m2 * m2),
                 basis: format!("4 batch-means SE ({:.2}) of m4, over m2²", se4 / (m2 * m2)),
+            });
+        }
+        if kind == TimeDomainKind::Sdg {
+            // M2's rotary gusts: the MIL-F-8785C Dryden variance of the same σ, L and span,
+            // and the paper's kurtosis 5 for all gust series
+            for (i, (c, name)) in
+                [(Component::P, "p"), (Component::Q, "q"), (Component::R, "r")].into_iter().enumerate()
+            {
+                let want = sdg_rotary_reference(c, &scales, settings.span_m)
+                    .map(|r| r.variance_rad2_s2)
+                    .ok_or_else(|| CliError("no rotary reference".into()))?;
+                let (var, se) = stat(&|a| a[4 + 2 * i]);
+                checks.push(Check {
+                    area: "time-domain turbulence",
+                    what: format!(
+                        "{label}: variance of {name}_G / MIL-F-8785C Dryden {name} (b = {} m)",
+                        settings.span_m
+                    ),
+                    measured: var / want,
+                    expected: 1.0,
+                    tolerance: 4.0 * se / want,
+                    basis: format!("4 batch-means SE ({:.3}); reference {want:.3e} (rad/s)²", se / want),
+                });
+                let (m2, _) = stat(&|a| a[4 + 2 * i]);
+                let (m4, se4) = stat(&|a| a[5 + 2 * i]);
+                checks.push(Check {
+                    area: "time-domain turbulence",
+                    what: format!("{label}: kurtosis of {name}_G (paper: 5 for all gust series)"),
+                    measured: m4 / (m2 * m2),
+                    expected: 5.0,
+                    tolerance: 4.0 * se4 / (m2 * m2),
+                    basis: format!("4 batch-means SE ({:.2}) of m4, over m2²", se4 / (m2 * m2)),
+                });
+            }
+            checks.push(Check {
+                area: "time-domain turbulence",
+                what: format!("{label}: gust elements dropped by full ramp buffers"),
+                measured: m.dropped_gusts() as f64,
+                expected: 0.0,
+                tolerance: 0.0,
+                basis: "exact (every element is represented)".into(),
             });
         }
         let file = dir.join(format!("psd-{}.png", label.split_whitespace().next().unwrap_or("m").to_lowercase()));

@@ -12,6 +12,13 @@
 //!
 //! The paper's κ "coefficient of within-pilot consistency" is ζ; its W is Kendall's W
 //! (model-spec.md §4.3 shows W = 0.1222 for rank sums 11, 16, 16, 17).
+//!
+//! Overall ranking: by rank sum (smaller is better). Objects with equal rank sums are
+//! ordered head to head: within the tied group each object scores its wins against the
+//! other members (γ_ij summed over the group; for two objects, the pair's direct
+//! comparisons decide); a subgroup still level is ordered the same way among itself, and
+//! objects that no head-to-head count separates are tied and share a place (the best of
+//! the positions they occupy, "1, 2, 2, 4"). Order of appearance never decides.
 
 use crate::error::{Error, Result};
 use serde::Serialize;
@@ -64,8 +71,59 @@ pub struct PairedComparisons {
     pub chi_squared: f64,
     /// P(χ²_{n−1} > χ²), in percent.
     pub p_percent: f64,
-    /// Overall ranking, best first (indices into `objects`): by rank sum, then total wins.
+    /// Overall ranking, best first (indices into `objects`): by rank sum, ties broken head
+    /// to head (module docs); tied objects are adjacent, in order of appearance.
     pub ranking: Vec<usize>,
+    /// Overall place per object (1 = best), in the order of `objects`; tied objects share
+    /// a place.
+    pub places: Vec<usize>,
+}
+
+/// Order a group of objects tied on rank sum head to head (module docs): the classes of
+/// still-tied objects, best first.
+fn head_to_head(group: Vec<usize>, gamma: &[Vec<usize>]) -> Vec<Vec<usize>> {
+    if group.len() < 2 {
+        return vec![group];
+    }
+    let score = |i: usize| group.iter().filter(|&&j| j != i).map(|&j| gamma[i][j]).sum::<usize>();
+    let mut sorted = group.clone();
+    sorted.sort_by(|&a, &b| score(b).cmp(&score(a)).then(a.cmp(&b)));
+    let mut classes: Vec<Vec<usize>> = Vec::new();
+    for i in sorted {
+        match classes.last_mut() {
+            Some(c) if score(c[0]) == score(i) => c.push(i),
+            _ => classes.push(vec![i]),
+        }
+    }
+    if classes.len() == 1 {
+        return classes;
+    }
+    classes.into_iter().flat_map(|c| head_to_head(c, gamma)).collect()
+}
+
+/// Best-first ranking and shared places from rank sums and preference counts.
+fn overall_ranking(rank_sums: &[f64], gamma: &[Vec<usize>]) -> (Vec<usize>, Vec<usize>) {
+    let n = rank_sums.len();
+    let mut by_sum: Vec<usize> = (0..n).collect();
+    by_sum.sort_by(|&a, &b| rank_sums[a].total_cmp(&rank_sums[b]).then(a.cmp(&b)));
+    let mut ranking = Vec::with_capacity(n);
+    let mut places = vec![0; n];
+    let mut k = 0;
+    while k < n {
+        let mut end = k + 1;
+        while end < n && rank_sums[by_sum[end]] == rank_sums[by_sum[k]] {
+            end += 1;
+        }
+        for class in head_to_head(by_sum[k..end].to_vec(), gamma) {
+            let place = ranking.len() + 1;
+            for &i in &class {
+                places[i] = place;
+            }
+            ranking.extend(class);
+        }
+        k = end;
+    }
+    (ranking, places)
 }
 
 fn choose2(k: usize) -> usize {
@@ -188,11 +246,7 @@ impl PairedComparisons {
         let chi2 = m as f64 * (n as f64 - 1.0) * w;
         let p = 100.0
             * ChiSquared::new(n as f64 - 1.0).map_err(|e| Error::Invalid(format!("χ² distribution: {e}")))?.sf(chi2);
-        let total_wins: Vec<usize> = (0..n).map(|j| gamma[j].iter().sum()).collect();
-        let mut ranking: Vec<usize> = (0..n).collect();
-        ranking.sort_by(|&a, &b| {
-            rank_sums[a].total_cmp(&rank_sums[b]).then(total_wins[b].cmp(&total_wins[a])).then(a.cmp(&b))
-        });
+        let (ranking, places) = overall_ranking(&rank_sums, &gamma);
         Ok(Self {
             objects,
             judges: summaries,
@@ -203,6 +257,7 @@ impl PairedComparisons {
             chi_squared: chi2,
             p_percent: p,
             ranking,
+            places,
         })
     }
 }
@@ -297,6 +352,68 @@ mod tests {
         assert_eq!(p.judges[0].circular_triads, 1);
         assert_eq!(p.judges[0].consistence, 0.0);
         assert_eq!(p.judges[1].consistence, 1.0);
+    }
+
+    /// Rank-sum ties are broken head to head, not by order of appearance:
+    /// J1: A>B, A>C, B>C (ranks A 1, B 2, C 3); J2: B>A, A>C, B>C (A 2, B 1, C 3);
+    /// J3: B>A, A>C, C>B (circular: 2, 2, 2). Rank sums A 5, B 5, C 8; total wins A 4,
+    /// B 4 (level too), but B beat A twice out of three: B first although A appears first.
+    #[test]
+    fn rank_sum_ties_are_broken_head_to_head() {
+        let c = vec![
+            cmp(1, "J1", "A", "B"),
+            cmp(2, "J1", "A", "C"),
+            cmp(3, "J1", "B", "C"),
+            cmp(4, "J2", "B", "A"),
+            cmp(5, "J2", "A", "C"),
+            cmp(6, "J2", "B", "C"),
+            cmp(7, "J3", "B", "A"),
+            cmp(8, "J3", "A", "C"),
+            cmp(9, "J3", "C", "B"),
+        ];
+        let p = PairedComparisons::analyse(&c).unwrap();
+        assert_eq!(p.rank_sums, vec![5.0, 5.0, 8.0]);
+        assert_eq!(p.ranking, vec![1, 0, 2]);
+        assert_eq!(p.places, vec![2, 1, 3]);
+    }
+
+    /// A pair level on rank sum and head to head is tied and shares the place:
+    /// J1: A>B>C, J2: B>A>C → rank sums A 3, B 3, C 6, γ_AB = γ_BA = 1.
+    /// Reversing the order of appearance changes nothing.
+    #[test]
+    fn a_tie_nothing_separates_shares_the_place() {
+        let rows = [
+            ("J1", "A", "B"),
+            ("J1", "A", "C"),
+            ("J1", "B", "C"),
+            ("J2", "B", "A"),
+            ("J2", "A", "C"),
+            ("J2", "B", "C"),
+        ];
+        let c: Vec<Comparison> = rows.iter().enumerate().map(|(i, (j, w, l))| cmp(i + 1, j, w, l)).collect();
+        let p = PairedComparisons::analyse(&c).unwrap();
+        assert_eq!(p.objects, vec!["A", "B", "C"]);
+        assert_eq!(p.places, vec![1, 1, 3]);
+        let rev: Vec<Comparison> = c.iter().rev().cloned().collect();
+        let q = PairedComparisons::analyse(&rev).unwrap();
+        let place = |r: &PairedComparisons, o: &str| r.places[r.objects.iter().position(|x| x == o).unwrap()];
+        for o in ["A", "B", "C"] {
+            assert_eq!(place(&p, o), place(&q, o), "{o}");
+        }
+    }
+
+    /// Three objects level on rank sum: the mini-league among them decides where it can.
+    /// γ within the group: A beats B 2–0, A–C 1–1, B–C 1–1 → A 3, C 2, B 1 wins: a strict
+    /// order with no second round needed.
+    #[test]
+    fn a_three_way_tie_uses_the_group_head_to_head() {
+        let gamma = vec![vec![0, 2, 1], vec![0, 0, 1], vec![1, 1, 0]];
+        let (ranking, places) = overall_ranking(&[4.0, 4.0, 4.0], &gamma);
+        assert_eq!(ranking, vec![0, 2, 1]);
+        assert_eq!(places, vec![1, 3, 2]);
+        // all level: one class sharing place 1
+        let gamma = vec![vec![0, 1, 1], vec![1, 0, 1], vec![1, 1, 0]];
+        assert_eq!(overall_ranking(&[4.0, 4.0, 4.0], &gamma).1, vec![1, 1, 1]);
     }
 
     #[test]
