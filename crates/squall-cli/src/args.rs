@@ -374,6 +374,21 @@ pub struct DownburstFitArgs {
     /// Core model of the fitted rings.
     #[arg(long, value_enum, default_value_t = CoreArg::LambOseen)]
     pub core: CoreArg,
+    /// Near-ground outflow target: the peak horizontal outflow, m/s, at
+    /// --near-ground-height-m (e.g. the source microburst's maximum outflow).
+    #[arg(long, allow_negative_numbers = true, requires = "near_ground_height_m")]
+    pub near_ground_outflow_m_s: Option<f64>,
+    /// Height of the near-ground outflow target, m above ground.
+    #[arg(long, allow_negative_numbers = true, requires = "near_ground_outflow_m_s")]
+    pub near_ground_height_m: Option<f64>,
+    /// Physical bound on the fitted field's highest speed (at the ring cores), m/s: the fit
+    /// is penalised above it and a fit still above it is rejected.
+    #[arg(long, default_value_t = squall::downburst::fit::DEFAULT_MAX_SPEED_M_S, allow_negative_numbers = true)]
+    pub max_speed_m_s: f64,
+    /// Fit the glide path alone (core radius 0.1 min(R, h), no speed bound): the old fit,
+    /// for comparison; the peaks are still reported.
+    #[arg(long, conflicts_with_all = ["near_ground_outflow_m_s", "near_ground_height_m"])]
+    pub glide_path_only: bool,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,

@@ -97,7 +97,17 @@ fn section_plot_profile_and_fit() {
         prof.to_str().unwrap(),
     ]));
     assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
-    let s = ok(&squall(&["downburst", "fit", "--profile", prof.to_str().unwrap(), "--model", "ring", "--json"]));
+    // the ring's own profile: the glide-path-only fit (core 0.1 min(R, h)) recovers it
+    let s = ok(&squall(&[
+        "downburst",
+        "fit",
+        "--profile",
+        prof.to_str().unwrap(),
+        "--model",
+        "ring",
+        "--glide-path-only",
+        "--json",
+    ]));
     let v: serde_json::Value = serde_json::from_str(&s).unwrap();
     assert!((v["circulation_m2_s"].as_f64().unwrap() - 28_000.0).abs() < 1.0, "{s}");
     assert!((v["radius_m"].as_f64().unwrap() - 1000.0).abs() < 0.1, "{s}");
@@ -150,4 +160,51 @@ fn bad_parameters_and_files() {
     );
     err(&squall(&["downburst", "fit", "--profile", "/nonexistent.csv", "--model", "ring"]), "/nonexistent.csv");
     err(&squall(&["downburst", "fit", "--profile", pts.to_str().unwrap(), "--model", "vicroy"]), "ring or triple-ring");
+}
+
+/// A fit constrained by the near-ground outflow of the Vicroy profile behind the
+/// scenarios' shear 1 (peak 11 m/s at 60 m) reports the fitted field's peaks and lands
+/// within 2 % of the target; an impossible speed bound is a rejection naming the speed.
+#[test]
+fn constrained_fit_reports_peaks_and_rejects_fast_cores() {
+    let prof = tmp("vicroy.csv");
+    ok(&squall(&[
+        "downburst",
+        "section",
+        "--model",
+        "vicroy",
+        "--radius-m",
+        "1200",
+        "--max-outflow-m-s",
+        "11",
+        "--outflow-height-m",
+        "60",
+        "--touchdown-x-m",
+        "3800",
+        "--plot",
+        tmp("v.png").to_str().unwrap(),
+        "--profile-out",
+        prof.to_str().unwrap(),
+    ]));
+    let args = |extra: &[&'static str]| {
+        let mut a = vec!["downburst", "fit", "--profile", prof.to_str().unwrap(), "--model", "triple-ring"];
+        a.extend_from_slice(extra);
+        a.iter().map(|s| s.to_string()).collect::<Vec<String>>()
+    };
+    let run = |extra: &[&'static str]| {
+        let a = args(extra);
+        squall(&a.iter().map(|s| s.as_str()).collect::<Vec<&str>>())
+    };
+    let s = ok(&run(&["--near-ground-outflow-m-s", "11", "--near-ground-height-m", "60", "--json"]));
+    let v: serde_json::Value = serde_json::from_str(&s).unwrap();
+    let outflow = v["peaks"]["outflow_m_s"].as_f64().unwrap();
+    assert!((outflow / 11.0 - 1.0).abs() < 0.02, "{s}");
+    assert!(v["peaks"]["max_speed_m_s"].as_f64().unwrap() <= 50.0 && v["within_speed_bound"].as_bool().unwrap(), "{s}");
+    let text = ok(&run(&["--near-ground-outflow-m-s", "11", "--near-ground-height-m", "60"]));
+    assert!(text.contains("peak outflow at 60 m") && text.contains("highest speed (cores)"), "{text}");
+    err(&run(&["--max-speed-m-s", "5"]), "rejected");
+    // the old glide-path-only fit: core speeds far above the bound draw a warning
+    let o = run(&["--glide-path-only"]);
+    assert!(o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("warning: the fitted field reaches"));
 }

@@ -1155,8 +1155,10 @@ impl RotaryTrain {
     }
 }
 
-/// M2's rotary gust generators.
+/// M2's rotary gust generators. One lives inline in each model, so the size difference of
+/// the variants costs nothing, and boxing either would add an indirection to every step.
 #[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)]
 enum Rotary {
     Gradient([RotaryTrain; 3]),
     /// Trains u-left, u-right, w-left, w-right and the Eq. 17 delay line.

@@ -698,3 +698,77 @@ fn moving_growing_table() {
     }
     assert_eq!(table.sample(Vec3::new(0.0, 0.0, -100.0), 1000.0).wind_ned_m_s, Vec3::zeros());
 }
+
+/// Ring fits to the scenarios' two Vicroy shear profiles (3° glide path, touchdown 3.8 km
+/// past the cell): constrained by the Vicroy outflow at its outflow height (its peak by
+/// construction), the fitted near-ground outflow is within 2 % of the target and every
+/// speed of the fitted field within the stated bound (50 m/s); the glide-path-only fit
+/// misses the near-ground outflow by more than 20 % (the defect the constraint removes).
+/// Measured when written: glide-path-only 7.21, 6.10, 10.02, 8.44 m/s (SR1, TR1, SR2, TR2
+/// against 11, 11, 14, 14), constrained within 0.6 %; glide-path rms 0.84 → 1.30,
+/// 1.08 → 2.16, 0.84 → 1.11, 1.27 → 2.62 m/s — the price of the near-ground constraint.
+#[test]
+fn constrained_fits_respect_the_near_ground_outflow_and_the_speed_bound() {
+    use squall::downburst::Vicroy;
+    use squall::downburst::fit::{
+        FitOptions, OutflowTarget, RingFitModel, fit_rings, fit_rings_with, glide_path_profile,
+    };
+    for (radius, outflow, height) in [(1200.0, 11.0, 60.0), (800.0, 14.0, 80.0)] {
+        let v = Vicroy::new(radius, height, outflow, [0.0, 0.0]).unwrap();
+        let profile = glide_path_profile(&v, 3f64.to_radians(), 3800.0, -4000.0, 25.0);
+        let target = OutflowTarget { height_m: height, peak_outflow_m_s: outflow };
+        let options = FitOptions { near_ground: Some(target), ..FitOptions::default() };
+        for model in [RingFitModel::Single, RingFitModel::Triple] {
+            let old = fit_rings(&profile, model, CoreModel::LambOseen, None).unwrap();
+            let new = fit_rings_with(&profile, model, CoreModel::LambOseen, None, &options).unwrap();
+            println!(
+                "{model:?} R={radius}: glide-path-only outflow {:.2} m/s at {height} m, max speed {:.1} m/s, rms {:.2}; \
+                 constrained {:.2} m/s, max {:.1} m/s, rms {:.2}, Γ {:.0}, R {:.0}, h {:.0}, rc {:.0}, xc {:.0}",
+                old.peaks.outflow_m_s,
+                old.peaks.max_speed_m_s,
+                old.rms_residual_m_s,
+                new.peaks.outflow_m_s,
+                new.peaks.max_speed_m_s,
+                new.rms_residual_m_s,
+                new.circulation_m2_s,
+                new.radius_m,
+                new.height_m,
+                new.core_radius_m,
+                new.centre_x_m
+            );
+            let old_at = squall::downburst::fit::field_peaks(
+                &squall::downburst::DownburstCell::new(
+                    match model {
+                        RingFitModel::Single => vec![
+                            VortexRing::new(
+                                old.radius_m,
+                                old.height_m,
+                                old.circulation_m2_s,
+                                CoreModel::LambOseen,
+                                old.core_radius_m,
+                            )
+                            .unwrap(),
+                        ],
+                        RingFitModel::Triple => triple_ring(
+                            old.radius_m,
+                            old.height_m,
+                            old.circulation_m2_s,
+                            CoreModel::LambOseen,
+                            old.core_radius_m,
+                        )
+                        .unwrap(),
+                    },
+                    [old.centre_x_m, 0.0],
+                )
+                .unwrap(),
+                old.centre_x_m,
+                old.radius_m,
+                old.height_m,
+                height,
+            );
+            assert!(old_at.outflow_m_s < 0.8 * outflow, "{model:?}: glide-path-only outflow {}", old_at.outflow_m_s);
+            assert!((new.peaks.outflow_m_s / outflow - 1.0).abs() < 0.02, "{model:?}: {new:?}");
+            assert!(new.within_speed_bound && new.peaks.max_speed_m_s <= 50.0, "{model:?}: {new:?}");
+        }
+    }
+}

@@ -6,7 +6,9 @@ use crate::args::{
 };
 use crate::error::{CliError, CliResult, fail};
 use crate::plot;
-use squall::downburst::fit::{ProfilePoint, RingFitModel, fit_rings, glide_path_profile};
+use squall::downburst::fit::{
+    FitOptions, OutflowTarget, ProfilePoint, RingFitModel, fit_rings_with, glide_path_profile,
+};
 use squall::downburst::grid::read_numeric_csv;
 use squall::downburst::hazard::along_path;
 use squall::downburst::{CellTable, CoreModel, DownburstCell, OsegueraBowles, Vicroy, VortexRing, triple_ring};
@@ -248,7 +250,29 @@ fn fit(a: &DownburstFitArgs) -> CliResult {
         }
         data.push(ProfilePoint { x_m: v[0], z_m: v[1], wx_m_s: v[2], w_up_m_s: v[3] });
     }
-    let f = fit_rings(&data, model, core(a.core), None).map_err(|e| CliError(format!("{shown}: {e}")))?;
+    let options = if a.glide_path_only {
+        FitOptions::glide_path_only()
+    } else {
+        if !(a.max_speed_m_s.is_finite() && a.max_speed_m_s > 0.0) {
+            return fail(format!("--max-speed-m-s must be a finite speed > 0 m/s, got {}", a.max_speed_m_s));
+        }
+        let near_ground = match (a.near_ground_outflow_m_s, a.near_ground_height_m) {
+            (Some(u), Some(h)) => {
+                if !(u.is_finite() && u > 0.0 && u < a.max_speed_m_s) {
+                    return fail(format!("--near-ground-outflow-m-s must be within (0, --max-speed-m-s), got {u}"));
+                }
+                if !(h.is_finite() && h > 0.0 && h <= 1000.0) {
+                    return fail(format!("--near-ground-height-m must be within (0, 1000] m, got {h}"));
+                }
+                Some(OutflowTarget { height_m: h, peak_outflow_m_s: u })
+            }
+            _ => None,
+        };
+        FitOptions { near_ground, max_speed_m_s: a.max_speed_m_s, ..FitOptions::default() }
+    };
+    let f =
+        fit_rings_with(&data, model, core(a.core), None, &options).map_err(|e| CliError(format!("{shown}: {e}")))?;
+    let p = &f.peaks;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&f).expect("serialisable"));
     } else {
@@ -257,7 +281,25 @@ fn fit(a: &DownburstFitArgs) -> CliResult {
         println!("  radius_m          {:.2}", f.radius_m);
         println!("  height_m          {:.2}", f.height_m);
         println!("  centre x_m        {:.2}", f.centre_x_m);
-        println!("  residual rms {:.4} m/s, max {:.4} m/s", f.rms_residual_m_s, f.max_residual_m_s);
+        println!("  core_radius_m     {:.2}", f.core_radius_m);
+        println!("  residual rms {:.4} m/s, max {:.4} m/s (glide path)", f.rms_residual_m_s, f.max_residual_m_s);
+        let target = f.near_ground_target.map_or(String::new(), |t| format!(" (target {:.2} m/s)", t.peak_outflow_m_s));
+        println!("  peak outflow at {:.0} m  {:.2} m/s{target}", p.outflow_height_m, p.outflow_m_s);
+        println!("  peak downdraft (axis)   {:.2} m/s", p.downdraft_m_s);
+        println!("  highest speed (cores)   {:.2} m/s", p.max_speed_m_s);
+    }
+    if !a.glide_path_only && !f.within_speed_bound {
+        return fail(format!(
+            "{shown}: rejected: the fitted field reaches {:.1} m/s at the ring cores, above --max-speed-m-s {} m/s",
+            p.max_speed_m_s, a.max_speed_m_s
+        ));
+    }
+    if a.glide_path_only && p.max_speed_m_s > squall::downburst::fit::DEFAULT_MAX_SPEED_M_S {
+        eprintln!(
+            "warning: the fitted field reaches {:.1} m/s at the ring cores (above {} m/s): not a physical downburst",
+            p.max_speed_m_s,
+            squall::downburst::fit::DEFAULT_MAX_SPEED_M_S
+        );
     }
     Ok(())
 }

@@ -7,9 +7,25 @@
 //! The profile is a list of points `(x, z)` — distance along track (north, m) and height
 //! above ground (m, up) — with the along-track wind `W_x` and the vertical wind `w` (up,
 //! m/s). The model is an untilted cell centred at `(x_c, 0)`: one ring (Γ, R, h) or Eq. 18's
-//! triple ring (Γ_ref, r0, h), with a core radius fixed at a fraction of the radius. The
-//! fitted parameters are (Γ, R, h, x_c); R and h are fitted through their logarithms so they
-//! stay positive.
+//! triple ring (Γ_ref, r0, h). The fitted parameters are (Γ, R, h, x_c) and, when
+//! [`FitOptions::core_fraction_bounds`] allows a range, the core radius as a fraction of
+//! min(R, h) (through a logistic map onto the bounds); R and h are fitted through their
+//! logarithms so they stay positive.
+//!
+//! A glide path alone leaves the field near the ground and at the cores unconstrained
+//! (fits to the scenarios' Vicroy profiles put the outflow near the ground 27–44 % low and
+//! triple-ring core speeds at 131–221 m/s). [`fit_rings_with`] adds two residual blocks
+//! to the 2N profile residuals (N points):
+//! * the near-ground outflow: the fitted field's peak horizontal outflow at a stated
+//!   height minus its target ([`OutflowTarget`]), weighted `k √(2N)` so that a miss of
+//!   1/k m/s costs as much as 1 m/s rms over the whole profile (k =
+//!   [`FitOptions::near_ground_weight`], default 4);
+//! * a physical speed bound: `10 √(2N) max(0, V_max − 0.99 bound)`, V_max the highest
+//!   speed near the ring cores ([`FitOptions::max_speed_m_s`]); the penalty starts 1 %
+//!   below the bound and is steep, so that this soft constraint lands within the bound.
+//!
+//! Every fit reports the fitted field's peaks ([`FieldPeaks`]) and whether the highest
+//! speed is within the bound, so an absurd fit is visible.
 
 use super::{CoreModel, DownburstCell, VortexRing, triple_ring};
 use crate::error::{Error, Result};
@@ -59,14 +75,124 @@ pub struct RingFit {
     pub max_residual_m_s: f64,
     /// Levenberg–Marquardt function evaluations.
     pub evaluations: usize,
+    /// Core radius of the (outer, r0) ring, m.
+    pub core_radius_m: f64,
+    /// The fitted field's peak speeds.
+    pub peaks: FieldPeaks,
+    /// The near-ground outflow target the fit was constrained with, if any.
+    pub near_ground_target: Option<OutflowTarget>,
+    /// The physical speed bound, m/s.
+    pub speed_bound_m_s: f64,
+    /// `peaks.max_speed_m_s ≤ speed_bound_m_s`.
+    pub within_speed_bound: bool,
 }
 
-/// Core radius as a fraction of the ring radius for fitted rings.
+/// Core radius as a fraction of min(R, h) for glide-path-only fits ([`fit_rings`]).
 pub const FIT_CORE_FRACTION: f64 = 0.1;
 
-fn build(model: RingFitModel, core: CoreModel, p: &[f64; 4]) -> Result<DownburstCell> {
+/// Default physical bound on the highest speed of a fitted field, m/s (≈ 100 kt): an
+/// engineering limit stated here, not a measured one — ring cores faster than this are an
+/// artefact of a fit that the glide path does not constrain.
+pub const DEFAULT_MAX_SPEED_M_S: f64 = 50.0;
+
+/// Height at which [`FieldPeaks::outflow_m_s`] is reported when the fit has no target, m.
+pub const DEFAULT_OUTFLOW_HEIGHT_M: f64 = 30.0;
+
+/// A near-ground outflow target: the peak horizontal outflow at a height.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct OutflowTarget {
+    /// Height above ground, m (> 0).
+    pub height_m: f64,
+    /// Peak horizontal outflow there, m/s (> 0).
+    pub peak_outflow_m_s: f64,
+}
+
+/// Constraints of [`fit_rings_with`] beyond the glide path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FitOptions {
+    /// Near-ground outflow target (None: glide path only).
+    pub near_ground: Option<OutflowTarget>,
+    /// Core radius bounds as fractions of min(R, h) (per ring for the triple ring), lower
+    /// ≤ upper, both in (0, 0.9]; equal bounds fix it.
+    pub core_fraction_bounds: [f64; 2],
+    /// Physical bound on the highest speed, m/s (penalised when exceeded; infinite = off).
+    pub max_speed_m_s: f64,
+    /// Weight k of the near-ground outflow residual (module docs), > 0.
+    pub near_ground_weight: f64,
+}
+
+impl Default for FitOptions {
+    /// No outflow target, core fraction within [0.1, 0.5], speed bound
+    /// [`DEFAULT_MAX_SPEED_M_S`].
+    fn default() -> Self {
+        Self {
+            near_ground: None,
+            core_fraction_bounds: [0.1, 0.5],
+            max_speed_m_s: DEFAULT_MAX_SPEED_M_S,
+            near_ground_weight: 4.0,
+        }
+    }
+}
+
+impl FitOptions {
+    /// The glide-path-only fit of [`fit_rings`]: core fraction [`FIT_CORE_FRACTION`], no
+    /// speed penalty.
+    pub fn glide_path_only() -> Self {
+        Self {
+            near_ground: None,
+            core_fraction_bounds: [FIT_CORE_FRACTION; 2],
+            max_speed_m_s: f64::INFINITY,
+            near_ground_weight: 4.0,
+        }
+    }
+
+    fn validate(&self) -> Result<()> {
+        let [lo, hi] = self.core_fraction_bounds;
+        if !(lo > 0.0 && lo <= hi && hi <= 0.9) {
+            return Err(Error::Invalid(format!(
+                "core fraction bounds [{lo}, {hi}] must satisfy 0 < lower ≤ upper ≤ 0.9"
+            )));
+        }
+        if !(self.near_ground_weight > 0.0 && self.near_ground_weight.is_finite()) {
+            return Err(Error::Invalid(format!(
+                "the near-ground weight must be finite and > 0, got {}",
+                self.near_ground_weight
+            )));
+        }
+        if !(self.max_speed_m_s > 0.0) {
+            return Err(Error::Invalid(format!("the speed bound must be > 0 m/s, got {}", self.max_speed_m_s)));
+        }
+        if let Some(t) = self.near_ground
+            && !(t.height_m > 0.0
+                && t.height_m.is_finite()
+                && t.peak_outflow_m_s > 0.0
+                && t.peak_outflow_m_s.is_finite())
+        {
+            return Err(Error::Invalid(format!(
+                "the near-ground outflow target needs a finite height > 0 m and outflow > 0 m/s, got {} m, {} m/s",
+                t.height_m, t.peak_outflow_m_s
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// Peak speeds of a fitted field (untilted cell centred at `(x_c, 0)`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct FieldPeaks {
+    /// Height of `outflow_m_s`, m.
+    pub outflow_height_m: f64,
+    /// Peak horizontal outflow at `outflow_height_m`, m/s.
+    pub outflow_m_s: f64,
+    /// Peak downdraft (downward wind) on the cell's axis, z ∈ (0, 2h], m/s.
+    pub downdraft_m_s: f64,
+    /// Highest speed found: near the ring cores and over the section, m/s.
+    pub max_speed_m_s: f64,
+}
+
+fn build(model: RingFitModel, core: CoreModel, p: &[f64; 5]) -> Result<DownburstCell> {
     let (gamma, radius, height, xc) = (p[0], p[1], p[2], p[3]);
-    let rc = FIT_CORE_FRACTION * radius.min(height);
+    let rc = p[4] * radius.min(height);
     let rings = match model {
         RingFitModel::Single => vec![VortexRing::new(radius, height, gamma, core, rc)?],
         RingFitModel::Triple => triple_ring(radius, height, gamma, core, rc)?,
@@ -74,25 +200,100 @@ fn build(model: RingFitModel, core: CoreModel, p: &[f64; 4]) -> Result<Downburst
     DownburstCell::new(rings, [xc, 0.0])
 }
 
+/// Peak horizontal outflow `max_x W_x` at height `z` over `x_c ≤ x ≤ x_c + 3R` (96 samples
+/// and a parabola through the largest and its neighbours).
+fn peak_outflow(cell: &DownburstCell, xc: f64, radius: f64, z: f64) -> f64 {
+    let n = 96;
+    let dx = 3.0 * radius / n as f64;
+    let u = |i: usize| cell.sample(Vec3::new(xc + dx * i as f64, 0.0, -z), 0.0).wind_ned_m_s.x;
+    let vals: Vec<f64> = (0..=n).map(u).collect();
+    let (k, &best) = vals.iter().enumerate().fold((0, &f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
+    if k == 0 || k == n {
+        return best;
+    }
+    let (a, c) = (vals[k - 1], vals[k + 1]);
+    let denom = a - 2.0 * best + c;
+    if denom < 0.0 { best - 0.125 * (c - a).powi(2) / denom } else { best }
+}
+
+/// Highest speed on small circles around each ring core (ρ = 0.7 … 1.6 r_c, 12 angles;
+/// the Lamb–Oseen peak is at 1.12 r_c, the Rankine one at r_c).
+fn peak_core_speed(cell: &DownburstCell, xc: f64) -> f64 {
+    let mut best: f64 = 0.0;
+    for ring in cell.rings() {
+        if ring.core == CoreModel::None {
+            return f64::INFINITY;
+        }
+        for rho in [0.7, 0.85, 1.0, 1.12, 1.3, 1.6] {
+            for k in 0..12 {
+                let th = k as f64 * std::f64::consts::PI / 6.0;
+                let d = rho * ring.core_radius_m;
+                let (x, z) = (xc + ring.radius_m + d * th.cos(), ring.height_m + d * th.sin());
+                if z <= 0.0 {
+                    continue;
+                }
+                best = best.max(cell.sample(Vec3::new(x, 0.0, -z), 0.0).wind_ned_m_s.norm());
+            }
+        }
+    }
+    best
+}
+
+/// The peaks of a fitted field (see [`FieldPeaks`]): the downdraft over 80 heights on the
+/// axis, the highest speed near the cores and over the section r ∈ [0, 3R], z ∈ (0, 2h]
+/// on a 60 × 40 grid.
+pub fn field_peaks(cell: &DownburstCell, xc: f64, radius: f64, height: f64, outflow_height_m: f64) -> FieldPeaks {
+    let outflow = peak_outflow(cell, xc, radius, outflow_height_m);
+    let down = (1..=80)
+        .map(|j| cell.sample(Vec3::new(xc, 0.0, -2.0 * height * j as f64 / 80.0), 0.0).wind_ned_m_s.z)
+        .fold(0.0f64, f64::max);
+    let mut fastest = peak_core_speed(cell, xc);
+    for i in 0..=60 {
+        for j in 1..=40 {
+            let p = Vec3::new(xc + 3.0 * radius * i as f64 / 60.0, 0.0, -2.0 * height * j as f64 / 40.0);
+            fastest = fastest.max(cell.sample(p, 0.0).wind_ned_m_s.norm());
+        }
+    }
+    FieldPeaks { outflow_height_m, outflow_m_s: outflow, downdraft_m_s: down, max_speed_m_s: fastest }
+}
+
 struct Problem<'a> {
     model: RingFitModel,
     core: CoreModel,
     data: &'a [ProfilePoint],
-    /// [Γ/1e4, ln R, ln h, x_c/1e3]
+    options: FitOptions,
+    /// [Γ/1e4, ln R, ln h, x_c/1e3] and, if the core fraction is free, its logit
     x: DVector<f64>,
 }
 
 impl Problem<'_> {
-    fn physical(x: &DVector<f64>) -> [f64; 4] {
-        [x[0] * 1e4, x[1].exp(), x[2].exp(), x[3] * 1e3]
+    fn physical(&self, x: &DVector<f64>) -> [f64; 5] {
+        let [lo, hi] = self.options.core_fraction_bounds;
+        let f = if x.len() > 4 { lo + (hi - lo) / (1.0 + (-x[4]).exp()) } else { lo };
+        [x[0] * 1e4, x[1].exp(), x[2].exp(), x[3] * 1e3, f]
     }
     fn residuals_at(&self, x: &DVector<f64>) -> Option<DVector<f64>> {
-        let cell = build(self.model, self.core, &Self::physical(x)).ok()?;
-        let mut r = DVector::zeros(2 * self.data.len());
+        let p = self.physical(x);
+        let cell = build(self.model, self.core, &p).ok()?;
+        let n = self.data.len();
+        let extra =
+            usize::from(self.options.near_ground.is_some()) + usize::from(self.options.max_speed_m_s.is_finite());
+        let mut r = DVector::zeros(2 * n + extra);
         for (i, d) in self.data.iter().enumerate() {
             let w = cell.sample(Vec3::new(d.x_m, 0.0, -d.z_m), 0.0).wind_ned_m_s;
             r[2 * i] = w.x - d.wx_m_s;
             r[2 * i + 1] = -w.z - d.w_up_m_s;
+        }
+        let weight = (2.0 * n as f64).sqrt();
+        let mut k = 2 * n;
+        if let Some(t) = self.options.near_ground {
+            r[k] = self.options.near_ground_weight
+                * weight
+                * (peak_outflow(&cell, p[3], p[1], t.height_m) - t.peak_outflow_m_s);
+            k += 1;
+        }
+        if self.options.max_speed_m_s.is_finite() {
+            r[k] = 10.0 * weight * (peak_core_speed(&cell, p[3]) - 0.99 * self.options.max_speed_m_s).max(0.0);
         }
         Some(r)
     }
@@ -113,9 +314,11 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
         self.residuals_at(&self.x)
     }
     fn jacobian(&self) -> Option<DMatrix<f64>> {
-        let m = 2 * self.data.len();
-        let mut j = DMatrix::zeros(m, 4);
-        for k in 0..4 {
+        let rows = 2 * self.data.len()
+            + usize::from(self.options.near_ground.is_some())
+            + usize::from(self.options.max_speed_m_s.is_finite());
+        let mut j = DMatrix::zeros(rows, self.x.len());
+        for k in 0..self.x.len() {
             let h = 1e-6 * (1.0 + self.x[k].abs());
             let mut xp = self.x.clone();
             let mut xm = self.x.clone();
@@ -143,14 +346,28 @@ pub fn initial_guess(data: &[ProfilePoint]) -> [f64; 4] {
     [gamma.max(1000.0), radius, 0.5 * radius, xc]
 }
 
-/// Fit `model` with `core` to `data` (at least 4 points), from `start` (or
-/// [`initial_guess`]).
+/// Fit `model` with `core` to the glide path `data` alone (at least 4 points), from `start`
+/// (or [`initial_guess`]), core radius [`FIT_CORE_FRACTION`] × min(R, h)
+/// ([`FitOptions::glide_path_only`]).
 pub fn fit_rings(
     data: &[ProfilePoint],
     model: RingFitModel,
     core: CoreModel,
     start: Option<[f64; 4]>,
 ) -> Result<RingFit> {
+    fit_rings_with(data, model, core, start, &FitOptions::glide_path_only())
+}
+
+/// Fit `model` with `core` to `data` (at least 4 points) and the constraints of `options`
+/// (module docs), from `start` (or [`initial_guess`]).
+pub fn fit_rings_with(
+    data: &[ProfilePoint],
+    model: RingFitModel,
+    core: CoreModel,
+    start: Option<[f64; 4]>,
+    options: &FitOptions,
+) -> Result<RingFit> {
+    options.validate()?;
     if data.len() < 4 {
         return Err(Error::Invalid(format!("a ring fit needs at least 4 profile points, got {}", data.len())));
     }
@@ -161,15 +378,32 @@ pub fn fit_rings(
         return Err(Error::Invalid(format!("profile point {i} is below ground (z_m = {})", data[i].z_m)));
     }
     let s = start.unwrap_or_else(|| initial_guess(data));
-    let x0 = DVector::from_vec(vec![s[0] / 1e4, s[1].ln(), s[2].ln(), s[3] / 1e3]);
-    let problem = Problem { model, core, data, x: x0 };
+    let mut x0 = vec![s[0] / 1e4, s[1].ln(), s[2].ln(), s[3] / 1e3];
+    let [lo, hi] = options.core_fraction_bounds;
+    if hi > lo {
+        // start at the fraction nearest the glide-path-only default
+        let f0 = FIT_CORE_FRACTION.clamp(lo + 0.05 * (hi - lo), hi - 0.05 * (hi - lo));
+        x0.push(((f0 - lo) / (hi - f0)).ln());
+    }
+    let problem = Problem { model, core, data, options: *options, x: DVector::from_vec(x0) };
     let (problem, report) = LevenbergMarquardt::new().with_patience(200).minimize(problem);
-    let p = Problem::physical(&problem.x);
-    let r = problem.residuals().ok_or_else(|| {
+    let p = problem.physical(&problem.x);
+    let cell = build(model, core, &p).map_err(|_| {
         Error::Invalid("the ring fit left the valid parameter range (a ring below its core radius)".into())
     })?;
-    let rms = (r.norm_squared() / r.len() as f64).sqrt();
-    let max = r.amax();
+    // residual statistics over the glide-path profile only
+    let mut sq = 0.0f64;
+    let mut max = 0.0f64;
+    for d in data {
+        let w = cell.sample(Vec3::new(d.x_m, 0.0, -d.z_m), 0.0).wind_ned_m_s;
+        for e in [w.x - d.wx_m_s, -w.z - d.w_up_m_s] {
+            sq += e * e;
+            max = max.max(e.abs());
+        }
+    }
+    let rms = (sq / (2 * data.len()) as f64).sqrt();
+    let h_out = options.near_ground.map_or(DEFAULT_OUTFLOW_HEIGHT_M, |t| t.height_m);
+    let peaks = field_peaks(&cell, p[3], p[1], p[2], h_out);
     Ok(RingFit {
         model,
         circulation_m2_s: p[0],
@@ -179,6 +413,11 @@ pub fn fit_rings(
         rms_residual_m_s: rms,
         max_residual_m_s: max,
         evaluations: report.number_of_evaluations,
+        core_radius_m: p[4] * p[1].min(p[2]),
+        peaks,
+        near_ground_target: options.near_ground,
+        speed_bound_m_s: options.max_speed_m_s,
+        within_speed_bound: peaks.max_speed_m_s <= options.max_speed_m_s,
     })
 }
 
