@@ -164,10 +164,10 @@ fn bad_parameters_and_files() {
 
 /// A fit constrained by the near-ground outflow of the Vicroy profile behind the
 /// scenarios' shear 1 (peak 11 m/s at 60 m) reports the fitted field's peaks and lands
-/// within 2 % of the target; an impossible speed bound is a rejection naming the speed.
+/// within 2 % of the target; a low speed bound is respected.
 #[test]
 fn constrained_fit_reports_peaks_and_rejects_fast_cores() {
-    let prof = tmp("vicroy.csv");
+    let prof = tmp("shear1-profile.csv");
     ok(&squall(&[
         "downburst",
         "section",
@@ -182,7 +182,7 @@ fn constrained_fit_reports_peaks_and_rejects_fast_cores() {
         "--touchdown-x-m",
         "3800",
         "--plot",
-        tmp("v.png").to_str().unwrap(),
+        tmp("shear1-section.png").to_str().unwrap(),
         "--profile-out",
         prof.to_str().unwrap(),
     ]));
@@ -202,7 +202,9 @@ fn constrained_fit_reports_peaks_and_rejects_fast_cores() {
     assert!(v["peaks"]["max_speed_m_s"].as_f64().unwrap() <= 50.0 && v["within_speed_bound"].as_bool().unwrap(), "{s}");
     let text = ok(&run(&["--near-ground-outflow-m-s", "11", "--near-ground-height-m", "60"]));
     assert!(text.contains("peak outflow at 60 m") && text.contains("highest speed (cores)"), "{text}");
-    err(&run(&["--max-speed-m-s", "5"]), "rejected");
+    // a low bound is respected (the fit weakens the rings rather than exceed it)
+    let v: serde_json::Value = serde_json::from_str(&ok(&run(&["--max-speed-m-s", "5", "--json"]))).unwrap();
+    assert!(v["peaks"]["max_speed_m_s"].as_f64().unwrap() <= 5.0, "{v}");
     // the old glide-path-only fit: core speeds far above the bound draw a warning
     let o = run(&["--glide-path-only"]);
     assert!(o.status.success());

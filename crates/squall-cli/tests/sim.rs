@@ -120,7 +120,15 @@ fn verify_writes_a_passing_report_and_its_plots() {
     let o = squall(&["verify", "--out", d.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let md = std::fs::read_to_string(d.join("verification.md")).unwrap();
-    assert!(md.contains("30 checks, 0 failed"), "{md}");
+    assert!(md.contains("37 checks, 0 failed"), "{md}");
+    for row in [
+        "M2 (SDG): variance of p_G",
+        "M2 (SDG): kurtosis of q_G",
+        "M2 (SDG): kurtosis of r_G",
+        "M2 (SDG): gust elements dropped",
+    ] {
+        assert!(md.contains(row), "{row}: {md}");
+    }
     for f in ["psd-dryden.png", "psd-von.png", "psd-m1.png", "psd-m2.png", "box-spectra.png", "downburst-profiles.png"]
     {
         assert!(std::fs::metadata(d.join(f)).unwrap().len() > 10_000, "{f}");

@@ -489,6 +489,7 @@ fn sdg_rotary_gusts_have_kurtosis_5_and_mil_variances() {
         let want = sdg_rotary_reference(c, &scales(), B).unwrap().variance_rad2_s2;
         let ((var, se_v), (kurt, se_k)) = batch_moments(&series(&r, c));
         let (rv, se_rv) = (var / want, se_v / want);
+        println!("{c:?}: variance/MIL {rv:.4} ± {se_rv:.4}, kurtosis {kurt:.3} ± {se_k:.3}");
         assert!((rv - 1.0).abs() < 4.0 * se_rv, "{c:?}: variance/MIL {rv} ± {se_rv}");
         assert!(4.0 * se_rv < 0.05, "{c:?}: variance SE {se_rv} too large to resolve 5 %");
         assert!((kurt - 5.0).abs() < 4.0 * se_k, "{c:?}: kurtosis {kurt} ± {se_k}");
@@ -512,6 +513,11 @@ fn sdg_paper_wingtip_option_has_halved_excess_kurtosis() {
     for (c, sigma) in [(Component::P, 1.3), (Component::R, 2.0)] {
         let want = 2.0 * sigma * sigma / (B * B);
         let ((var, se_v), (kurt, se_k)) = batch_moments(&series(&r, c));
+        println!(
+            "paper {c:?}: variance/(2σ²/b²) {:.4} ± {:.4}, kurtosis {kurt:.3} ± {se_k:.3}",
+            var / want,
+            se_v / want
+        );
         assert!((var / want - 1.0).abs() < 4.0 * se_v / want, "{c:?}: variance {var} vs 2σ²/b² {want}");
         assert!((kurt - 4.0).abs() < 4.0 * se_k && 4.0 * se_k < 0.3, "{c:?}: kurtosis {kurt} ± {se_k}");
         let mil = sdg_rotary_reference(c, &scales(), B).unwrap().variance_rad2_s2;

@@ -64,8 +64,8 @@ fn time_domain(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
         let mut rec: Vec<GustSample> = Vec::with_capacity(n);
         let batches = 32usize;
         let per = n_long / batches;
-        // per batch: Σu², Σv², Σw², Σw⁴
-        let mut acc = vec![[0.0f64; 4]; batches];
+        // per batch: Σu², Σv², Σw², Σw⁴, then Σx², Σx⁴ for x = p, q, r
+        let mut acc = vec![[0.0f64; 10]; batches];
         for k in 0..n_long {
             let g = m.step(v, 300.0, dt);
             if k < n {
@@ -76,8 +76,12 @@ fn time_domain(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
             a[1] += g.v_m_s * g.v_m_s;
             a[2] += g.w_m_s * g.w_m_s;
             a[3] += g.w_m_s.powi(4);
+            for (i, x) in [g.p_rad_s, g.q_rad_s, g.r_rad_s].into_iter().enumerate() {
+                a[4 + 2 * i] += x * x;
+                a[5 + 2 * i] += x.powi(4);
+            }
         }
-        let stat = |f: &dyn Fn(&[f64; 4]) -> f64| {
+        let stat = |f: &dyn Fn(&[f64; 10]) -> f64| {
             let xs: Vec<f64> = acc.iter().map(|a| f(&a.map(|x| x / per as f64))).collect();
             let m = xs.iter().sum::<f64>() / batches as f64;
             let sd = (xs.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (batches - 1) as f64).sqrt();
