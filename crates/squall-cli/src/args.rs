@@ -175,6 +175,16 @@ pub enum PitchGustArg {
     MilFilter,
 }
 
+/// How SDG makes p, q and r.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SdgRotaryArg {
+    /// Rotary gust trains of their own: kurtosis as asked, MIL-F-8785C p, q, r variances.
+    GradientTrains,
+    /// The paper's: independent trains at each wingtip, q by Eq. 17 (kurtosis 4 for 5,
+    /// variance 2σ²/b²).
+    PaperWingtips,
+}
+
 /// `squall turbulence`.
 #[derive(Debug, Args)]
 pub struct TurbulenceArgs {
@@ -222,9 +232,12 @@ pub struct TurbulenceArgs {
     /// Time constant of the σ(t) patch generator, s.
     #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
     pub patch_time_constant_s: f64,
-    /// Pitch-gust method for m1 and sdg.
+    /// Pitch-gust method for m1 (sdg's pitch gust follows --sdg-rotary).
     #[arg(long, value_enum, default_value_t = PitchGustArg::TailDelay)]
     pub pitch_gust: PitchGustArg,
+    /// How sdg makes its rotary gusts p, q, r [default: gradient-trains].
+    #[arg(long, value_enum)]
+    pub sdg_rotary: Option<SdgRotaryArg>,
     /// Discretise the filters with Tustin's method instead of exactly.
     #[arg(long)]
     pub tustin: bool,

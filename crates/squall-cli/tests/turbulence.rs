@@ -119,3 +119,36 @@ fn unwritable_output_is_an_error() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("/nonexistent-dir/x.csv"));
 }
+
+/// The paper's wingtip construction is reachable for sdg and refused for the other models.
+#[test]
+fn sdg_rotary_option() {
+    let csv = tmp("sdg-paper.csv");
+    let o = squall(&[
+        "turbulence",
+        "--model",
+        "sdg",
+        "--sdg-rotary",
+        "paper-wingtips",
+        "--height-m",
+        "100",
+        "--duration-s",
+        "10",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = squall(&[
+        "turbulence",
+        "--model",
+        "m1",
+        "--sdg-rotary",
+        "paper-wingtips",
+        "--height-m",
+        "100",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--sdg-rotary applies to --model sdg only"));
+}

@@ -39,7 +39,7 @@ use squall::error::{Error, Result, require_positive, require_within};
 use squall::field::{FieldSum, Vec3, WindField};
 use squall::field3d::{BoxComponents, BoxField, BoxGusts, BoxPlan, BoxSpec, HeightScaledBox};
 use squall::profile::{Esdu85020, MeanWindLaw, MeanWindProfile, MilF8785c, Severity, SpectrumForm, TurbulenceScales};
-use squall::turbulence::{Intensity, PitchGust, TimeDomainKind, TimeDomainSettings};
+use squall::turbulence::{Intensity, PitchGust, SdgRotary, TimeDomainKind, TimeDomainSettings};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -232,9 +232,13 @@ pub struct TurbulenceConfig {
     /// σ(t) time constant, s.
     #[serde(default = "sixty")]
     pub patch_time_constant_s: f64,
-    /// Pitch gust method for M1/M2.
+    /// Pitch gust method for M1 (M2's follows `sdg_rotary`).
     #[serde(default)]
     pub pitch_gust: PitchGust,
+    /// How M2 makes p, q, r: "gradient-trains" (default: kurtosis as asked, MIL-F-8785C
+    /// variances) or "paper-wingtips" (the paper's independent wingtip trains).
+    #[serde(default)]
+    pub sdg_rotary: SdgRotary,
     /// M3/M4 box points (x, y, z).
     #[serde(default = "box_n")]
     pub box_points: [usize; 3],
@@ -510,6 +514,7 @@ fn turbulence_source(
         kurtosis: t.kurtosis,
         patch_time_constant_s: t.patch_time_constant_s,
         pitch_gust: t.pitch_gust,
+        sdg_rotary: t.sdg_rotary,
         ..Default::default()
     };
     settings.validate().map_err(|e| Error::Invalid(format!("atmosphere.turbulence: {e}")))?;

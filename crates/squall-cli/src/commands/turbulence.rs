@@ -1,6 +1,6 @@
 //! `squall turbulence`: a gust time history as CSV, and its PSD against theory.
 
-use crate::args::{PitchGustArg, ProfileModel, SeverityArg, TurbulenceArgs, TurbulenceModelArg};
+use crate::args::{PitchGustArg, ProfileModel, SdgRotaryArg, SeverityArg, TurbulenceArgs, TurbulenceModelArg};
 use crate::error::{CliError, CliResult, fail};
 use crate::plot::{self, Panel, Series, Style};
 use squall::filters::Discretisation;
@@ -8,7 +8,8 @@ use squall::profile::{Esdu85020, MilF8785c, Severity, TurbulenceProfile, Turbule
 use squall::spectra::Component;
 use squall::stats::{Window, welch_psd};
 use squall::turbulence::{
-    GustSample, Intensity, PitchGust, SdgCalibration, TimeDomainKind, TimeDomainSettings, sampled_model_psd_per_hz,
+    GustSample, Intensity, PitchGust, SdgCalibration, SdgRotary, TimeDomainKind, TimeDomainSettings,
+    sampled_model_psd_per_hz,
 };
 use std::io::Write;
 
@@ -82,7 +83,13 @@ pub fn run(a: &TurbulenceArgs, seed: u64) -> CliResult {
             PitchGust::MilFilter
         }
     };
+    let sdg_rotary = match (a.sdg_rotary, a.model) {
+        (Some(_), m) if m != TurbulenceModelArg::Sdg => return fail("--sdg-rotary applies to --model sdg only"),
+        (Some(SdgRotaryArg::PaperWingtips), _) => SdgRotary::PaperWingtips,
+        _ => SdgRotary::GradientTrains,
+    };
     let settings = TimeDomainSettings {
+        sdg_rotary,
         span_m: a.span_m,
         tail_arm_m: a.tail_arm_m,
         kurtosis,
