@@ -87,6 +87,7 @@ fn run_allocations(with_m1: bool, seconds: f64) -> u64 {
         kurtosis: 5.0,
         patch_time_constant_s: 60.0,
         pitch_gust: Default::default(),
+        sdg_rotary: Default::default(),
         box_points: [16, 4, 4],
         box_spacing_m: [10.0; 3],
         box_spectrum: Default::default(),

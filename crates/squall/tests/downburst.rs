@@ -704,9 +704,9 @@ fn moving_growing_table() {
 /// construction), the fitted near-ground outflow is within 2 % of the target and every
 /// speed of the fitted field within the stated bound (50 m/s); the glide-path-only fit
 /// misses the near-ground outflow by more than 20 % (the defect the constraint removes).
-/// Measured when written: glide-path-only 7.21, 6.10, 10.02, 8.44 m/s (SR1, TR1, SR2, TR2
-/// against 11, 11, 14, 14), constrained within 0.6 %; glide-path rms 0.84 → 1.30,
-/// 1.08 → 2.16, 0.84 → 1.11, 1.27 → 2.62 m/s — the price of the near-ground constraint.
+/// Measured when written: glide-path-only 7.25, 6.12, 10.26, 8.58 m/s (SR1, TR1, SR2, TR2
+/// against 11, 11, 14, 14), constrained within 0.7 %; glide-path rms 0.84 → 1.30,
+/// 1.08 → 2.16, 0.84 → 1.11, 1.27 → 2.66 m/s — the price of the near-ground constraint.
 #[test]
 fn constrained_fits_respect_the_near_ground_outflow_and_the_speed_bound() {
     use squall::downburst::Vicroy;
@@ -721,21 +721,6 @@ fn constrained_fits_respect_the_near_ground_outflow_and_the_speed_bound() {
         for model in [RingFitModel::Single, RingFitModel::Triple] {
             let old = fit_rings(&profile, model, CoreModel::LambOseen, None).unwrap();
             let new = fit_rings_with(&profile, model, CoreModel::LambOseen, None, &options).unwrap();
-            println!(
-                "{model:?} R={radius}: glide-path-only outflow {:.2} m/s at {height} m, max speed {:.1} m/s, rms {:.2}; \
-                 constrained {:.2} m/s, max {:.1} m/s, rms {:.2}, Γ {:.0}, R {:.0}, h {:.0}, rc {:.0}, xc {:.0}",
-                old.peaks.outflow_m_s,
-                old.peaks.max_speed_m_s,
-                old.rms_residual_m_s,
-                new.peaks.outflow_m_s,
-                new.peaks.max_speed_m_s,
-                new.rms_residual_m_s,
-                new.circulation_m2_s,
-                new.radius_m,
-                new.height_m,
-                new.core_radius_m,
-                new.centre_x_m
-            );
             let old_at = squall::downburst::fit::field_peaks(
                 &squall::downburst::DownburstCell::new(
                     match model {
@@ -765,6 +750,21 @@ fn constrained_fits_respect_the_near_ground_outflow_and_the_speed_bound() {
                 old.radius_m,
                 old.height_m,
                 height,
+            );
+            println!(
+                "{model:?} R={radius}: glide-path-only outflow {:.2} m/s at {height} m, max speed {:.1} m/s, rms {:.2}; \
+                 constrained {:.2} m/s, max {:.1} m/s, rms {:.2}, Γ {:.0}, R {:.0}, h {:.0}, rc {:.0}, xc {:.0}",
+                old_at.outflow_m_s,
+                old.peaks.max_speed_m_s,
+                old.rms_residual_m_s,
+                new.peaks.outflow_m_s,
+                new.peaks.max_speed_m_s,
+                new.rms_residual_m_s,
+                new.circulation_m2_s,
+                new.radius_m,
+                new.height_m,
+                new.core_radius_m,
+                new.centre_x_m
             );
             assert!(old_at.outflow_m_s < 0.8 * outflow, "{model:?}: glide-path-only outflow {}", old_at.outflow_m_s);
             assert!((new.peaks.outflow_m_s / outflow - 1.0).abs() < 0.02, "{model:?}: {new:?}");
