@@ -166,7 +166,7 @@ pub enum TurbulenceModelArg {
     Sdg,
 }
 
-/// Pitch-gust method for M1 and SDG.
+/// Pitch-gust method for M1 (SDG: see --sdg-rotary).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum PitchGustArg {
     /// Eq. 17 tail delay.

@@ -81,7 +81,7 @@ pub trait TurbulenceModel: Send {
 /// limit V → 0 of a frozen field; patches are regions of the air mass).
 pub const HOLD_AIRSPEED_M_S: f64 = 0.1;
 
-/// How the pitch gust q_G is produced in M1 and M2.
+/// How the pitch gust q_G is produced in M1 (M2: see [`SdgRotary`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum PitchGust {

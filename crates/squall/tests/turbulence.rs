@@ -1,4 +1,4 @@
-//! Statistical acceptance of the time-domain turbulence models (issue 3), with fixed
+//! Statistical acceptance of the time-domain turbulence models with fixed
 //! seeds and tolerances derived from the record length (each derivation is written next to
 //! its assertion).
 //!
