@@ -166,7 +166,7 @@ pub enum TurbulenceModelArg {
     Sdg,
 }
 
-/// Pitch-gust method for M1 and SDG.
+/// Pitch-gust method for M1 (SDG: see --sdg-rotary).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum PitchGustArg {
     /// Eq. 17 tail delay.
@@ -183,6 +183,16 @@ pub enum VonKarmanFilterArg {
     Accurate,
     /// MIL-HDBK-1797 rational approximations (as JSBSim and MATLAB).
     MilHdbk1797,
+}
+
+/// How SDG makes p, q and r.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SdgRotaryArg {
+    /// Rotary gust trains of their own: kurtosis as asked, MIL-F-8785C p, q, r variances.
+    GradientTrains,
+    /// The paper's: independent trains at each wingtip, q by Eq. 17 (kurtosis 4 for 5,
+    /// variance 2σ²/b²).
+    PaperWingtips,
 }
 
 /// `squall turbulence`.
@@ -232,9 +242,12 @@ pub struct TurbulenceArgs {
     /// Time constant of the σ(t) patch generator, s.
     #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
     pub patch_time_constant_s: f64,
-    /// Pitch-gust method for m1 and sdg.
+    /// Pitch-gust method for m1 (sdg's pitch gust follows --sdg-rotary).
     #[arg(long, value_enum, default_value_t = PitchGustArg::TailDelay)]
     pub pitch_gust: PitchGustArg,
+    /// How sdg makes its rotary gusts p, q, r [default: gradient-trains].
+    #[arg(long, value_enum)]
+    pub sdg_rotary: Option<SdgRotaryArg>,
     /// Discretise the filters with Tustin's method instead of exactly.
     #[arg(long)]
     pub tustin: bool,
@@ -387,6 +400,21 @@ pub struct DownburstFitArgs {
     /// Core model of the fitted rings.
     #[arg(long, value_enum, default_value_t = CoreArg::LambOseen)]
     pub core: CoreArg,
+    /// Near-ground outflow target: the peak horizontal outflow, m/s, at
+    /// --near-ground-height-m (e.g. the source microburst's maximum outflow).
+    #[arg(long, allow_negative_numbers = true, requires = "near_ground_height_m")]
+    pub near_ground_outflow_m_s: Option<f64>,
+    /// Height of the near-ground outflow target, m above ground.
+    #[arg(long, allow_negative_numbers = true, requires = "near_ground_outflow_m_s")]
+    pub near_ground_height_m: Option<f64>,
+    /// Physical bound on the fitted field's highest speed (at the ring cores), m/s: the fit
+    /// is penalised above it and a fit still above it is rejected.
+    #[arg(long, default_value_t = squall::downburst::fit::DEFAULT_MAX_SPEED_M_S, allow_negative_numbers = true)]
+    pub max_speed_m_s: f64,
+    /// Fit the glide path alone (core radius 0.1 min(R, h), no speed bound): the old fit,
+    /// for comparison; the peaks are still reported.
+    #[arg(long, conflicts_with_all = ["near_ground_outflow_m_s", "near_ground_height_m"])]
+    pub glide_path_only: bool,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,

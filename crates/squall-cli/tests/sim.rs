@@ -132,6 +132,14 @@ fn verify_writes_a_passing_report_and_its_plots() {
         .and_then(|v| v.parse().ok())
         .unwrap_or(0);
     assert!(n >= 39 && line.contains(" checks, 0 failed"), "{line}");
+    for row in [
+        "M2 (SDG): variance of p_G",
+        "M2 (SDG): kurtosis of q_G",
+        "M2 (SDG): kurtosis of r_G",
+        "M2 (SDG): gust elements dropped",
+    ] {
+        assert!(md.contains(row), "{row}: {md}");
+    }
     for f in ["psd-dryden.png", "psd-von.png", "psd-m1.png", "psd-m2.png", "box-spectra.png", "downburst-profiles.png"]
     {
         assert!(std::fs::metadata(d.join(f)).unwrap().len() > 10_000, "{f}");

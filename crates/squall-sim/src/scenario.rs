@@ -40,7 +40,7 @@ use squall::error::{Error, Result, require_positive, require_within};
 use squall::field::{FieldSum, Vec3, WindField};
 use squall::field3d::{BoxComponents, BoxField, BoxGusts, BoxPlan, BoxSpec, HeightScaledBox};
 use squall::profile::{Esdu85020, MeanWindLaw, MeanWindProfile, MilF8785c, Severity, SpectrumForm, TurbulenceScales};
-use squall::turbulence::{Intensity, PitchGust, TimeDomainKind, TimeDomainSettings, VonKarmanFilter};
+use squall::turbulence::{Intensity, PitchGust, SdgRotary, TimeDomainKind, TimeDomainSettings, VonKarmanFilter};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -262,7 +262,7 @@ pub struct TurbulenceConfig {
     /// σ(t) time constant, s.
     #[serde(default = "sixty")]
     pub patch_time_constant_s: f64,
-    /// Pitch gust method for M1/M2.
+    /// Pitch gust method for M1 (M2's follows `sdg_rotary`).
     #[serde(default)]
     pub pitch_gust: PitchGust,
     /// von Kármán shaping filters: "accurate" (default, the exact spectrum up to the
@@ -270,6 +270,10 @@ pub struct TurbulenceConfig {
     /// JSBSim and MATLAB).
     #[serde(default)]
     pub von_karman_filter: VonKarmanFilter,
+    /// How M2 makes p, q, r: "gradient-trains" (default: kurtosis as asked, MIL-F-8785C
+    /// variances) or "paper-wingtips" (the paper's independent wingtip trains).
+    #[serde(default)]
+    pub sdg_rotary: SdgRotary,
     /// M3/M4 box points (x, y, z).
     #[serde(default = "box_n")]
     pub box_points: [usize; 3],
@@ -481,7 +485,7 @@ impl AtmosphereConfig {
         };
         let field: Box<dyn WindField> = if field.is_empty() { Box::new(squall::field::Calm) } else { Box::new(field) };
         let turbulence_profile = match &self.turbulence {
-            Some(t) => Some(intensity_of(t, surface_wind)?),
+            Some(t) => Some(t.intensity(surface_wind)?),
             None => None,
         };
         let discrete = if self.gust.is_empty() {
@@ -509,14 +513,40 @@ fn downburst_field(d: &DownburstConfig, ils: &IlsGeometry) -> Result<Box<dyn Win
     Ok(if d.lookup_table { Box::new(CellTable::build_default(&cell)?) } else { Box::new(cell) })
 }
 
-fn intensity_of(t: &TurbulenceConfig, surface_wind_m_s: f64) -> Result<Intensity> {
-    Ok(match t.intensity {
-        IntensityKind::Esdu => Intensity::Esdu(Esdu85020::new(0.03, surface_wind_m_s, 10.0, 43.7f64.to_radians())?),
-        IntensityKind::MilLight => Intensity::Mil(MilF8785c::new(Severity::Light, SpectrumForm::VonKarman)),
-        IntensityKind::MilModerate => Intensity::Mil(MilF8785c::new(Severity::Moderate, SpectrumForm::VonKarman)),
-        IntensityKind::MilSevere => Intensity::Mil(MilF8785c::new(Severity::Severe, SpectrumForm::VonKarman)),
-        IntensityKind::Fixed => Intensity::Fixed(TurbulenceScales::isotropic(t.sigma_m_s, t.length_scale_m)?),
-    })
+impl TurbulenceConfig {
+    /// The time-domain model of `model`, `None` for the boxes (M3, M4).
+    pub fn time_domain_kind(&self) -> Option<TimeDomainKind> {
+        match self.model {
+            TurbulenceKind::M1 => Some(TimeDomainKind::M1),
+            TurbulenceKind::M2 => Some(TimeDomainKind::Sdg),
+            TurbulenceKind::Dryden => Some(TimeDomainKind::Dryden),
+            TurbulenceKind::VonKarman => Some(TimeDomainKind::VonKarman),
+            TurbulenceKind::M3 | TurbulenceKind::M4 => None,
+        }
+    }
+
+    /// The MIL-F-8785C spectral form whose length scales this model uses — the form
+    /// follows the model: [`TimeDomainKind::spectrum_form`] for the time-domain models
+    /// (the rule `squall turbulence` uses too), the box spectrum for M3/M4 (von Kármán
+    /// unless `box_spectrum = "dryden"`).
+    pub fn spectrum_form(&self) -> SpectrumForm {
+        match self.time_domain_kind() {
+            Some(k) => k.spectrum_form(),
+            None => self.box_spectrum.spectrum_form(),
+        }
+    }
+
+    /// The intensity and scale source, with `surface_wind_m_s` at 10 m for ESDU 85020.
+    pub fn intensity(&self, surface_wind_m_s: f64) -> Result<Intensity> {
+        let form = self.spectrum_form();
+        Ok(match self.intensity {
+            IntensityKind::Esdu => Intensity::Esdu(Esdu85020::new(0.03, surface_wind_m_s, 10.0, 43.7f64.to_radians())?),
+            IntensityKind::MilLight => Intensity::Mil(MilF8785c::new(Severity::Light, form)),
+            IntensityKind::MilModerate => Intensity::Mil(MilF8785c::new(Severity::Moderate, form)),
+            IntensityKind::MilSevere => Intensity::Mil(MilF8785c::new(Severity::Severe, form)),
+            IntensityKind::Fixed => Intensity::Fixed(TurbulenceScales::isotropic(self.sigma_m_s, self.length_scale_m)?),
+        })
+    }
 }
 
 /// The mean wind as the turbulence needs it: the profile that carries a box, and the
@@ -534,7 +564,7 @@ fn turbulence_source(
     (start, v0): (Vec3, f64),
     mean_wind: MeanWind,
 ) -> Result<Box<dyn GustSource>> {
-    let intensity = intensity_of(t, mean_wind.surface_speed_m_s)?;
+    let intensity = t.intensity(mean_wind.surface_speed_m_s)?;
     let settings = TimeDomainSettings {
         span_m: aircraft.span_m,
         tail_arm_m: aircraft.tail_arm_m,
@@ -542,6 +572,7 @@ fn turbulence_source(
         patch_time_constant_s: t.patch_time_constant_s,
         pitch_gust: t.pitch_gust,
         von_karman_filter: t.von_karman_filter,
+        sdg_rotary: t.sdg_rotary,
         ..Default::default()
     };
     settings.validate().map_err(|e| Error::Invalid(format!("atmosphere.turbulence: {e}")))?;
@@ -549,12 +580,7 @@ fn turbulence_source(
     let dt = sim.dt_s;
     Ok(match t.model {
         TurbulenceKind::M1 | TurbulenceKind::M2 | TurbulenceKind::Dryden | TurbulenceKind::VonKarman => {
-            let kind = match t.model {
-                TurbulenceKind::M1 => TimeDomainKind::M1,
-                TurbulenceKind::M2 => TimeDomainKind::Sdg,
-                TurbulenceKind::Dryden => TimeDomainKind::Dryden,
-                _ => TimeDomainKind::VonKarman,
-            };
+            let kind = t.time_domain_kind().ok_or_else(|| Error::Invalid("not a time-domain model".into()))?;
             Box::new(TimeDomainGusts(kind.build(intensity, settings, v0, h, dt, seed)?))
         }
         TurbulenceKind::M3 | TurbulenceKind::M4 => {
