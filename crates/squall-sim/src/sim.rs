@@ -33,6 +33,12 @@ pub trait GustSource: Send {
     /// Advance by `dt_s` at the aircraft state `kin` (time `t_s`, airspeed, height above
     /// ground) and return the gusts to hold over the frame.
     fn step(&mut self, kin: &AircraftKinematics, airspeed_m_s: f64, height_m: f64, t_s: f64, dt_s: f64) -> FrameGusts;
+
+    /// The first error the source has met (a filter retune that failed), if any: the run
+    /// stops with it rather than fly on with a filter it could not retune.
+    fn error(&self) -> Option<String> {
+        None
+    }
 }
 
 /// A time-domain model (M1, M2, MIL Dryden / von Kármán) as a gust source: u, v, w are
@@ -50,6 +56,10 @@ pub fn frame_gusts_from(g: &GustSample) -> FrameGusts {
 impl GustSource for TimeDomainGusts {
     fn step(&mut self, _: &AircraftKinematics, airspeed_m_s: f64, height_m: f64, _: f64, dt_s: f64) -> FrameGusts {
         frame_gusts_from(&self.0.step(airspeed_m_s, height_m.max(0.0), dt_s))
+    }
+
+    fn error(&self) -> Option<String> {
+        self.0.error().map(|e| e.to_string())
     }
 }
 
@@ -470,7 +480,15 @@ impl Simulation {
                 };
                 let airspeed = last_out.map(|o| o.airspeed_m_s).unwrap_or(self.trim.airspeed_m_s);
                 let mut new = match self.atmosphere.gusts.as_mut() {
-                    Some(src) => src.step(&kin, airspeed, -pos.z, t, dt),
+                    Some(src) => {
+                        let g = src.step(&kin, airspeed, -pos.z, t, dt);
+                        if let Some(e) = src.error() {
+                            return Err(SimError::Config(squall::error::Error::Invalid(format!(
+                                "atmosphere.turbulence at t = {t:.2} s: {e}"
+                            ))));
+                        }
+                        g
+                    }
                     None => FrameGusts::default(),
                 };
                 if let Some(d) = self.atmosphere.discrete.as_mut() {
