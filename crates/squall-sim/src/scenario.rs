@@ -342,11 +342,20 @@ pub struct DownburstConfig {
     pub core: CoreModel,
     /// Core radius (of r0 for the triple ring), m (default 0.1 × min(radius, height), the fraction `squall downburst fit` uses).
     pub core_radius_m: Option<f64>,
-    /// Cell centre, distance along the runway direction from the threshold, m.
-    pub centre_along_m: f64,
-    /// Cell centre, distance right of the extended centreline, m.
+    /// Cell centre, distance along the runway direction from the threshold, m (with
+    /// `centre_cross_m`; or place the cell in F_E with `centre_north_m`, `centre_east_m`).
     #[serde(default)]
-    pub centre_cross_m: f64,
+    pub centre_along_m: Option<f64>,
+    /// Cell centre, distance right of the extended centreline, m (default 0).
+    #[serde(default)]
+    pub centre_cross_m: Option<f64>,
+    /// Cell centre in F_E (x north of the F_E origin), m: with `centre_east_m`, instead of
+    /// the runway-axis placement.
+    #[serde(default)]
+    pub centre_north_m: Option<f64>,
+    /// Cell centre in F_E (y east of the F_E origin), m.
+    #[serde(default)]
+    pub centre_east_m: Option<f64>,
     /// Sample through a constant-cost look-up table (default) or exactly.
     #[serde(default = "yes")]
     pub lookup_table: bool,
@@ -506,10 +515,28 @@ fn downburst_field(d: &DownburstConfig, ils: &IlsGeometry) -> Result<Box<dyn Win
         }
         RingModel::TripleRing => triple_ring(d.radius_m, d.height_m, d.circulation_m2_s, d.core, core_radius)?,
     };
-    require_within("centre_along_m", d.centre_along_m, -1e5, 1e5, "within ±100 km")?;
-    require_within("centre_cross_m", d.centre_cross_m, -1e5, 1e5, "within ±100 km")?;
-    let c = ils.point(d.centre_along_m, d.centre_cross_m, 0.0);
-    let cell = DownburstCell::new(rings, [c.x, c.y])?;
+    let centre = match (d.centre_along_m, d.centre_cross_m, d.centre_north_m, d.centre_east_m) {
+        (Some(along), cross, None, None) => {
+            require_within("centre_along_m", along, -1e5, 1e5, "within ±100 km")?;
+            let cross = cross.unwrap_or(0.0);
+            require_within("centre_cross_m", cross, -1e5, 1e5, "within ±100 km")?;
+            let c = ils.point(along, cross, 0.0);
+            [c.x, c.y]
+        }
+        (None, None, Some(north), Some(east)) => {
+            require_within("centre_north_m", north, -1e5, 1e5, "within ±100 km")?;
+            require_within("centre_east_m", east, -1e5, 1e5, "within ±100 km")?;
+            [north, east]
+        }
+        _ => {
+            return Err(Error::Invalid(
+                "a downburst is placed by centre_along_m (and centre_cross_m) along the runway, or by centre_north_m \
+                 and centre_east_m in F_E: give one pair"
+                    .into(),
+            ));
+        }
+    };
+    let cell = DownburstCell::new(rings, centre)?;
     Ok(if d.lookup_table { Box::new(CellTable::build_default(&cell)?) } else { Box::new(cell) })
 }
 
@@ -617,6 +644,30 @@ fn turbulence_source(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A downburst placed in F_E by `centre_north_m`/`centre_east_m` is the same field as
+    /// one placed along the runway at the point those coordinates name; mixing the two
+    /// placements is an error naming both.
+    #[test]
+    fn downbursts_are_placed_along_the_runway_or_in_f_e() {
+        let ils = IlsGeometry::default();
+        let base = "model = \"single-ring\"\nradius_m = 1000.0\nheight_m = 500.0\ncirculation_m2_s = 25000.0\n\
+                    lookup_table = false\n";
+        let along: DownburstConfig =
+            toml::from_str(&format!("{base}centre_along_m = -3500.0\ncentre_cross_m = 200.0\n")).unwrap();
+        let c = ils.point(-3500.0, 200.0, 0.0);
+        let fe: DownburstConfig =
+            toml::from_str(&format!("{base}centre_north_m = {}\ncentre_east_m = {}\n", c.x, c.y)).unwrap();
+        let (a, b) = (downburst_field(&along, &ils).unwrap(), downburst_field(&fe, &ils).unwrap());
+        for p in [Vec3::new(-3000.0, 100.0, -200.0), Vec3::new(-5000.0, -400.0, -50.0)] {
+            assert_eq!(a.sample(p, 0.0).wind_ned_m_s, b.sample(p, 0.0).wind_ned_m_s);
+        }
+        let mixed: DownburstConfig =
+            toml::from_str(&format!("{base}centre_along_m = -3500.0\ncentre_north_m = 0.0\ncentre_east_m = 0.0\n"))
+                .unwrap();
+        let e = downburst_field(&mixed, &ils).err().unwrap().to_string();
+        assert!(e.contains("centre_along_m") && e.contains("centre_north_m"), "{e}");
+    }
 
     #[test]
     fn unknown_keys_and_wrong_units_are_named() {
