@@ -35,6 +35,7 @@
 #![forbid(unsafe_code)]
 
 pub mod aircraft;
+pub mod atmosphere;
 pub mod campaign;
 pub mod eom;
 pub mod metrics;

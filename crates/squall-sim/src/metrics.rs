@@ -10,7 +10,7 @@
 //! zero, so samples count only while `H_G/S ≥ min_glide_slope_height_m` (default 30 m) and,
 //! when a go-around is flagged, only before it (the climb-out would otherwise dominate GS+).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One sample of an approach.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -92,6 +92,48 @@ pub fn fpdp(samples: &[ApproachSample], approach_speed_m_s: f64, window: FpdpWin
     }
     let q = |i: f64, t: f64| if t > 0.0 { Some(i / t) } else { None };
     Fpdp { gs_plus: q(i_gp, t_gp), gs_minus: q(i_gm, t_gm), v_plus_m_s: q(i_vp, t_vp), v_minus_m_s: q(i_vm, t_vm) }
+}
+
+/// Running mean and variance (Welford's algorithm) of one channel in one zone.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Welford {
+    n: u64,
+    pub(crate) mean: f64,
+    m2: f64,
+}
+
+impl Welford {
+    pub(crate) fn push(&mut self, x: f64) {
+        self.n += 1;
+        let d = x - self.mean;
+        self.mean += d / self.n as f64;
+        self.m2 += d * (x - self.mean);
+    }
+    pub(crate) fn sd(&self) -> f64 {
+        if self.n > 1 { (self.m2 / (self.n - 1) as f64).sqrt() } else { 0.0 }
+    }
+}
+
+/// Mean and standard deviation of one channel in one zone.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChannelStats {
+    /// Channel name (with unit).
+    pub channel: String,
+    /// Mean.
+    pub mean: f64,
+    /// Sample standard deviation.
+    pub sd: f64,
+}
+
+/// Statistics of one zone.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ZoneStats {
+    /// Zone 1–7.
+    pub zone: u8,
+    /// Time spent in it, s.
+    pub duration_s: f64,
+    /// Per channel.
+    pub channels: Vec<ChannelStats>,
 }
 
 #[cfg(test)]

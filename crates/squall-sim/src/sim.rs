@@ -17,79 +17,18 @@
 
 use crate::aircraft::{Aircraft, G_M_S2};
 use crate::eom::{Commands, Dynamics, EomForm, FrameGusts, Outputs, State};
-use crate::metrics::{ApproachSample, Fpdp, FpdpWindow, fpdp};
+use crate::metrics::{ApproachSample, Fpdp, FpdpWindow, Welford, fpdp};
+pub use crate::metrics::{ChannelStats, ZoneStats};
 use crate::pilot::{Instruments, Mode, Pilot, PilotGains, Recovery, wrap};
 use crate::task::{Guidance, Lateral, Nav, Task};
 use crate::trim::{Trim, trim};
 use nalgebra::UnitQuaternion;
 use serde::{Deserialize, Serialize};
-use squall::coupling::{AircraftKinematics, FourPointGeometry, FourPointModel, GustRateMethod, GustRates};
+use squall::coupling::{AircraftKinematics, FourPointGeometry, FourPointModel, GustRateMethod};
 use squall::downburst::hazard::{FFactorAverage, f_factor};
 use squall::field::{Vec3, WindField, WindSample};
-use squall::turbulence::{GustSample, TurbulenceModel};
 
-/// A source of per-frame gusts (module docs, step 1).
-pub trait GustSource: Send {
-    /// Advance by `dt_s` at the aircraft state `kin` (time `t_s`, airspeed, height above
-    /// ground) and return the gusts to hold over the frame.
-    fn step(&mut self, kin: &AircraftKinematics, airspeed_m_s: f64, height_m: f64, t_s: f64, dt_s: f64) -> FrameGusts;
-
-    /// The first error the source has met (a filter retune that failed), if any: the run
-    /// stops with it rather than fly on with a filter it could not retune.
-    fn error(&self) -> Option<String> {
-        None
-    }
-}
-
-/// A time-domain model (M1, M2, MIL Dryden / von Kármán) as a gust source: u, v, w are
-/// body-axis gusts; p, q are p_G, q_G; the single r is used for both r1_G and r2_G.
-pub struct TimeDomainGusts(pub Box<dyn TurbulenceModel>);
-
-/// Map a time-domain sample to frame gusts.
-pub fn frame_gusts_from(g: &GustSample) -> FrameGusts {
-    FrameGusts {
-        wind_body_m_s: Vec3::new(g.u_m_s, g.v_m_s, g.w_m_s),
-        rates: GustRates { p_g_rad_s: g.p_rad_s, q_g_rad_s: g.q_rad_s, r1_g_rad_s: g.r_rad_s, r2_g_rad_s: g.r_rad_s },
-    }
-}
-
-impl GustSource for TimeDomainGusts {
-    fn step(&mut self, _: &AircraftKinematics, airspeed_m_s: f64, height_m: f64, _: f64, dt_s: f64) -> FrameGusts {
-        frame_gusts_from(&self.0.step(airspeed_m_s, height_m.max(0.0), dt_s))
-    }
-
-    fn error(&self) -> Option<String> {
-        self.0.error().map(|e| e.to_string())
-    }
-}
-
-impl<F: WindField> GustSource for squall::field3d::BoxGusts<F> {
-    fn step(&mut self, kin: &AircraftKinematics, _: f64, _: f64, t_s: f64, dt_s: f64) -> FrameGusts {
-        let s = squall::field3d::BoxGusts::step(self, kin, t_s, dt_s);
-        FrameGusts {
-            wind_body_m_s: Vec3::from(s.wind_body_m_s),
-            rates: GustRates {
-                p_g_rad_s: s.p_g_rad_s,
-                q_g_rad_s: s.q_g_rad_s,
-                r1_g_rad_s: s.r1_g_rad_s,
-                r2_g_rad_s: s.r2_g_rad_s,
-            },
-        }
-    }
-}
-
-/// The atmosphere of a run.
-pub struct Atmosphere {
-    /// The continuous field sampled at every integrator stage.
-    pub field: Box<dyn WindField>,
-    /// Per-frame gusts, if any.
-    pub gusts: Option<Box<dyn GustSource>>,
-    /// The intensity profile the gusts were built for (σ_u, σ_v, σ_w against height), for
-    /// the runs' statistics of the turbulence actually flown against the intended one.
-    pub turbulence_profile: Option<squall::turbulence::Intensity>,
-    /// Discrete gusts, added to the per-frame gusts.
-    pub discrete: Option<squall::gust::DiscreteGusts>,
-}
+pub use crate::atmosphere::{Atmosphere, GustSource, TimeDomainGusts, frame_gusts_from};
 
 /// Run settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -215,47 +154,6 @@ pub const CHANNELS: [&str; 17] = [
     "intended_sigma_v_m_s",
     "intended_sigma_w_m_s",
 ];
-
-#[derive(Debug, Clone, Copy, Default)]
-struct Welford {
-    n: u64,
-    mean: f64,
-    m2: f64,
-}
-
-impl Welford {
-    fn push(&mut self, x: f64) {
-        self.n += 1;
-        let d = x - self.mean;
-        self.mean += d / self.n as f64;
-        self.m2 += d * (x - self.mean);
-    }
-    fn sd(&self) -> f64 {
-        if self.n > 1 { (self.m2 / (self.n - 1) as f64).sqrt() } else { 0.0 }
-    }
-}
-
-/// Mean and standard deviation of one channel in one zone.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ChannelStats {
-    /// Channel name (with unit).
-    pub channel: String,
-    /// Mean.
-    pub mean: f64,
-    /// Sample standard deviation.
-    pub sd: f64,
-}
-
-/// Statistics of one zone.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ZoneStats {
-    /// Zone 1–7.
-    pub zone: u8,
-    /// Time spent in it, s.
-    pub duration_s: f64,
-    /// Per channel.
-    pub channels: Vec<ChannelStats>,
-}
 
 /// The touchdown.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -15,6 +15,9 @@ use squall::spectra::Component;
 use squall::turbulence::{GustSample, Intensity, TimeDomainKind, TimeDomainSettings, sdg_rotary_reference};
 use std::fmt::Write as _;
 
+mod biot_savart;
+mod spectra;
+
 struct Check {
     area: &'static str,
     what: String,
@@ -153,129 +156,6 @@ fn time_domain(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
         }
         let file = dir.join(format!("psd-{}.png", label.split_whitespace().next().unwrap_or("m").to_lowercase()));
         psd_plot(&file, &rec, kind, &scales, &settings, v, dt, arg)?;
-    }
-    Ok(())
-}
-
-/// PSD shape per component: the Welch PSD of each of u, v, w, p, q, r in octave bands up
-/// to the Nyquist frequency against its theory — for the von Kármán model (the accurate,
-/// band-limited filters) the exact MIL-F-8785C spectrum itself, for Dryden (exact
-/// discretisation of rational filters: samples of the continuous process) the exact
-/// spectrum aliased about the sampling frequency, `Σ_k S(f + k f_s)`. The record is cut
-/// into 16 independent batches; a band passes within the design's accuracy (±2.7 % for the
-/// accurate filters' own PSD, 0 for Dryden) plus 4 standard errors of the batch mean. The
-/// bands start at the first octave with ≥ 16 Welch bins (below, the filters' exact PSD is
-/// checked against the spectrum in the library's tests down to 1e-3 Hz).
-fn spectra_per_component(checks: &mut Vec<Check>) -> CliResult {
-    use squall::spectra::Component as C;
-    use squall::stats::{Window, welch_psd};
-    let scales = TurbulenceScales::isotropic(1.5, 533.0)?;
-    let (v, dt, n, seg, batches) = (77.0, 0.01, 1usize << 21, 4096usize, 16usize);
-    let fs = 1.0 / dt;
-    let df = fs / seg as f64;
-    for (kind, label, aliased, design) in [
-        (TimeDomainKind::VonKarman, "von Kármán (accurate filters)", false, 0.027),
-        (TimeDomainKind::Dryden, "Dryden", true, 0.0),
-    ] {
-        let settings = TimeDomainSettings::default();
-        let mut m = kind.build(Intensity::Fixed(scales), settings, v, 300.0, dt, 7)?;
-        let mut rec: Vec<Vec<f64>> = (0..6).map(|_| Vec::with_capacity(n)).collect();
-        for _ in 0..n {
-            let g = m.step(v, 300.0, dt);
-            for (r, x) in rec.iter_mut().zip([g.u_m_s, g.v_m_s, g.w_m_s, g.p_rad_s, g.q_rad_s, g.r_rad_s]) {
-                r.push(x);
-            }
-        }
-        for (c, name) in [(C::U, "u"), (C::V, "v"), (C::W, "w"), (C::P, "p"), (C::Q, "q"), (C::R, "r")] {
-            let x = &rec[c as usize];
-            let psds = x
-                .chunks(n / batches)
-                .map(|b| welch_psd(b, fs, seg, seg / 2, Window::Hann))
-                .collect::<squall::Result<Vec<_>>>()?;
-            let theory = |f: f64| -> squall::Result<f64> {
-                let s = |f: f64| squall::turbulence::model_psd_per_hz(kind, c, &scales, &settings, v, f);
-                let mut sum = s(f)?;
-                if aliased {
-                    for k in 1..=50 {
-                        sum += s(k as f64 * fs + f)? + s(k as f64 * fs - f)?;
-                    }
-                }
-                Ok(sum)
-            };
-            // (deviation, tolerance, band start) of the band closest to failing
-            let mut worst = (0.0f64, 1.0f64, 0.0f64);
-            let mut f_lo = 16.0 * df;
-            while f_lo < fs / 2.0 - 1e-9 {
-                let f_hi = (2.0 * f_lo).min(fs / 2.0 + 1e-9);
-                let freqs: Vec<f64> =
-                    psds[0].frequencies_hz.iter().copied().filter(|f| *f >= f_lo && *f < f_hi).collect();
-                let want = freqs.iter().map(|f| theory(*f)).sum::<squall::Result<f64>>()? / freqs.len() as f64;
-                let ratios: Vec<f64> = psds.iter().map(|p| p.band_mean(f_lo, f_hi).0 / want).collect();
-                let mean = ratios.iter().sum::<f64>() / batches as f64;
-                let se = (ratios.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / (batches - 1) as f64).sqrt()
-                    / (batches as f64).sqrt();
-                let tol = design + 4.0 * se;
-                if (mean - 1.0).abs() / tol > worst.0.abs() / worst.1 {
-                    worst = (mean - 1.0, tol, f_lo);
-                }
-                f_lo = f_hi;
-            }
-            checks.push(Check {
-                area: "time-domain turbulence",
-                what: format!("{label}: Welch PSD of {name}_G over its theory, octaves from {:.2} Hz to Nyquist", 16.0 * df),
-                measured: worst.0,
-                expected: 0.0,
-                tolerance: worst.1,
-                basis: format!(
-                    "the octave closest to failing (from {:.3} Hz): {} + 4 SE over {batches} batches; {n} samples at {fs} \
-                     Hz, V = 77 m/s, σ = 1.5 m/s, L = 533 m; theory {}",
-                    worst.2,
-                    if design > 0.0 { "±2.7 % design" } else { "0" },
-                    if aliased { "aliased about f_s (exact sampling)" } else { "in band (band-limited design)" }
-                ),
-            });
-        }
-    }
-    Ok(())
-}
-
-/// M1's kurtosis for every component: σ(t) multiplies all six outputs, so each has the
-/// kurtosis of the modulation, 5 (Eqs. 15–16).
-fn m1_kurtosis(checks: &mut Vec<Check>) -> CliResult {
-    let scales = TurbulenceScales::isotropic(1.0, 300.0)?;
-    let (v, dt, n) = (77.0, 0.02, 1usize << 22);
-    let settings = TimeDomainSettings { kurtosis: 5.0, ..Default::default() };
-    let mut m = TimeDomainKind::M1.build(Intensity::Fixed(scales), settings, v, 300.0, dt, 11)?;
-    let batches = 32usize;
-    let per = n / batches;
-    // per batch and component: Σx², Σx⁴
-    let mut acc = vec![[[0.0f64; 2]; 6]; batches];
-    for k in 0..n {
-        let g = m.step(v, 300.0, dt);
-        for (a, x) in acc[k / per].iter_mut().zip([g.u_m_s, g.v_m_s, g.w_m_s, g.p_rad_s, g.q_rad_s, g.r_rad_s]) {
-            a[0] += x * x;
-            a[1] += x.powi(4);
-        }
-    }
-    for (c, name) in ["u", "v", "w", "p", "q", "r"].iter().enumerate() {
-        let ks: Vec<f64> = acc
-            .iter()
-            .map(|b| {
-                let (m2, m4) = (b[c][0] / per as f64, b[c][1] / per as f64);
-                m4 / (m2 * m2)
-            })
-            .collect();
-        let mean = ks.iter().sum::<f64>() / batches as f64;
-        let se = (ks.iter().map(|k| (k - mean).powi(2)).sum::<f64>() / (batches - 1) as f64).sqrt()
-            / (batches as f64).sqrt();
-        checks.push(Check {
-            area: "time-domain turbulence",
-            what: format!("M1: kurtosis of {name}_G (paper: 5 for every gust series)"),
-            measured: mean,
-            expected: 5.0,
-            tolerance: 4.0 * se,
-            basis: format!("4 batch-means SE ({se:.3}) of the per-batch kurtosis; {n} samples"),
-        });
     }
     Ok(())
 }
@@ -457,49 +337,6 @@ fn boxes(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
     )
 }
 
-/// Velocity (NED) induced at `p` by a horizontal ring filament of radius `r` at height `h`
-/// above the cell's origin and circulation `g`, by Biot–Savart's law
-/// `u = (Γ/4π) ∮ dl × (p − y)/|p − y|³` with the trapezoid rule on `n` points. The filament
-/// runs so that a positive Γ blows down through the ring (the downburst convention).
-fn biot_savart_ring(p: Vec3, r: f64, h: f64, g: f64, n: usize) -> Vec3 {
-    let mut u = Vec3::zeros();
-    let dphi = std::f64::consts::TAU / n as f64;
-    for i in 0..n {
-        let phi = i as f64 * dphi;
-        let (s, c) = phi.sin_cos();
-        let y = Vec3::new(r * c, r * s, -h);
-        // clockwise seen from above (x north, y east, z down: +φ turns north to east)
-        let dl = Vec3::new(-r * s, r * c, 0.0) * dphi;
-        let d = p - y;
-        u += dl.cross(&d) / d.norm().powi(3);
-    }
-    u * (g / (4.0 * std::f64::consts::PI))
-}
-
-/// Largest |closed form − Biot–Savart| of a single uncored ring with its image (the mirror
-/// ring at −h with the opposite circulation), over 400 pseudo-random points at least 50 m
-/// from either filament, and the peak speed among them.
-fn biot_savart_worst(cell: &DownburstCell, r: f64, h: f64, g: f64) -> (f64, f64) {
-    let mut s = 0xb105_u64;
-    let (mut worst, mut peak) = (0.0f64, 0.0f64);
-    let mut n = 0;
-    while n < 400 {
-        let mut u = || (squall::rng::splitmix64(&mut s) >> 11) as f64 / (1u64 << 53) as f64;
-        let p = Vec3::new(u() * 6000.0 - 3000.0, u() * 6000.0 - 3000.0, -u() * 2000.0);
-        let rho = (p.x * p.x + p.y * p.y).sqrt();
-        let dist = |zr: f64| ((rho - r).powi(2) + (p.z - zr).powi(2)).sqrt();
-        if dist(-h) < 50.0 || dist(h) < 50.0 {
-            continue;
-        }
-        let exact = biot_savart_ring(p, r, h, g, 8192) + biot_savart_ring(p, r, -h, -g, 8192);
-        let w = cell.sample(p, 0.0).wind_ned_m_s;
-        worst = worst.max((w - exact).norm());
-        peak = peak.max(exact.norm());
-        n += 1;
-    }
-    (worst, peak)
-}
-
 fn downbursts(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
     let st = triple_ring_strengths();
     for ((f, g), want) in st.iter().zip([0.0761205, 0.2928932, 0.6173166]) {
@@ -517,7 +354,7 @@ fn downbursts(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
     let (rr, hr, gr) = (1200.0, 800.0, 25_000.0);
     let ring =
         DownburstCell::new(vec![squall::downburst::VortexRing::new(rr, hr, gr, CoreModel::None, 0.0)?], [0.0, 0.0])?;
-    let (worst, peak) = biot_savart_worst(&ring, rr, hr, gr);
+    let (worst, peak) = biot_savart::biot_savart_worst(&ring, rr, hr, gr);
     checks.push(Check {
         area: "downburst",
         what: "ring + ground image vs direct Biot–Savart quadrature: largest ΔW (norm) at 400 points ≥ 50 m from the filaments (m/s)"
@@ -754,8 +591,8 @@ pub fn run(a: &VerifyArgs) -> CliResult {
     );
     bar.set_message("time-domain models");
     time_domain(&a.out, &mut checks)?;
-    spectra_per_component(&mut checks)?;
-    m1_kurtosis(&mut checks)?;
+    spectra::spectra_per_component(&mut checks)?;
+    spectra::m1_kurtosis(&mut checks)?;
     bar.inc(1);
     bar.set_message("3-D boxes");
     boxes(&a.out, &mut checks)?;
