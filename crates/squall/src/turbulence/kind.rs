@@ -1,0 +1,206 @@
+//! Intensity sources, the model kinds, and the models' theoretical spectra (verification oracles).
+
+#[allow(unused_imports)]
+use super::*;
+
+/// A profile that is either fixed, MIL-F-8785C or ESDU 85020 (for configuration files and
+/// the CLI, without dynamic dispatch).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Intensity {
+    /// Fixed σ and L.
+    Fixed(TurbulenceScales),
+    /// MIL-F-8785C versus height.
+    Mil(crate::profile::MilF8785c),
+    /// ESDU 85020 versus height.
+    Esdu(crate::profile::Esdu85020),
+}
+
+impl TurbulenceProfile for Intensity {
+    #[inline]
+    fn at_height(&self, h_m: f64) -> TurbulenceScales {
+        match self {
+            Intensity::Fixed(s) => *s,
+            Intensity::Mil(m) => m.at_height(h_m),
+            Intensity::Esdu(e) => e.at_height(h_m),
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Theoretical spectra of the models (verification oracles)
+// ---------------------------------------------------------------------------------------
+
+/// The four time-domain models.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TimeDomainKind {
+    /// MIL-F-8785C Dryden filters.
+    Dryden,
+    /// MIL-F-8785C von Kármán (rational filter approximations).
+    VonKarman,
+    /// Robinson & Reid's M1.
+    M1,
+    /// Statistical discrete gusts (M2).
+    Sdg,
+}
+
+impl TimeDomainKind {
+    /// The MIL-F-8785C spectral form whose length scales go with this model (the one rule
+    /// for the CLI and the scenarios; the scales differ above 2000 ft, 1750 ft vs 2500 ft):
+    /// Dryden for the Dryden model, M1 (Dryden filters) and M2 (Dryden reference
+    /// intensities), von Kármán for the von Kármán model.
+    pub fn spectrum_form(self) -> crate::profile::SpectrumForm {
+        match self {
+            TimeDomainKind::VonKarman => crate::profile::SpectrumForm::VonKarman,
+            TimeDomainKind::Dryden | TimeDomainKind::M1 | TimeDomainKind::Sdg => crate::profile::SpectrumForm::Dryden,
+        }
+    }
+
+    /// The model of this kind with intensities from `profile`, started at `airspeed_m_s`,
+    /// `height_m` with step `dt_s` and master seed `seed` (the one place that maps a kind to
+    /// its constructor, for the CLI, scenarios and reports).
+    pub fn build<P: TurbulenceProfile + 'static>(
+        self,
+        profile: P,
+        settings: TimeDomainSettings,
+        airspeed_m_s: f64,
+        height_m: f64,
+        dt_s: f64,
+        seed: u64,
+    ) -> Result<Box<dyn TurbulenceModel>> {
+        let (v, h) = (airspeed_m_s, height_m);
+        Ok(match self {
+            TimeDomainKind::Dryden => Box::new(MilTurbulence::new(false, profile, settings, v, h, dt_s, seed)?),
+            TimeDomainKind::VonKarman => Box::new(MilTurbulence::new(true, profile, settings, v, h, dt_s, seed)?),
+            TimeDomainKind::M1 => Box::new(M1::new(profile, settings, v, h, dt_s, seed)?),
+            TimeDomainKind::Sdg => Box::new(StatisticalDiscreteGusts::new(profile, settings, h, seed)?),
+        })
+    }
+}
+
+/// Fourier transform of the unit SDG element of length H at wavenumber Ω (rad/m):
+/// `ĝ = [e^{−iΩH}(1 + iΩH) − 1]/(HΩ²) + H e^{−iΩH}/(1 + iΩH)` (ĝ(0) = 1.5 H).
+pub fn sdg_element_transform(omega_rad_m: f64, gust_length_m: f64) -> realfft::num_complex::Complex<f64> {
+    use realfft::num_complex::Complex;
+    let h = gust_length_m;
+    let k = omega_rad_m;
+    if (k * h).abs() < 1e-6 {
+        return Complex::new(1.5 * h, -k * h * h * (1.0 / 3.0 + 1.0));
+    }
+    let e = Complex::new(0.0, -k * h).exp();
+    let ikh = Complex::new(0.0, k * h);
+    (e * (Complex::new(1.0, 0.0) + ikh) - 1.0) / (h * k * k) + e * h / (Complex::new(1.0, 0.0) + ikh)
+}
+
+/// One-sided spatial PSD per rad/m of a unit-σ SDG train with length scale `l`
+/// (Campbell: `Φ(Ω) = Σ_j ν_j A_j² |ĝ_j(Ω)|²/π`).
+pub fn sdg_unit_psd(cal: &SdgCalibration, l: f64, omega_rad_m: f64) -> f64 {
+    let amps = SDG_BAND_LENGTHS_OVER_L.map(|h| cal.amplitude * h.powf(1.0 / 3.0));
+    train_psd(cal.coverage, &amps, l, omega_rad_m)
+}
+
+/// The theoretical one-sided temporal PSD per Hz of component `c` of a model at airspeed
+/// `airspeed_m_s` (continuous process, no aliasing): the target spectra (exact von Kármán
+/// for the von Kármán model, so plots show the rational filters' error), the \[A\] r1 filter
+/// and the Eq. 17 delay for M1 (`|1 − e^{−iωτ}|² Φ_w / l_h²`, τ = l_h/V), Campbell's PSD
+/// for the discrete gusts. σ(t) modulation leaves these unchanged (Eq. 15).
+pub fn model_psd_per_hz(
+    kind: TimeDomainKind,
+    c: crate::spectra::Component,
+    scales: &TurbulenceScales,
+    settings: &TimeDomainSettings,
+    airspeed_m_s: f64,
+    f_hz: f64,
+) -> Result<f64> {
+    use crate::spectra::{Component as C, Spectra1d, temporal_psd_per_hz};
+    let v = airspeed_m_s;
+    let b = settings.span_m;
+    let lh = settings.tail_arm_m;
+    let omega = 2.0 * PI * f_hz;
+    let delay_q = |phi_w: &dyn Fn(f64) -> f64| {
+        let tau = lh / v;
+        2.0 * (1.0 - (omega * tau).cos()) / (lh * lh) * temporal_psd_per_hz(phi_w, v, f_hz)
+    };
+    let yaw_from_u = |om: f64| {
+        let (su, lu) = (scales.sigma_u_m_s, scales.length_u_m);
+        (su * su / lu) * 0.8 * (PI * lu / (4.0 * b)).powf(1.0 / 3.0) / (1.0 + (4.0 * b * om / PI).powi(2))
+    };
+    Ok(match kind {
+        TimeDomainKind::Dryden => temporal_psd_per_hz(|om| Spectra1d::dryden(*scales, b).psd(c, om), v, f_hz),
+        TimeDomainKind::VonKarman => temporal_psd_per_hz(|om| Spectra1d::von_karman(*scales, b).psd(c, om), v, f_hz),
+        TimeDomainKind::M1 => {
+            let d = Spectra1d::dryden(*scales, b);
+            match (c, settings.pitch_gust) {
+                (C::R, _) => temporal_psd_per_hz(yaw_from_u, v, f_hz),
+                (C::Q, PitchGust::TailDelay) => delay_q(&|om| d.psd(C::W, om)),
+                _ => temporal_psd_per_hz(|om| d.psd(c, om), v, f_hz),
+            }
+        }
+        TimeDomainKind::Sdg => {
+            let cal = SdgCalibration::for_kurtosis(settings.kurtosis)?;
+            let unit = |l: f64, om: f64| sdg_unit_psd(&cal, l, om);
+            let s = scales;
+            match c {
+                C::U => temporal_psd_per_hz(|om| s.sigma_u_m_s.powi(2) * unit(s.length_u_m, om), v, f_hz),
+                C::V => temporal_psd_per_hz(|om| s.sigma_v_m_s.powi(2) * unit(s.length_v_m, om), v, f_hz),
+                C::W => temporal_psd_per_hz(|om| s.sigma_w_m_s.powi(2) * unit(s.length_w_m, om), v, f_hz),
+                C::P | C::Q | C::R if settings.sdg_rotary == SdgRotary::GradientTrains => {
+                    let r = sdg_rotary_reference(c, s, b).ok_or_else(|| Error::Invalid("rotary".into()))?;
+                    let rc = SdgRotaryCalibration::new(settings.kurtosis, r.separation_m, r.length_scale_m)?;
+                    temporal_psd_per_hz(|om| r.variance_rad2_s2 * rc.unit_psd(r.length_scale_m, om), v, f_hz)
+                }
+                C::P => {
+                    temporal_psd_per_hz(|om| 2.0 * s.sigma_w_m_s.powi(2) * unit(s.length_w_m, om) / (b * b), v, f_hz)
+                }
+                C::R => {
+                    temporal_psd_per_hz(|om| 2.0 * s.sigma_u_m_s.powi(2) * unit(s.length_u_m, om) / (b * b), v, f_hz)
+                }
+                C::Q => delay_q(&|om| s.sigma_w_m_s.powi(2) * unit(s.length_w_m, om)),
+            }
+        }
+    })
+}
+
+/// [`model_psd_per_hz`] for the process as sampled every `dt_s`: the continuous spectrum
+/// folded at `f_s = 1/dt` (Σ_k S(f + k f_s), |k| ≤ 40), except for the accurate von
+/// Kármán filters, which are band-limited by design ([`crate::ladder`]): for them it is
+/// the continuous spectrum itself (0 ≤ f ≤ 1/(2Δt)). For the Eq. 17 pitch gust the
+/// folding applies to w, which is what is sampled, and the delay filter
+/// `|1 − e^{−iωτ}|²/l_h²` multiplies the folded spectrum (linear interpolation of the delayed
+/// sample is neglected).
+pub fn sampled_model_psd_per_hz(
+    kind: TimeDomainKind,
+    c: crate::spectra::Component,
+    scales: &TurbulenceScales,
+    settings: &TimeDomainSettings,
+    airspeed_m_s: f64,
+    f_hz: f64,
+    dt_s: f64,
+) -> Result<f64> {
+    use crate::spectra::Component as C;
+    let fs = 1.0 / dt_s;
+    let fold = |c: C| -> Result<f64> {
+        let mut s = model_psd_per_hz(kind, c, scales, settings, airspeed_m_s, f_hz.abs())?;
+        for k in 1..=40 {
+            let k = k as f64 * fs;
+            s += model_psd_per_hz(kind, c, scales, settings, airspeed_m_s, (f_hz + k).abs())?;
+            s += model_psd_per_hz(kind, c, scales, settings, airspeed_m_s, (f_hz - k).abs())?;
+        }
+        Ok(s)
+    };
+    if kind == TimeDomainKind::VonKarman && settings.von_karman_filter == VonKarmanFilter::Accurate {
+        // band-limited by design: the exact spectrum in band, nothing folded
+        return model_psd_per_hz(kind, c, scales, settings, airspeed_m_s, f_hz.abs());
+    }
+    let delay_q = c == C::Q
+        && ((kind == TimeDomainKind::Sdg && settings.sdg_rotary == SdgRotary::PaperWingtips)
+            || (kind == TimeDomainKind::M1 && settings.pitch_gust == PitchGust::TailDelay));
+    if delay_q {
+        let lh = settings.tail_arm_m;
+        let tau = lh / airspeed_m_s;
+        let omega = 2.0 * PI * f_hz;
+        Ok(2.0 * (1.0 - (omega * tau).cos()) / (lh * lh) * fold(C::W)?)
+    } else {
+        fold(c)
+    }
+}

@@ -1,0 +1,200 @@
+//! Time-domain turbulence for a simulator frame loop: MIL-F-8785C Dryden and von Kármán
+//! filter models, the modulated model M1, statistical discrete gusts M2, and the patchy
+//! σ(t) modulation of Robinson & Reid (1990) Eqs. 15–17.
+//!
+//! Every model implements [`TurbulenceModel`]: each frame the simulator passes airspeed
+//! (m/s), height above ground (m) and the step (s) and gets a [`GustSample`] — u, v, w
+//! (m/s) and p, q, r (rad/s) along the aircraft's flight path, which the simulator treats
+//! as body-axis gusts (Eqs. 1, 3, 6). Intensities and scales follow the height through a
+//! [`crate::profile::TurbulenceProfile`]. Each noise source draws from its own named
+//! stream of the master seed. A step allocates nothing.
+//!
+//! ## What is the paper's and what is ours
+//! * **M1** (paper: "Modulated Turbulence Model", after Van de Moesdijk, Fokker A161):
+//!   Dryden u, v, w; roll and yaw gust filters; pitch gust by the tail delay of Eq. 17; noise
+//!   shared as stated (u_G with r1_G, w_G with p_G, v_G alone); all outputs multiplied by the
+//!   same σ(t). Van de Moesdijk's p and r filters were not available: p is MIL-F-8785C's,
+//!   r1 the analogous first-order filter on the u source (model-spec.md §2.3 \[A\]). The
+//!   paper found delay-based pitch gusts unrealistic; [`PitchGust::MilFilter`] switches to
+//!   the MIL q filter.
+//! * **M2** (paper: RAE statistical discrete gusts, Tomlinson TM FS-46 — not available):
+//!   the documented substitute of model-spec.md §2.4 — ramp-plus-exponential-washout
+//!   elements in octave bands of gust length, Poisson arrivals, random sign; variance and
+//!   kurtosis exact by Campbell's theorem. The paper's intermittency F = 0.4 for kurtosis 5
+//!   is mapped as `kurtosis = 3/(1 − F)` (F read as the fraction of time without turbulence;
+//!   Tomlinson's definition could not be checked). Rotary gusts ([`SdgRotary`]): by default
+//!   p, q and r are gust trains of their own whose elements are the gradients of gust
+//!   elements across the span (along the aircraft for q), calibrated by Campbell's theorem to
+//!   the same kurtosis and to the MIL-F-8785C (Dryden) p, q, r variances \[A\]; the paper's
+//!   construction — p_G and r1_G from independent w and u trains at each wingtip, pitch from
+//!   Eq. 17 — is [`SdgRotary::PaperWingtips`]. The difference of two independent trains
+//!   halves the excess kurtosis (5 → 4) and has variance 2σ²/b², 5–7 times MIL's.
+//! * **σ(t)** (paper: Eqs. 15–16, Press AGARD 115): `w = σ(t) z(t)` with
+//!   `σ²/σ0² = (1 − c) + c (y1² + … + yn²)/n`, y_i independent unit-variance
+//!   second-order low-pass Gaussian processes (R_yy smooth at 0, Eq. 16). Then
+//!   `kurtosis = 3(1 + 2c²/n)` exactly; n = 3, c = 1 gives the paper's 5 (model-spec.md
+//!   §2.2). Any kurtosis in [3, 9] is reachable.
+
+use crate::error::{Error, Result, require_positive, require_within};
+use crate::filters::{DiscreteShaping, Discretisation, FixedStateSpace, TransferFunction, tf};
+use crate::ladder::{LadderBank, LadderShape, LadderSpec, RateFactor};
+use crate::profile::{TurbulenceProfile, TurbulenceScales};
+use crate::rng::{NoiseRng, stream};
+use rand::RngExt;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+mod bank;
+mod delay;
+mod kind;
+mod m1;
+mod mil;
+mod patch;
+mod sdg;
+pub use bank::*;
+use delay::*;
+pub use kind::*;
+pub use m1::*;
+pub use mil::*;
+pub use patch::*;
+pub use sdg::*;
+
+/// Gusts at the aircraft for one frame.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct GustSample {
+    /// u_G, longitudinal gust, m/s.
+    pub u_m_s: f64,
+    /// v_G, lateral gust, m/s.
+    pub v_m_s: f64,
+    /// w_G, vertical gust (positive down), m/s.
+    pub w_m_s: f64,
+    /// p_G, roll gust, rad/s.
+    pub p_rad_s: f64,
+    /// q_G, pitch gust, rad/s.
+    pub q_rad_s: f64,
+    /// r_G, yaw gust, rad/s: r1_G (from u) for M1 and M2's [`SdgRotary::PaperWingtips`], MIL's
+    /// r (from v, r2-like) for the Dryden and von Kármán models; M2's default rotary trains
+    /// carry MIL r's variance.
+    pub r_rad_s: f64,
+}
+
+/// A time-domain turbulence generator stepped once per simulator frame.
+pub trait TurbulenceModel: Send {
+    /// Advance by `dt_s` (> 0) at airspeed `airspeed_m_s` (≥ 0) and height `height_m` above
+    /// ground, and return the gusts. Documented results for degenerate inputs (below
+    /// [`HOLD_AIRSPEED_M_S`] the frozen field is not traversed: the gusts hold). Does not
+    /// return an error: if re-tuning the filters for new inputs fails, the model records the
+    /// error (sticky: [`TurbulenceModel::error`]), keeps stepping the filters of its last
+    /// good tuning and stops retuning; use [`TurbulenceModel::try_step`] to see the failure
+    /// at the frame it happens.
+    fn step(&mut self, airspeed_m_s: f64, height_m: f64, dt_s: f64) -> GustSample;
+
+    /// The first error a step has met (a failed retune), if any. Once set it stays set.
+    fn error(&self) -> Option<&Error> {
+        None
+    }
+
+    /// [`TurbulenceModel::step`], then `Err` if the model has recorded an error (this
+    /// frame's or an earlier one's).
+    fn try_step(&mut self, airspeed_m_s: f64, height_m: f64, dt_s: f64) -> Result<GustSample> {
+        let g = self.step(airspeed_m_s, height_m, dt_s);
+        match self.error() {
+            Some(e) => Err(e.clone()),
+            None => Ok(g),
+        }
+    }
+
+    /// Gust elements a discrete-gust model could not represent so far (a full ramp buffer;
+    /// expected 0). Filter models have none.
+    fn dropped_gusts(&self) -> u64 {
+        0
+    }
+}
+
+/// Below this airspeed (m/s) a frozen turbulence field is not traversed: filter states,
+/// gust trains and the σ(t) modulator hold and the outputs stay constant (the continuous
+/// limit V → 0 of a frozen field; patches are regions of the air mass).
+pub const HOLD_AIRSPEED_M_S: f64 = 0.1;
+
+/// How the pitch gust q_G is produced in M1 (M2: see [`SdgRotary`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PitchGust {
+    /// Eq. 17: `q_G = −[w(t) − w(t − l_h/V)]/l_h`, the α_G at the tail delayed by l_h/V
+    /// (the paper's method, found unrealistic by its pilots).
+    #[default]
+    TailDelay,
+    /// MIL-F-8785C q filter on the w source.
+    MilFilter,
+}
+
+/// Which shaping filters the MIL-F-8785C von Kármán model uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum VonKarmanFilter {
+    /// Band-limited filters fitted to the exact von Kármán spectra ([`crate::ladder`]): the
+    /// discrete PSD of u, v, w, p, q, r is the exact MIL-F-8785C PSD from 0 to the frame's
+    /// Nyquist frequency within ±2.7 % (plus the q/r factor's warping, module docs), with
+    /// no aliasing excess; one normal draw per component group and step.
+    #[default]
+    Accurate,
+    /// The MIL-HDBK-1797 rational approximations (2nd-order u, 3rd-order v, w; variance
+    /// normalised to σ²) with the exact discretisation, as in JSBSim and the MATLAB
+    /// Aerospace Blockset: the PSD rolls off as f⁻² instead of f⁻⁵ᐟ³ (20–60 % low above
+    /// ~1 Hz at L = 533 m, V = 77 m/s).
+    MilHdbk1797,
+}
+
+/// Settings common to the time-domain models.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TimeDomainSettings {
+    /// Wing span b for the rotary gusts, m (747: 59.64).
+    pub span_m: f64,
+    /// Tail arm l_h for the Eq. 17 delay, m (747: 32.5).
+    pub tail_arm_m: f64,
+    /// Target kurtosis of the σ(t) modulation, within [3, 9] (3 = Gaussian). For M2 it is
+    /// the kurtosis of the gust trains.
+    pub kurtosis: f64,
+    /// Time constant T_σ of the σ(t) generator's second-order filters, s (≫ L/V).
+    pub patch_time_constant_s: f64,
+    /// Filter discretisation.
+    pub discretisation: Discretisation,
+    /// Retune the filters when L/V or b/V changes by more than this fraction.
+    pub retune_tolerance: f64,
+    /// Pitch gust method for M1 (M2's q follows [`Self::sdg_rotary`]).
+    pub pitch_gust: PitchGust,
+    /// Shaping filters of the von Kármán model.
+    #[serde(default)]
+    pub von_karman_filter: VonKarmanFilter,
+    /// How M2 makes p, q and r.
+    #[serde(default)]
+    pub sdg_rotary: SdgRotary,
+}
+
+impl Default for TimeDomainSettings {
+    fn default() -> Self {
+        Self {
+            span_m: 59.64,
+            tail_arm_m: 32.5,
+            kurtosis: 3.0,
+            patch_time_constant_s: 60.0,
+            discretisation: Discretisation::Exact,
+            retune_tolerance: 0.01,
+            pitch_gust: PitchGust::TailDelay,
+            von_karman_filter: VonKarmanFilter::Accurate,
+            sdg_rotary: SdgRotary::GradientTrains,
+        }
+    }
+}
+
+impl TimeDomainSettings {
+    /// Check every field, naming the first bad one.
+    pub fn validate(&self) -> Result<()> {
+        require_positive("span_m", self.span_m, "finite and > 0 m")?;
+        require_positive("tail_arm_m", self.tail_arm_m, "finite and > 0 m")?;
+        require_within("kurtosis", self.kurtosis, 3.0, 9.0, "within [3, 9] (3 = Gaussian)")?;
+        require_positive("patch_time_constant_s", self.patch_time_constant_s, "finite and > 0 s")?;
+        require_within("retune_tolerance", self.retune_tolerance, 0.0, 0.5, "within [0, 0.5]")?;
+        Ok(())
+    }
+}
