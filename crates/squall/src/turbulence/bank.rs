@@ -1,4 +1,5 @@
-//! Shaping-filter groups (one noise source each), their tuning and retuning, and the filter bank shared by the MIL models and M1.
+//! Shaping-filter groups (one noise source each), their tuning and retuning, and the filter
+//! bank shared by the MIL models and M1.
 
 #[allow(unused_imports)]
 use super::*;

@@ -1,4 +1,5 @@
-//! Intensity sources, the model kinds, and the models' theoretical spectra (verification oracles).
+//! Intensity sources, the model kinds, and the models' theoretical spectra (verification
+//! oracles).
 
 #[allow(unused_imports)]
 use super::*;
