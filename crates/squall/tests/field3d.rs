@@ -271,6 +271,11 @@ fn bad_specs_are_rejected() {
         // complex each) + column batches (N2·N3/16 columns of N1 complex)
         12 * 262_144 + 3 * 8 * 64 * 64 + 8 * 256 * 64
     );
+    // a very elongated box: the correction's averaged cells reach all of k1 (2^20 + 1
+    // indices) × 3 × 3, 72 bytes each — counted, so `squall box` refuses what will not fit
+    let long = spec([1 << 20, 2, 2], 1.0, 50.0, BoxComponents::Correlated);
+    let auto = BoxSpec { low_wavenumber_correction: LowWavenumberCorrection::Auto, ..long };
+    assert_eq!(BoxPlan::peak_bytes(&auto) - BoxPlan::peak_bytes(&long), ((1 << 20) + 1) * 9 * 72);
 }
 
 /// The 1-D spectra along x of an M4 box match F11 (u) and F22 (v, w) within ±10 % per

@@ -277,11 +277,21 @@ impl BoxPlan {
 
     /// Planned peak memory of [`BoxPlan::realise`], bytes: the output (which holds the
     /// spectrum in place), the three side planes for the special k3 planes (one per
-    /// component) and the column batches.
+    /// component), the column batches, and — unless the correction is off — the plan's
+    /// cell-averaged factors of the low-wavenumber correction (72 bytes for each cell
+    /// within its reach, which for a very elongated box can be many).
     pub fn peak_bytes(spec: &BoxSpec) -> u64 {
         let [n1, n2, n3] = spec.n.map(|n| n as u64);
         let batch = (n2 * n3 / 16).max(1);
-        3 * 4 * n1 * n2 * n3 + 3 * 8 * n1 * n2 + 8 * batch * n1
+        let averaged = if spec.low_wavenumber_correction == LowWavenumberCorrection::Off {
+            0
+        } else {
+            let dk = [0, 1, 2].map(|a| 1.0 / (spec.n[a] as f64 * spec.spacing_m[a]));
+            let dk_max = dk.iter().cloned().fold(0.0, f64::max);
+            (0..3).map(|a| 2 * ((4.0 * dk_max / dk[a]).ceil() as u64).min(spec.n[a] as u64 / 2) + 1).product::<u64>()
+                * std::mem::size_of::<[[f64; 3]; 3]>() as u64
+        };
+        3 * 4 * n1 * n2 * n3 + 3 * 8 * n1 * n2 + 8 * batch * n1 + averaged
     }
 
     /// Exact expected covariance `E[u_i(x) u_j(x + r)] = Σ_k Φ_ij(k) cos(2πk·r) Δk³` of the
