@@ -27,8 +27,9 @@
 use crate::aircraft::{AirState, Aircraft, Controls, G_M_S2, Loads, density_kg_m3};
 use nalgebra::{Quaternion, UnitQuaternion};
 use serde::{Deserialize, Serialize};
-use squall::coupling::{AircraftKinematics, Disturbance, FourPointModel, GustRates};
-use squall::field::{Mat3, Vec3, WindField};
+use squall::atmosphere::Atmosphere;
+use squall::coupling::{AircraftKinematics, Disturbance};
+use squall::field::{Mat3, Vec3};
 
 /// Number of state variables.
 pub const N_STATE: usize = 20;
@@ -162,15 +163,7 @@ impl State {
     }
 }
 
-/// Gusts from per-frame sources (time-domain models, boxes sampled once a frame), held over
-/// the frame: body-axis wind and gust rotation rates.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct FrameGusts {
-    /// Gust velocity in body axes, m/s.
-    pub wind_body_m_s: Vec3,
-    /// Gust rotation rates (p_G, q_G, r1_G, r2_G), rad/s.
-    pub rates: GustRates,
-}
+pub use squall::atmosphere::FrameGusts;
 
 /// Commands held over one frame.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
@@ -188,7 +181,7 @@ pub struct Commands {
 /// Everything computed along with the derivative, for logging and the pilot.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Outputs {
-    /// Wind terms of the spatial field (without the frame gusts).
+    /// The wind terms from the atmosphere (field and held frame gusts).
     pub disturbance: Disturbance,
     /// Total wind at the c.g. in body axes (field + gusts), m/s.
     pub wind_body_m_s: Vec3,
@@ -210,14 +203,13 @@ pub struct Outputs {
     pub gear_height_m: f64,
 }
 
-/// The right-hand side: aircraft, spatial wind field and the four-point sampler.
+/// The right-hand side: aircraft and atmosphere.
 pub struct Dynamics<'a> {
     /// The aircraft.
     pub aircraft: &'a Aircraft,
-    /// The spatial (continuous) wind field, sampled at every integrator stage.
-    pub field: &'a dyn WindField,
-    /// The four-point model.
-    pub four_point: &'a FourPointModel,
+    /// The atmosphere: its continuous field is evaluated at every integrator stage, its
+    /// frame gusts are those held over the frame ([`Atmosphere::at`]).
+    pub atmosphere: &'a Atmosphere,
     /// The translational form.
     pub form: EomForm,
 }
@@ -229,52 +221,67 @@ impl Dynamics<'_> {
         -(s.position_ned_m() + c_be.transpose() * g).z
     }
 
-    /// State derivative and outputs at time `t_s`, with frame gusts `gusts`, commands
-    /// `cmd`, stabilizer `stabilizer_rad` and the α̇ estimate `alpha_dot_rad_s`.
+    /// The kinematics of state `s` at `t_s` as the atmosphere needs them (with the
+    /// air-relative forms, the inertial velocity needs the wind first).
+    pub fn kinematics(&self, s: &State, t_s: f64) -> AircraftKinematics {
+        let c = s.dcm_ned_to_body();
+        let pos = s.position_ned_m();
+        let vel = s.velocity_body_m_s();
+        let v_ned = match self.form {
+            EomForm::Inertial => c.transpose() * vel,
+            _ => c.transpose() * vel + self.atmosphere.wind_ned_m_s(pos, &c, t_s),
+        };
+        AircraftKinematics {
+            position_ned_m: pos,
+            velocity_ned_m_s: v_ned,
+            dcm_ned_to_body: c,
+            body_rates_rad_s: s.body_rates_rad_s(),
+        }
+    }
+
+    /// State derivative and outputs at time `t_s` (the atmosphere evaluated at the state,
+    /// with its held frame gusts), commands `cmd`, stabilizer `stabilizer_rad` and the α̇
+    /// estimate `alpha_dot_rad_s`.
     pub fn derivative(
         &self,
         s: &State,
         t_s: f64,
-        gusts: &FrameGusts,
+        cmd: &Commands,
+        stabilizer_rad: f64,
+        alpha_dot_rad_s: f64,
+    ) -> ([f64; N_STATE], Outputs) {
+        let kin = self.kinematics(s, t_s);
+        let dist = self.atmosphere.at(&kin, t_s);
+        self.derivative_with(s, &kin, &dist, cmd, stabilizer_rad, alpha_dot_rad_s)
+    }
+
+    /// [`Dynamics::derivative`] with the kinematics and the atmosphere's disturbance
+    /// already known (from [`Atmosphere::step`] at the frame start): the one function where
+    /// wind enters the equations of motion.
+    pub fn derivative_with(
+        &self,
+        s: &State,
+        kin: &AircraftKinematics,
+        dist: &Disturbance,
         cmd: &Commands,
         stabilizer_rad: f64,
         alpha_dot_rad_s: f64,
     ) -> ([f64; N_STATE], Outputs) {
         let ac = self.aircraft;
         let data = ac.data();
-        let c = s.dcm_ned_to_body();
+        let c = kin.dcm_ned_to_body;
         let ct = c.transpose();
-        let pos = s.position_ned_m();
-        let w_rates = s.body_rates_rad_s();
+        let pos = kin.position_ned_m;
+        let w_rates = kin.body_rates_rad_s;
         let vel = s.velocity_body_m_s();
-        // Inertial velocity in F_E; with the air-relative form it needs the wind first.
-        let v_ned = match self.form {
-            EomForm::Inertial => ct * vel,
-            _ => {
-                let w_e = self.field.sample(pos, t_s).wind_ned_m_s;
-                ct * (vel + gusts.wind_body_m_s) + w_e
-            }
-        };
-        let kin = AircraftKinematics {
-            position_ned_m: pos,
-            velocity_ned_m_s: v_ned,
-            dcm_ned_to_body: c,
-            body_rates_rad_s: w_rates,
-        };
-        let dist = self.four_point.evaluate(self.field, &kin, t_s);
-        let wind_body = dist.wind_body_m_s + gusts.wind_body_m_s;
+        let v_ned = kin.velocity_ned_m_s;
+        let dist = *dist;
+        let wind_body = dist.wind_body_m_s;
         let v_air = match self.form {
             EomForm::Inertial => vel - wind_body,
             _ => vel,
         };
-        let mut total = dist;
-        total.gust_rates = GustRates {
-            p_g_rad_s: dist.gust_rates.p_g_rad_s + gusts.rates.p_g_rad_s,
-            q_g_rad_s: dist.gust_rates.q_g_rad_s + gusts.rates.q_g_rad_s,
-            r1_g_rad_s: dist.gust_rates.r1_g_rad_s + gusts.rates.r1_g_rad_s,
-            r2_g_rad_s: dist.gust_rates.r2_g_rad_s + gusts.rates.r2_g_rad_s,
-        };
-        let rel = total.relative_rates(&w_rates);
+        let rel = dist.relative_rates(&w_rates);
         let gear_h = self.gear_height_m(s, &c);
         let surf = s.surfaces_rad();
         let controls = Controls { elevator_rad: surf[0], aileron_rad: surf[1], rudder_rad: surf[2], stabilizer_rad };
@@ -362,12 +369,11 @@ impl Dynamics<'_> {
         k1: &[f64; N_STATE],
         t_s: f64,
         dt_s: f64,
-        gusts: &FrameGusts,
         cmd: &Commands,
         stabilizer_rad: f64,
         alpha_dot_rad_s: f64,
     ) {
-        let f = |st: &State, t: f64| self.derivative(st, t, gusts, cmd, stabilizer_rad, alpha_dot_rad_s).0;
+        let f = |st: &State, t: f64| self.derivative(st, t, cmd, stabilizer_rad, alpha_dot_rad_s).0;
         let add = |a: &State, k: &[f64; N_STATE], h: f64| {
             let mut o = *a;
             for i in 0..N_STATE {
@@ -392,13 +398,12 @@ impl Dynamics<'_> {
         s: &mut State,
         t_s: f64,
         dt_s: f64,
-        gusts: &FrameGusts,
         cmd: &Commands,
         stabilizer_rad: f64,
         alpha_dot_rad_s: f64,
     ) -> Outputs {
-        let (k1, out) = self.derivative(s, t_s, gusts, cmd, stabilizer_rad, alpha_dot_rad_s);
-        self.rk4_step_from(s, &k1, t_s, dt_s, gusts, cmd, stabilizer_rad, alpha_dot_rad_s);
+        let (k1, out) = self.derivative(s, t_s, cmd, stabilizer_rad, alpha_dot_rad_s);
+        self.rk4_step_from(s, &k1, t_s, dt_s, cmd, stabilizer_rad, alpha_dot_rad_s);
         out
     }
 }

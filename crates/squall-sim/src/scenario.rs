@@ -35,10 +35,8 @@ use crate::sim::{SimError, SimSettings, Simulation};
 use crate::task::{IlsGeometry, Task, TaskKind};
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
-use squall::downburst::CoreModel;
 use squall::error::{Error, Result, require_within};
-use squall::turbulence::{PitchGust, SdgRotary, VonKarmanFilter};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// A complete scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -162,240 +160,14 @@ impl PilotConfig {
     }
 }
 
-/// `[atmosphere]`.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct AtmosphereConfig {
-    /// Mean wind with height.
-    pub mean_wind: Option<MeanWindConfig>,
-    /// Continuous turbulence.
-    pub turbulence: Option<TurbulenceConfig>,
-    /// Downburst cells (`[[atmosphere.downburst]]`).
-    pub downburst: Vec<DownburstConfig>,
-    /// Measured gridded wind (`[atmosphere.grid]`).
-    pub grid: Option<GridConfig>,
-    /// Discrete gusts (`[[atmosphere.gust]]`: MIL-F-8785C 1 − cosine or ramp, see
-    /// [`squall::gust`]).
-    pub gust: Vec<squall::gust::DiscreteGust>,
-}
-
-/// `[atmosphere.mean_wind]`: power law (the paper: 8 m/s at 10 m, on a reciprocal heading
-/// to the runway, Counihan's exponent for open country).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct MeanWindConfig {
-    /// Speed at the reference height, m/s.
-    pub speed_m_s: f64,
-    /// Reference height, m.
-    pub reference_height_m: f64,
-    /// Power-law exponent (default Counihan's for z0 = 0.03 m: 0.1309).
-    pub exponent: Option<f64>,
-    /// Direction the wind blows from, rad clockwise from north (default: the runway
-    /// heading, i.e. a headwind on the approach).
-    pub from_direction_rad: Option<f64>,
-}
-
-impl Default for MeanWindConfig {
-    fn default() -> Self {
-        Self { speed_m_s: 8.0, reference_height_m: 10.0, exponent: None, from_direction_rad: None }
-    }
-}
-
-/// Turbulence model choice.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum TurbulenceKind {
-    /// M1, the modulated time-domain model.
-    M1,
-    /// M2, statistical discrete gusts.
-    M2,
-    /// M3, 3-D spectral von Kármán, uncorrelated components.
-    M3,
-    /// M4, 3-D spectral von Kármán with the u–w correlation.
-    M4,
-    /// MIL-F-8785C Dryden.
-    Dryden,
-    /// MIL-F-8785C von Kármán.
-    VonKarman,
-}
-
-/// Intensity and scale source.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum IntensityKind {
-    /// ESDU 85020 (the paper: "the data in Ref. 16"), with the mean-wind speed at 10 m,
-    /// z0 = 0.03 m, latitude 43.7° (Toronto).
-    #[default]
-    Esdu,
-    /// MIL-F-8785C light.
-    MilLight,
-    /// MIL-F-8785C moderate.
-    MilModerate,
-    /// MIL-F-8785C severe.
-    MilSevere,
-    /// Fixed `sigma_m_s` and `length_scale_m`.
-    Fixed,
-}
-
-/// `[atmosphere.turbulence]`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TurbulenceConfig {
-    /// Model.
-    pub model: TurbulenceKind,
-    /// Intensity source.
-    #[serde(default)]
-    pub intensity: IntensityKind,
-    /// σ for fixed intensity, m/s.
-    #[serde(default = "one")]
-    pub sigma_m_s: f64,
-    /// L for fixed intensity and for the M3/M4 box, m.
-    #[serde(default = "three_hundred")]
-    pub length_scale_m: f64,
-    /// Kurtosis of the σ(t) modulation (the paper: 5).
-    #[serde(default = "five")]
-    pub kurtosis: f64,
-    /// σ(t) time constant, s.
-    #[serde(default = "sixty")]
-    pub patch_time_constant_s: f64,
-    /// Pitch gust method for M1 (M2's follows `sdg_rotary`).
-    #[serde(default)]
-    pub pitch_gust: PitchGust,
-    /// von Kármán shaping filters: "accurate" (default, the exact spectrum up to the
-    /// frame's Nyquist frequency) or "mil-hdbk1797" (the rational approximations of
-    /// JSBSim and MATLAB).
-    #[serde(default)]
-    pub von_karman_filter: VonKarmanFilter,
-    /// How M2 makes p, q, r: "gradient-trains" (default: kurtosis as asked, MIL-F-8785C
-    /// variances) or "paper-wingtips" (the paper's independent wingtip trains).
-    #[serde(default)]
-    pub sdg_rotary: SdgRotary,
-    /// M3/M4 box points (x, y, z).
-    #[serde(default = "box_n")]
-    pub box_points: [usize; 3],
-    /// M3/M4 box spacing, m.
-    #[serde(default = "box_spacing")]
-    pub box_spacing_m: [f64; 3],
-    /// M3/M4 box energy spectrum: "von-karman" (default, the paper's) or "dryden".
-    #[serde(default)]
-    pub box_spectrum: squall::field3d::BoxSpectrum,
-    /// M3/M4: average the tensor over the wavenumber cells near the origin (boxes narrow
-    /// across, width ~ L): "auto" (default: wherever it moves a component's variance by more
-    /// than 1 % of σ²), "on"/`true`, "off"/`false`.
-    #[serde(default)]
-    pub box_low_wavenumber_correction: squall::field3d::LowWavenumberCorrection,
-    /// M3/M4 sampling: "trilinear" (default) or "tricubic" (C¹: continuous gust rates).
-    #[serde(default)]
-    pub box_interpolation: squall::field3d::BoxInterpolation,
-}
-
-fn one() -> f64 {
-    1.0
-}
-fn three_hundred() -> f64 {
-    300.0
-}
-fn five() -> f64 {
-    5.0
-}
-fn sixty() -> f64 {
-    60.0
-}
-fn box_n() -> [usize; 3] {
-    [4096, 32, 32]
-}
-fn box_spacing() -> [f64; 3] {
-    [10.0, 10.0, 10.0]
-}
-fn yes() -> bool {
-    true
-}
-
-/// Ring system of a downburst cell.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum RingModel {
-    /// One ring with its ground image.
-    SingleRing,
-    /// Eq. 18's three concentric rings with their images.
-    TripleRing,
-}
-
-/// `[[atmosphere.downburst]]`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DownburstConfig {
-    /// Ring system.
-    pub model: RingModel,
-    /// Ring radius (reference radius r0 for the triple ring), m.
-    pub radius_m: f64,
-    /// Ring-plane height, m.
-    pub height_m: f64,
-    /// Circulation (Γ_ref for the triple ring), m²/s; positive is a downburst.
-    pub circulation_m2_s: f64,
-    /// Core model.
-    #[serde(default)]
-    pub core: CoreModel,
-    /// Core radius (of r0 for the triple ring), m (default 0.1 × min(radius, height), the fraction `squall downburst fit` uses).
-    pub core_radius_m: Option<f64>,
-    /// Cell centre, distance along the runway direction from the threshold, m (with
-    /// `centre_cross_m`; or place the cell in F_E with `centre_north_m`, `centre_east_m`).
-    #[serde(default)]
-    pub centre_along_m: Option<f64>,
-    /// Cell centre, distance right of the extended centreline, m (default 0).
-    #[serde(default)]
-    pub centre_cross_m: Option<f64>,
-    /// Cell centre in F_E (x north of the F_E origin), m: with `centre_east_m`, instead of
-    /// the runway-axis placement.
-    #[serde(default)]
-    pub centre_north_m: Option<f64>,
-    /// Cell centre in F_E (y east of the F_E origin), m.
-    #[serde(default)]
-    pub centre_east_m: Option<f64>,
-    /// Sample through a constant-cost look-up table (default) or exactly.
-    #[serde(default = "yes")]
-    pub lookup_table: bool,
-}
-
-/// Grid file kind.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum GridKind {
-    /// 2-D vertical section (s, height → along-track and vertical wind), placed along the
-    /// approach from `origin_along_m`.
-    VerticalSection,
-    /// 3-D grid over north, east, height.
-    Grid3d,
-}
-
-/// `[atmosphere.grid]`: measured wind played back by interpolation.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct GridConfig {
-    /// Kind.
-    pub kind: GridKind,
-    /// File (CSV, or NetCDF-3 with `.nc`), relative to the scenario file.
-    pub path: PathBuf,
-    /// For a vertical section: where s = 0 lies, along the runway direction, m.
-    #[serde(default)]
-    pub origin_along_m: f64,
-}
+pub use squall::atmosphere::config::{
+    AtmosphereConfig, DownburstConfig, GridConfig, GridKind, IntensityKind, MeanWindConfig, RingModel,
+    TurbulenceConfig, TurbulenceKind,
+};
 
 /// Parse a scenario from TOML text; `origin` names the file in errors.
 pub fn parse(text: &str, origin: &str) -> Result<Scenario> {
-    toml::from_str::<Scenario>(text).map_err(|e| {
-        let msg = e.message().to_string();
-        let hint = if msg.contains("unknown field") {
-            " (squall's keys carry SI units in their names, e.g. `_m`, `_m_s`, `_rad`, `_s`, `_kg`)"
-        } else {
-            ""
-        };
-        let loc = e.span().map(|s| {
-            let line = text[..s.start.min(text.len())].matches('\n').count() + 1;
-            format!(" at line {line}")
-        });
-        Error::Invalid(format!("{origin}{}: {msg}{hint}", loc.unwrap_or_default()))
-    })
+    toml::from_str::<Scenario>(text).map_err(|e| squall::atmosphere::config::toml_error(text, origin, &e))
 }
 
 /// Read a scenario file.
@@ -413,7 +185,8 @@ impl Scenario {
         let task = Task::new(self.task, self.ils, self.sim.approach_speed_m_s)?;
         let (p0, _, v0, _) = task.start();
         let (gains, recovery) = self.pilot.pilot_for_seed(seed)?;
-        let atmosphere = self.atmosphere.build(&self.ils, &self.aircraft, &self.sim, seed, p0, v0, base_dir)?;
+        let atmosphere =
+            crate::atmosphere::build(&self.atmosphere, &self.ils, &self.aircraft, &self.sim, seed, p0, v0, base_dir)?;
         Ok(Simulation::new(aircraft, atmosphere, gains, recovery, task, self.sim)?.with_remnant_seed(seed))
     }
 }
@@ -421,32 +194,6 @@ impl Scenario {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::atmosphere::downburst_field;
-    use squall::field::{Vec3, WindField};
-
-    /// A downburst placed in F_E by `centre_north_m`/`centre_east_m` is the same field as
-    /// one placed along the runway at the point those coordinates name; mixing the two
-    /// placements is an error naming both.
-    #[test]
-    fn downbursts_are_placed_along_the_runway_or_in_f_e() {
-        let ils = IlsGeometry::default();
-        let base = "model = \"single-ring\"\nradius_m = 1000.0\nheight_m = 500.0\ncirculation_m2_s = 25000.0\n\
-                    lookup_table = false\n";
-        let along: DownburstConfig =
-            toml::from_str(&format!("{base}centre_along_m = -3500.0\ncentre_cross_m = 200.0\n")).unwrap();
-        let c = ils.point(-3500.0, 200.0, 0.0);
-        let fe: DownburstConfig =
-            toml::from_str(&format!("{base}centre_north_m = {}\ncentre_east_m = {}\n", c.x, c.y)).unwrap();
-        let (a, b) = (downburst_field(&along, &ils).unwrap(), downburst_field(&fe, &ils).unwrap());
-        for p in [Vec3::new(-3000.0, 100.0, -200.0), Vec3::new(-5000.0, -400.0, -50.0)] {
-            assert_eq!(a.sample(p, 0.0).wind_ned_m_s, b.sample(p, 0.0).wind_ned_m_s);
-        }
-        let mixed: DownburstConfig =
-            toml::from_str(&format!("{base}centre_along_m = -3500.0\ncentre_north_m = 0.0\ncentre_east_m = 0.0\n"))
-                .unwrap();
-        let e = downburst_field(&mixed, &ils).err().unwrap().to_string();
-        assert!(e.contains("centre_along_m") && e.contains("centre_north_m"), "{e}");
-    }
 
     #[test]
     fn unknown_keys_and_wrong_units_are_named() {

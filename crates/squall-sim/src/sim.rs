@@ -16,7 +16,7 @@
 //! [`SimError::Diverged`] before anything non-finite is recorded.
 
 use crate::aircraft::{Aircraft, G_M_S2};
-use crate::eom::{Commands, Dynamics, EomForm, FrameGusts, Outputs, State};
+use crate::eom::{Commands, Dynamics, EomForm, State};
 use crate::metrics::{ApproachSample, Fpdp, FpdpWindow, Welford, fpdp};
 pub use crate::metrics::{ChannelStats, ZoneStats};
 use crate::pilot::{Instruments, Mode, Pilot, PilotGains, Recovery, wrap};
@@ -24,11 +24,11 @@ use crate::task::{Guidance, Lateral, Nav, Task};
 use crate::trim::{Trim, trim};
 use nalgebra::UnitQuaternion;
 use serde::{Deserialize, Serialize};
-use squall::coupling::{AircraftKinematics, FourPointGeometry, FourPointModel, GustRateMethod};
-use squall::downburst::hazard::{FFactorAverage, f_factor};
-use squall::field::{Vec3, WindField, WindSample};
+use squall::coupling::{FourPointGeometry, FourPointModel, GustRateMethod};
+use squall::downburst::hazard::FFactorAverage;
+use squall::field::Vec3;
 
-pub use crate::atmosphere::{Atmosphere, GustSource, TimeDomainGusts, frame_gusts_from};
+pub use squall::atmosphere::{Atmosphere, FrameGustSource, FrameGusts, TimeDomainGusts};
 
 /// Run settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -273,7 +273,6 @@ pub struct RunResult {
 pub struct Simulation {
     aircraft: Aircraft,
     atmosphere: Atmosphere,
-    four_point: FourPointModel,
     pilot: Pilot,
     task: Task,
     settings: SimSettings,
@@ -304,17 +303,18 @@ impl Simulation {
             settings.dt_s,
         )?;
         let geometry = FourPointGeometry::new(0.0, aircraft.data().span_m / 2.0, aircraft.data().tail_arm_m)?;
-        let four_point = FourPointModel::new(geometry, settings.gust_rate_method);
+        let mut atmosphere = atmosphere;
+        atmosphere.set_four_point(FourPointModel::new(geometry, settings.gust_rate_method));
         let att = UnitQuaternion::from_euler_angles(0.0, tr.theta_rad, psi0);
         let v_air_body = Vec3::new(v0 * tr.alpha_rad.cos(), 0.0, v0 * tr.alpha_rad.sin());
         let c = att.to_rotation_matrix().matrix().transpose();
-        let w_e = atmosphere.field.sample(p0, 0.0).wind_ned_m_s;
+        let w_e = atmosphere.wind_ned_m_s(p0, &c, 0.0);
         let vel = match settings.eom_form {
             EomForm::Inertial => v_air_body + c * w_e,
             _ => v_air_body,
         };
         let state = State::new(p0, vel, att, Vec3::zeros(), [0.0; 3], [tr.thrust_per_engine_n; 4]);
-        Ok(Self { aircraft, atmosphere, four_point, pilot, task, settings, trim: tr, state })
+        Ok(Self { aircraft, atmosphere, pilot, task, settings, trim: tr, state })
     }
 
     /// Draw the pilot's remnant (if its gains have one) from stream `pilot/remnant` of
@@ -344,7 +344,6 @@ impl Simulation {
         let (mut max_below, mut max_above, mut max_f, mut max_f1) =
             (0.0f64, 0.0f64, f64::NEG_INFINITY, f64::NEG_INFINITY);
         let mut encounter_below = 0.0f64;
-        let mut gusts = FrameGusts::default();
         let mut cmd = Commands { throttle: self.trim.throttle, ..Default::default() };
         let mut prev_alpha = self.trim.alpha_rad;
         let mut alpha_dot = 0.0;
@@ -355,56 +354,28 @@ impl Simulation {
         let stab = self.trim.stabilizer_rad;
         let mut outcome = Outcome::TimeLimit;
         let mut touchdown = None;
-        let mut last_out: Option<Outputs> = None;
         loop {
-            let dynamics = Dynamics {
-                aircraft: &self.aircraft,
-                field: self.atmosphere.field.as_ref(),
-                four_point: &self.four_point,
-                form: st.eom_form,
-            };
             let c = self.state.dcm_ned_to_body();
             let pos = self.state.position_ned_m();
-            // 1. atmosphere
-            if self.atmosphere.gusts.is_some() || self.atmosphere.discrete.is_some() {
-                let v_ned = last_out
-                    .map(|o| o.velocity_ned_m_s)
-                    .unwrap_or_else(|| c.transpose() * self.state.velocity_body_m_s());
-                let kin = AircraftKinematics {
-                    position_ned_m: pos,
-                    velocity_ned_m_s: v_ned,
-                    dcm_ned_to_body: c,
-                    body_rates_rad_s: self.state.body_rates_rad_s(),
-                };
-                let airspeed = last_out.map(|o| o.airspeed_m_s).unwrap_or(self.trim.airspeed_m_s);
-                let mut new = match self.atmosphere.gusts.as_mut() {
-                    Some(src) => {
-                        let g = src.step(&kin, airspeed, -pos.z, t, dt);
-                        if let Some(e) = src.error() {
-                            return Err(SimError::Config(squall::error::Error::Invalid(format!(
-                                "atmosphere.turbulence at t = {t:.2} s: {e}"
-                            ))));
-                        }
-                        g
-                    }
-                    None => FrameGusts::default(),
-                };
-                if let Some(d) = self.atmosphere.discrete.as_mut() {
-                    let g = d.step(&kin, airspeed, dt);
-                    new.wind_body_m_s += g.wind_body_m_s;
-                    new.rates.p_g_rad_s += g.rates.p_g_rad_s;
-                    new.rates.q_g_rad_s += g.rates.q_g_rad_s;
-                    new.rates.r1_g_rad_s += g.rates.r1_g_rad_s;
-                    new.rates.r2_g_rad_s += g.rates.r2_g_rad_s;
-                }
+            // 1. atmosphere: the frame sources advance, the disturbance at the frame start
+            let (kin, dist) = {
+                let dynamics = Dynamics { aircraft: &self.aircraft, atmosphere: &self.atmosphere, form: st.eom_form };
+                let kin = dynamics.kinematics(&self.state, t);
+                let before = self.atmosphere.frame_gusts().wind_body_m_s;
+                let dist = self
+                    .atmosphere
+                    .step(&kin, t, dt)
+                    .map_err(|e| SimError::Config(squall::error::Error::Invalid(e.to_string())))?;
                 if st.eom_form != EomForm::Inertial {
-                    let v = self.state.velocity_body_m_s() - (new.wind_body_m_s - gusts.wind_body_m_s);
-                    self.state.set_velocity_body_m_s(v);
+                    // the held gusts jump: the air-relative velocity jumps, the inertial one does not
+                    let jump = self.atmosphere.frame_gusts().wind_body_m_s - before;
+                    self.state.set_velocity_body_m_s(self.state.velocity_body_m_s() - jump);
                 }
-                gusts = new;
-            }
+                (kin, dist)
+            };
+            let dynamics = Dynamics { aircraft: &self.aircraft, atmosphere: &self.atmosphere, form: st.eom_form };
             // 2. sensing (first RK stage)
-            let (mut k1, out) = dynamics.derivative(&self.state, t, &gusts, &cmd, stab, alpha_dot);
+            let (mut k1, out) = dynamics.derivative_with(&self.state, &kin, &dist, &cmd, stab, alpha_dot);
             if frame > 0 {
                 alpha_dot = (out.alpha_rad - prev_alpha) / dt;
             }
@@ -416,13 +387,7 @@ impl Simulation {
             let along_speed = v_e.x * ch + v_e.y * sh;
             let cross_rate = -v_e.x * sh + v_e.y * ch;
             let height = -pos.z;
-            let d = &out.disturbance;
-            let sample = WindSample {
-                wind_ned_m_s: d.wind_ned_m_s,
-                gradient_ned_per_s: squall::field::Mat3::zeros(),
-                time_rate_ned_m_s2: d.wind_rate_ned_m_s2,
-            };
-            let ff = f_factor(&sample, &v_e, out.airspeed_m_s);
+            let ff = out.disturbance.f_factor;
             let rates = self.state.body_rates_rad_s();
             // 3. task and pilot
             let nav = Nav {
@@ -466,10 +431,11 @@ impl Simulation {
                 Lateral::Course { offset_m } => cross - offset_m,
                 Lateral::Heading(_) => 0.0,
             };
-            let intended = match &self.atmosphere.turbulence_profile {
+            let intended = match self.atmosphere.turbulence_profile() {
                 Some(p) => squall::profile::TurbulenceProfile::at_height(p, height.max(0.0)).sigmas_m_s(),
                 None => [0.0; 3],
             };
+            let held = self.atmosphere.frame_gusts();
             let vals = [
                 surf[0].to_degrees(),
                 surf[1].to_degrees(),
@@ -482,9 +448,9 @@ impl Simulation {
                 h_err,
                 cross_err,
                 nz,
-                gusts.wind_body_m_s.x,
-                gusts.wind_body_m_s.y,
-                gusts.wind_body_m_s.z,
+                held.wind_body_m_s.x,
+                held.wind_body_m_s.y,
+                held.wind_body_m_s.z,
                 intended[0],
                 intended[1],
                 intended[2],
@@ -588,7 +554,7 @@ impl Simulation {
             }
             prev_gear = Some((t, out.gear_height_m, pos, -v_e.z, out.airspeed_m_s, euler.theta_rad.to_degrees()));
             // 4. aircraft
-            dynamics.rk4_step_from(&mut self.state, &k1, t, dt, &gusts, &cmd, stab, alpha_dot);
+            dynamics.rk4_step_from(&mut self.state, &k1, t, dt, &cmd, stab, alpha_dot);
             t += dt;
             frame += 1;
             if !self.state.is_finite() {
@@ -604,7 +570,6 @@ impl Simulation {
                     ),
                 });
             }
-            last_out = Some(out);
         }
         let window = FpdpWindow {
             min_glide_slope_height_m: st.fpdp_min_glide_slope_height_m,

@@ -7,11 +7,17 @@ use squall::coupling::{FourPointGeometry, FourPointModel, GustRateMethod};
 use squall::downburst::{CoreModel, DownburstCell, VortexRing};
 use squall::field::{Calm, SteadyWind, Vec3, WindField};
 use squall_sim::aircraft::{Aircraft, AircraftData};
-use squall_sim::eom::{Commands, Dynamics, EomForm, FrameGusts, State};
+use squall_sim::eom::{Commands, Dynamics, EomForm, State};
 use squall_sim::pilot::{PilotGains, Recovery, Trigger};
 use squall_sim::sim::{Atmosphere, Outcome, RunResult, SimSettings, Simulation};
 use squall_sim::task::{IlsGeometry, Task, TaskKind};
 use squall_sim::trim::trim;
+use std::sync::Arc;
+
+/// An atmosphere of `field` alone (the simulation sets the aircraft's four points).
+fn still(field: Arc<dyn WindField>) -> Atmosphere {
+    Atmosphere::new(field, FourPointModel::new(FourPointGeometry::boeing_747(), GustRateMethod::FourPoint))
+}
 
 fn aircraft() -> Aircraft {
     Aircraft::new(AircraftData::default()).unwrap()
@@ -19,7 +25,7 @@ fn aircraft() -> Aircraft {
 
 /// Fly `seconds` with the controls frozen at the −3° trim from 500 m, in `field`, returning
 /// the position and air-relative velocity (body) every second.
-fn frozen(field: &dyn WindField, form: EomForm, seconds: usize) -> Vec<(Vec3, Vec3)> {
+fn frozen(field: Arc<dyn WindField>, form: EomForm, seconds: usize) -> Vec<(Vec3, Vec3)> {
     let ac = aircraft();
     let tr = trim(&ac, 77.0, -3f64.to_radians(), 500.0).unwrap();
     let att = UnitQuaternion::from_euler_angles(0.0, tr.theta_rad, 0.3);
@@ -30,12 +36,13 @@ fn frozen(field: &dyn WindField, form: EomForm, seconds: usize) -> Vec<(Vec3, Ve
     let vel = if form == EomForm::Inertial { v_air + c * w } else { v_air };
     let mut s = State::new(p0, vel, att, Vec3::zeros(), [0.0; 3], [tr.thrust_per_engine_n; 4]);
     let fp = FourPointModel::new(FourPointGeometry::boeing_747(), GustRateMethod::FourPoint);
-    let dynamics = Dynamics { aircraft: &ac, field, four_point: &fp, form };
+    let atmosphere = Atmosphere::new(field, fp);
+    let dynamics = Dynamics { aircraft: &ac, atmosphere: &atmosphere, form };
     let cmd = Commands { throttle: tr.throttle, ..Default::default() };
     let dt = 0.01;
     let mut out = Vec::new();
     for k in 0..seconds * 100 {
-        let o = dynamics.rk4_step(&mut s, k as f64 * dt, dt, &FrameGusts::default(), &cmd, tr.stabilizer_rad, 0.0);
+        let o = dynamics.rk4_step(&mut s, k as f64 * dt, dt, &cmd, tr.stabilizer_rad, 0.0);
         if k % 100 == 0 {
             out.push((s.position_ned_m(), o.v_air_body_m_s));
         }
@@ -47,7 +54,7 @@ fn frozen(field: &dyn WindField, form: EomForm, seconds: usize) -> Vec<(Vec3, Ve
 fn frozen_controls_hold_the_trimmed_glide_path() {
     // 60 s at the trim with the controls frozen: the flight path may drift only by the
     // slow phugoid and the density change with height (≈ 1.8 % over the 240 m descent).
-    let h = frozen(&Calm, EomForm::Inertial, 61);
+    let h = frozen(Arc::new(Calm), EomForm::Inertial, 61);
     let (p0, v0) = h[0];
     let (p60, v60) = h[60];
     let dist = ((p60.x - p0.x).powi(2) + (p60.y - p0.y).powi(2)).sqrt();
@@ -64,8 +71,8 @@ fn steady_wind_carries_the_aircraft_with_the_air_mass() {
     let w = Vec3::new(-8.0, 6.0, 0.0);
     let wind = SteadyWind::new(w);
     for form in [EomForm::Inertial, EomForm::Eq5] {
-        let calm = frozen(&Calm, form, 30);
-        let windy = frozen(&wind, form, 30);
+        let calm = frozen(Arc::new(Calm), form, 30);
+        let windy = frozen(Arc::new(wind), form, 30);
         for (k, ((pc, vc), (pw, vw))) in calm.iter().zip(&windy).enumerate() {
             let t = k as f64 + 0.01; // positions are recorded after step k·100
             let expected = pc + w * t;
@@ -82,19 +89,11 @@ fn ring_cell(gamma: f64) -> DownburstCell {
     DownburstCell::new(vec![ring], [-3500.0, 0.0]).unwrap()
 }
 
-fn approach(field: Box<dyn WindField>, form: EomForm, trigger: Trigger) -> RunResult {
+fn approach(field: Arc<dyn WindField>, form: EomForm, trigger: Trigger) -> RunResult {
     let task = Task::new(TaskKind::Approach { start_distance_m: 9000.0 }, IlsGeometry::default(), 77.0).unwrap();
     let settings = SimSettings { eom_form: form, log_every: 10, ..Default::default() };
     let recovery = Recovery { trigger, ..Default::default() };
-    let sim = Simulation::new(
-        aircraft(),
-        Atmosphere { field, gusts: None, turbulence_profile: None, discrete: None },
-        PilotGains::pilot_like(),
-        recovery,
-        task,
-        settings,
-    )
-    .unwrap();
+    let sim = Simulation::new(aircraft(), still(field), PilotGains::pilot_like(), recovery, task, settings).unwrap();
     sim.run().unwrap()
 }
 
@@ -103,9 +102,9 @@ fn eq5_with_body_component_rate_equals_inertial_integration_and_the_trap_does_no
     // Through a strong downburst, with the pilot flying: Eq. 5 with Ẇ_B the rate of the
     // body components reproduces the run that integrates inertial velocity (no wind rate
     // at all); Eq. 5 with the earth-frame rate (the aircraft-747.md §0.5 pitfall) does not.
-    let a = approach(Box::new(ring_cell(25_000.0)), EomForm::Inertial, Trigger::Never);
-    let b = approach(Box::new(ring_cell(25_000.0)), EomForm::Eq5, Trigger::Never);
-    let c = approach(Box::new(ring_cell(25_000.0)), EomForm::Eq5MisusedEarthRate, Trigger::Never);
+    let a = approach(Arc::new(ring_cell(25_000.0)), EomForm::Inertial, Trigger::Never);
+    let b = approach(Arc::new(ring_cell(25_000.0)), EomForm::Eq5, Trigger::Never);
+    let c = approach(Arc::new(ring_cell(25_000.0)), EomForm::Eq5MisusedEarthRate, Trigger::Never);
     let n = a.rows.len().min(b.rows.len()).min(c.rows.len()) - 1;
     let (mut dh_ok, mut dv_ok, mut dh_bad) = (0.0f64, 0.0f64, 0.0f64);
     for k in 0..n {
@@ -119,7 +118,7 @@ fn eq5_with_body_component_rate_equals_inertial_integration_and_the_trap_does_no
 
 #[test]
 fn no_shear_approach_lands_in_the_touchdown_zone() {
-    let r = approach(Box::new(Calm), EomForm::Inertial, Trigger::Rule);
+    let r = approach(Arc::new(Calm), EomForm::Inertial, Trigger::Rule);
     let s = &r.summary;
     assert_eq!(s.outcome, Outcome::Landed, "{s:?}");
     let td = s.touchdown.unwrap();
@@ -135,7 +134,7 @@ fn no_shear_approach_lands_in_the_touchdown_zone() {
 fn downburst_gives_the_papers_sequence_and_the_recovery_climbs_away() {
     // Without recovery: headwind first (airspeed gain, balloon above the glide slope), then
     // downdraft and tailwind (airspeed loss, below the glide slope).
-    let r = approach(Box::new(ring_cell(25_000.0)), EomForm::Inertial, Trigger::Never);
+    let r = approach(Arc::new(ring_cell(25_000.0)), EomForm::Inertial, Trigger::Never);
     let rows = &r.rows;
     // the encounter: until the aircraft leaves the ring's downwind edge (centre + R); after
     // it the pilot's recovery from the tailwind makes a second, unrelated balloon
@@ -169,7 +168,7 @@ fn downburst_gives_the_papers_sequence_and_the_recovery_climbs_away() {
     assert!(s.part60_cues.airspeed_cue && s.part60_cues.vertical_speed_cue, "{:?}", s.part60_cues);
 
     // With the recovery law: it triggers, reaches full thrust, and climbs away.
-    let g = approach(Box::new(ring_cell(25_000.0)), EomForm::Inertial, Trigger::Rule);
+    let g = approach(Arc::new(ring_cell(25_000.0)), EomForm::Inertial, Trigger::Rule);
     let gs = &g.summary;
     assert_eq!(gs.outcome, Outcome::GoAround, "{gs:?}");
     let t0 = gs.recovery_time_s.unwrap();
@@ -190,7 +189,7 @@ fn autopilot_variant_tracks_tighter_than_the_pilot_variant() {
         let recovery = Recovery { trigger: Trigger::Never, ..Default::default() };
         let sim = Simulation::new(
             aircraft(),
-            Atmosphere { field: Box::new(ring_cell(15_000.0)), gusts: None, turbulence_profile: None, discrete: None },
+            still(Arc::new(ring_cell(15_000.0))),
             gains,
             recovery,
             task,
@@ -214,7 +213,7 @@ fn recovery_at_a_given_time_and_crosswind_localizer_tracking() {
     let recovery = Recovery { trigger: Trigger::AtTime, at_time_s: 40.0, ..Default::default() };
     let sim = Simulation::new(
         aircraft(),
-        Atmosphere { field: Box::new(Calm), gusts: None, turbulence_profile: None, discrete: None },
+        still(Arc::new(Calm)),
         PilotGains::pilot_like(),
         recovery,
         task,
@@ -240,12 +239,7 @@ fn recovery_at_a_given_time_and_crosswind_localizer_tracking() {
     let task = Task::new(TaskKind::Approach { start_distance_m: 9000.0 }, IlsGeometry::default(), 77.0).unwrap();
     let sim = Simulation::new(
         aircraft(),
-        Atmosphere {
-            field: Box::new(SteadyWind::new(Vec3::new(0.0, -10.0, 0.0))),
-            gusts: None,
-            turbulence_profile: None,
-            discrete: None,
-        },
+        still(Arc::new(SteadyWind::new(Vec3::new(0.0, -10.0, 0.0)))),
         PilotGains::pilot_like(),
         Recovery::default(),
         task,
@@ -264,7 +258,7 @@ fn full_task_flies_zones_1_to_7_in_order_and_lands() {
     let task = Task::new(TaskKind::Full(Default::default()), IlsGeometry::default(), 77.0).unwrap();
     let sim = Simulation::new(
         aircraft(),
-        Atmosphere { field: Box::new(Calm), gusts: None, turbulence_profile: None, discrete: None },
+        still(Arc::new(Calm)),
         PilotGains::pilot_like(),
         Recovery { trigger: Trigger::Never, ..Default::default() },
         task,

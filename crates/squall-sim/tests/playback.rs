@@ -11,16 +11,15 @@ use std::path::Path;
 fn vertical_section_playback_reproduces_the_ring_approach() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
     let ring = load(&dir.join("downburst-sr1.toml")).unwrap();
-    let field = ring
-        .atmosphere
-        .build(&ring.ils, &ring.aircraft, &ring.sim, 1, squall::field::Vec3::new(-9000.0, 0.0, -470.0), 77.0, &dir)
-        .unwrap()
-        .field;
+    let start = squall::field::Vec3::new(-9000.0, 0.0, -470.0);
+    let atm =
+        squall_sim::atmosphere::build(&ring.atmosphere, &ring.ils, &ring.aircraft, &ring.sim, 1, start, 77.0, &dir)
+            .unwrap();
     let origin = ring.ils.point(-10_000.0, 0.0, 0.0);
     let s: Vec<f64> = (0..=440).map(|i| 25.0 * i as f64).collect();
     let h: Vec<f64> = (0..=80).map(|j| 10.0 * j as f64).collect();
     let section =
-        VerticalSection::from_field(field.as_ref(), s, h, [origin.x, origin.y], ring.ils.runway_heading_rad).unwrap();
+        VerticalSection::from_field(atm.field(), s, h, [origin.x, origin.y], ring.ils.runway_heading_rad).unwrap();
     let tmp = std::env::temp_dir().join(format!("squall-playback-{}", std::process::id()));
     std::fs::create_dir_all(&tmp).unwrap();
     let csv = tmp.join("sr1-section.csv");

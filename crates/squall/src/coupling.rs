@@ -158,6 +158,11 @@ pub struct Disturbance {
     pub gust_rates: GustRates,
     /// `ω_W` from the analytic gradient at the c.g. (always available), rad/s.
     pub gust_rates_from_gradient: GustRates,
+    /// The F-factor `F = (dW_x/dt)/g − W_h/V` of the field at the c.g. (NASA's windshear
+    /// hazard index, Bowles 1990; [`crate::downburst::hazard::f_factor`]): the rate of the
+    /// wind along the ground track over g, minus the updraft over the airspeed
+    /// `V = |V_E − W_E|` (dimensionless, positive = performance-decreasing).
+    pub f_factor: f64,
 }
 
 impl Disturbance {
@@ -216,6 +221,16 @@ impl FourPointModel {
     /// one field sample for [`GustRateMethod::Gradient`], four for
     /// [`GustRateMethod::FourPoint`].
     pub fn evaluate<F: WindField + ?Sized>(&self, field: &F, kin: &AircraftKinematics, t_s: f64) -> Disturbance {
+        self.evaluate_with_sample(field, kin, t_s).0
+    }
+
+    /// [`FourPointModel::evaluate`], also returning the field's sample at the c.g.
+    pub fn evaluate_with_sample<F: WindField + ?Sized>(
+        &self,
+        field: &F,
+        kin: &AircraftKinematics,
+        t_s: f64,
+    ) -> (Disturbance, crate::field::WindSample) {
         let c = &kin.dcm_ned_to_body;
         let cg = field.sample(kin.position_ned_m, t_s);
         let wind_body = c * cg.wind_ned_m_s;
@@ -242,7 +257,8 @@ impl FourPointModel {
                 }
             }
         };
-        Disturbance {
+        let airspeed = (kin.velocity_ned_m_s - cg.wind_ned_m_s).norm();
+        let d = Disturbance {
             wind_ned_m_s: cg.wind_ned_m_s,
             wind_body_m_s: wind_body,
             wind_rate_ned_m_s2: rate_ned,
@@ -251,7 +267,9 @@ impl FourPointModel {
             gradient_body_per_s: grad_body,
             gust_rates,
             gust_rates_from_gradient: from_gradient,
-        }
+            f_factor: crate::downburst::hazard::f_factor(&cg, &kin.velocity_ned_m_s, airspeed),
+        };
+        (d, cg)
     }
 }
 

@@ -56,6 +56,7 @@
 //! given squall version.
 #![forbid(unsafe_code)]
 
+pub mod atmosphere;
 pub mod autodiff;
 pub mod coupling;
 pub mod downburst;

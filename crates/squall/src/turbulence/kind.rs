@@ -45,7 +45,29 @@ pub enum TimeDomainKind {
     Sdg,
 }
 
+/// Which of Eq. 7's two yaw gusts a time-domain model's one yaw output is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum YawGust {
+    /// `r1_G = −∂W_x/∂y`, the spanwise gradient of u (the 747's rolling-moment term).
+    R1,
+    /// `r2_G = ∂W_y/∂x`, the along-path gradient of v (MIL-F-8785C's `r_g`; yawing moment
+    /// and side force).
+    R2,
+}
+
 impl TimeDomainKind {
+    /// Which yaw gust the model's `r` output is: r1_G for M1 (filtered from the u source,
+    /// Robinson & Reid's "yawing gust r1_G") and for M2 with the paper's wingtip trains
+    /// (`−(u_R − u_L)/b`); r2_G for the MIL-F-8785C Dryden and von Kármán models (MIL's
+    /// `r_g = ∂v_g/∂x`) and M2's default gradient trains (which carry MIL's r).
+    pub fn yaw_gust(self, sdg_rotary: SdgRotary) -> YawGust {
+        match self {
+            TimeDomainKind::M1 => YawGust::R1,
+            TimeDomainKind::Sdg if sdg_rotary == SdgRotary::PaperWingtips => YawGust::R1,
+            TimeDomainKind::Sdg | TimeDomainKind::Dryden | TimeDomainKind::VonKarman => YawGust::R2,
+        }
+    }
+
     /// The MIL-F-8785C spectral form whose length scales go with this model (the one rule
     /// for the CLI and the scenarios; the scales differ above 2000 ft, 1750 ft vs 2500 ft):
     /// Dryden for the Dryden model, M1 (Dryden filters) and M2 (Dryden reference

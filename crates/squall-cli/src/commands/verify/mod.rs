@@ -400,7 +400,8 @@ fn downbursts(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
         crate::commands::sim::BUILT_IN.iter().filter(|(n, _)| n.starts_with("downburst-") && !n.ends_with("ns.toml"))
     {
         let sc = squall_sim::scenario::parse(text, name)?;
-        let atm = sc.atmosphere.build(
+        let atm = squall_sim::atmosphere::build(
+            &sc.atmosphere,
             &sc.ils,
             &sc.aircraft,
             &sc.sim,
@@ -414,7 +415,7 @@ fn downbursts(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
             .iter()
             .map(|x| {
                 let h = sc.ils.glide_slope_height_m(*x);
-                atm.field.sample(sc.ils.point(*x, 0.0, h), 0.0).wind_ned_m_s
+                atm.field().sample(sc.ils.point(*x, 0.0, h), 0.0).wind_ned_m_s
             })
             .collect();
         let label = sc.name.clone();

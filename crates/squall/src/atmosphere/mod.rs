@@ -1,0 +1,317 @@
+//! The atmosphere as one object: everything that makes wind for an aircraft, stepped once a
+//! frame and evaluated at every integrator stage, returning one [`Disturbance`].
+//!
+//! An [`Atmosphere`] holds
+//! 1. the **continuous field** (mean wind with height, downburst cells, gridded playback):
+//!    a [`WindField`] sampled through the four-point model of Robinson & Reid (1990,
+//!    Eqs. 1–7) wherever and whenever it is asked;
+//! 2. the **per-frame gust sources** ([`FrameGustSource`]): the time-domain models (M1, M2,
+//!    MIL Dryden and von Kármán), the M3/M4 box sampled at the four points and carried by
+//!    the mean wind, and the discrete gusts. Each is advanced once a frame by
+//!    [`Atmosphere::step`]; their sum ([`FrameGusts`]) is held over the frame.
+//!
+//! The data path (the one place where wind is made):
+//! ```text
+//! step(kinematics, t, dt)                      at(kinematics, t)  (each integrator stage)
+//!   ├─ field through the four-point model        ├─ field through the four-point model
+//!   ├─ airspeed |C_BE V_E − W_B|                 └─ + the held frame gusts
+//!   ├─ every frame source advanced by dt              → Disturbance
+//!   ├─ held frame gusts ← their sum
+//!   └─ + the held frame gusts → Disturbance (with the F-factor at the total airspeed)
+//! ```
+//! Conventions of [`Disturbance`]: `wind_ned_m_s`/`wind_body_m_s` are the total wind (field
+//! plus frame gusts) at the c.g.; the wind rates (`wind_rate_in_body_m_s2 = C_BE dW_E/dt`,
+//! and Eq. 5's `wind_component_rate_body_m_s2 = C_BE dW_E/dt − ω_B × W_B`) are those of the
+//! continuous field: the frame gusts are piecewise constant, their change at a frame start a
+//! step in the wind that an air-relative state takes as a jump of its velocity (the
+//! inertial velocity is continuous). Gust rates `p_G, q_G, r1_G, r2_G` (Eq. 7) are the sum
+//! of the field's (four-point or gradient) and the sources'; the time-domain models give
+//! r1_G or r2_G as their filters define them ([`crate::turbulence::TimeDomainKind::yaw_gust`]),
+//! the box and the field both.
+//!
+//! Build it from the `[atmosphere]` section of a scenario file
+//! ([`Atmosphere::from_scenario_toml`]), from [`config::AtmosphereConfig`] through a
+//! seed-independent [`PreparedAtmosphere`] (tables and box plans made once, shared through
+//! `Arc` by every seed's instance), or by hand ([`Atmosphere::new`] and
+//! [`Atmosphere::with_source`]). Stepping and evaluating allocate nothing.
+
+pub mod config;
+mod prepare;
+
+pub use prepare::{AtmosphereContext, PreparedAtmosphere, RunwayFrame, downburst_field};
+
+use crate::coupling::{AircraftKinematics, Disturbance, FourPointModel, GustRates};
+use crate::error::{Error, Result};
+use crate::field::{Mat3, Vec3, WindField};
+use crate::turbulence::{GustSample, Intensity, TurbulenceModel, YawGust};
+use std::sync::Arc;
+
+/// Gusts from the per-frame sources, held over one frame: body-axis wind and the Eq. 7
+/// rotation rates.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FrameGusts {
+    /// Gust velocity in F_B, m/s.
+    pub wind_body_m_s: Vec3,
+    /// Gust rotation rates (p_G, q_G, r1_G, r2_G), rad/s.
+    pub rates: GustRates,
+}
+
+impl FrameGusts {
+    /// The sum of two sets of gusts.
+    pub fn plus(&self, other: &FrameGusts) -> FrameGusts {
+        FrameGusts {
+            wind_body_m_s: self.wind_body_m_s + other.wind_body_m_s,
+            rates: add_rates(&self.rates, &other.rates),
+        }
+    }
+}
+
+fn add_rates(a: &GustRates, b: &GustRates) -> GustRates {
+    GustRates {
+        p_g_rad_s: a.p_g_rad_s + b.p_g_rad_s,
+        q_g_rad_s: a.q_g_rad_s + b.q_g_rad_s,
+        r1_g_rad_s: a.r1_g_rad_s + b.r1_g_rad_s,
+        r2_g_rad_s: a.r2_g_rad_s + b.r2_g_rad_s,
+    }
+}
+
+/// What a frame source is told of the aircraft at a frame start.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameInput<'a> {
+    /// Position, velocity over the ground, attitude and body rates.
+    pub kinematics: &'a AircraftKinematics,
+    /// Airspeed through the air at the c.g. (field and last frame's gusts), m/s.
+    pub airspeed_m_s: f64,
+    /// Height above ground of the c.g., m (`−z`, not clamped).
+    pub height_m: f64,
+    /// Time at the frame start, s.
+    pub t_s: f64,
+    /// Step since the last frame, s (`0` on the first call: sample, do not advance).
+    pub dt_s: f64,
+}
+
+/// A source of per-frame gusts, stepped once a frame by [`Atmosphere::step`].
+pub trait FrameGustSource: Send {
+    /// Advance by `input.dt_s` and return the gusts to hold over the frame. With
+    /// `dt_s = 0` a source returns its current gusts without advancing.
+    fn step(&mut self, input: &FrameInput<'_>) -> FrameGusts;
+
+    /// The first error the source has met (a filter retune that failed), if any.
+    fn error(&self) -> Option<&Error> {
+        None
+    }
+
+    /// Gust elements the source could not represent so far (a discrete-gust model's full
+    /// ramp buffer; expected 0).
+    fn dropped_gusts(&self) -> u64 {
+        0
+    }
+}
+
+/// A time-domain model (M1, M2, MIL Dryden / von Kármán) as a frame source: u, v, w are
+/// body-axis gusts, p and q are p_G and q_G, and the model's one yaw gust goes to r1_G or
+/// r2_G as its filters define it (the other is zero: the model does not make it).
+pub struct TimeDomainGusts {
+    model: Box<dyn TurbulenceModel>,
+    yaw: YawGust,
+    last: FrameGusts,
+}
+
+impl TimeDomainGusts {
+    /// Wrap `model`, whose yaw gust is `yaw`.
+    pub fn new(model: Box<dyn TurbulenceModel>, yaw: YawGust) -> Self {
+        Self { model, yaw, last: FrameGusts::default() }
+    }
+
+    /// Map one sample of a model whose yaw gust is `yaw` to frame gusts.
+    pub fn frame_gusts(g: &GustSample, yaw: YawGust) -> FrameGusts {
+        let (r1, r2) = match yaw {
+            YawGust::R1 => (g.r_rad_s, 0.0),
+            YawGust::R2 => (0.0, g.r_rad_s),
+        };
+        FrameGusts {
+            wind_body_m_s: Vec3::new(g.u_m_s, g.v_m_s, g.w_m_s),
+            rates: GustRates { p_g_rad_s: g.p_rad_s, q_g_rad_s: g.q_rad_s, r1_g_rad_s: r1, r2_g_rad_s: r2 },
+        }
+    }
+}
+
+impl FrameGustSource for TimeDomainGusts {
+    fn step(&mut self, input: &FrameInput<'_>) -> FrameGusts {
+        if input.dt_s > 0.0 {
+            let g = self.model.step(input.airspeed_m_s, input.height_m.max(0.0), input.dt_s);
+            self.last = Self::frame_gusts(&g, self.yaw);
+        }
+        self.last
+    }
+
+    fn error(&self) -> Option<&Error> {
+        self.model.error()
+    }
+
+    fn dropped_gusts(&self) -> u64 {
+        self.model.dropped_gusts()
+    }
+}
+
+impl<F: WindField> FrameGustSource for crate::field3d::BoxGusts<F> {
+    fn step(&mut self, input: &FrameInput<'_>) -> FrameGusts {
+        let s = crate::field3d::BoxGusts::step(self, input.kinematics, input.t_s, input.dt_s);
+        FrameGusts {
+            wind_body_m_s: Vec3::from(s.wind_body_m_s),
+            rates: GustRates {
+                p_g_rad_s: s.p_g_rad_s,
+                q_g_rad_s: s.q_g_rad_s,
+                r1_g_rad_s: s.r1_g_rad_s,
+                r2_g_rad_s: s.r2_g_rad_s,
+            },
+        }
+    }
+}
+
+impl FrameGustSource for crate::gust::DiscreteGusts {
+    fn step(&mut self, input: &FrameInput<'_>) -> FrameGusts {
+        let g = crate::gust::DiscreteGusts::step(self, input.kinematics, input.airspeed_m_s, input.dt_s);
+        FrameGusts { wind_body_m_s: g.wind_body_m_s, rates: g.rates }
+    }
+}
+
+/// The atmosphere of one run (one seed): the continuous field, the per-frame sources and
+/// the gusts they hold. See the module docs for the data path.
+pub struct Atmosphere {
+    field: Arc<dyn WindField>,
+    four_point: FourPointModel,
+    sources: Vec<Box<dyn FrameGustSource>>,
+    held: FrameGusts,
+    turbulence_profile: Option<Intensity>,
+}
+
+impl Atmosphere {
+    /// An atmosphere of the continuous `field` alone, evaluated through `four_point`.
+    pub fn new(field: Arc<dyn WindField>, four_point: FourPointModel) -> Self {
+        Self { field, four_point, sources: Vec::new(), held: FrameGusts::default(), turbulence_profile: None }
+    }
+
+    /// Add a per-frame gust source.
+    pub fn with_source(mut self, source: Box<dyn FrameGustSource>) -> Self {
+        self.sources.push(source);
+        self
+    }
+
+    /// Record the intensity profile the turbulence was built for (σ_u, σ_v, σ_w against
+    /// height), for statistics of the turbulence flown against the intended one.
+    pub fn with_turbulence_profile(mut self, profile: Intensity) -> Self {
+        self.turbulence_profile = Some(profile);
+        self
+    }
+
+    /// Build the `[atmosphere]` section of the scenario file `text` (other sections are
+    /// ignored, but for the placement and aircraft keys [`AtmosphereContext::from_scenario_toml`]
+    /// reads), for `seed`. `origin` names the text in errors; grid paths resolve against
+    /// `base_dir`.
+    pub fn from_scenario_toml(text: &str, origin: &str, base_dir: &std::path::Path, seed: u64) -> Result<Self> {
+        let config = config::AtmosphereConfig::from_scenario_toml(text, origin)?;
+        let context = AtmosphereContext::from_scenario_toml(text, origin)?;
+        PreparedAtmosphere::new(&config, context, base_dir)?.instance(seed)
+    }
+
+    /// The continuous field.
+    pub fn field(&self) -> &dyn WindField {
+        self.field.as_ref()
+    }
+
+    /// The four-point model the field is evaluated through.
+    pub fn four_point(&self) -> &FourPointModel {
+        &self.four_point
+    }
+
+    /// Evaluate the field through `four_point` from now on (the aircraft's own points).
+    pub fn set_four_point(&mut self, four_point: FourPointModel) {
+        self.four_point = four_point;
+    }
+
+    /// True when the atmosphere has per-frame gust sources.
+    pub fn has_frame_sources(&self) -> bool {
+        !self.sources.is_empty()
+    }
+
+    /// The gusts held over the current frame.
+    pub fn frame_gusts(&self) -> FrameGusts {
+        self.held
+    }
+
+    /// The intensity profile the turbulence was built for, if any.
+    pub fn turbulence_profile(&self) -> Option<&Intensity> {
+        self.turbulence_profile.as_ref()
+    }
+
+    /// Gust elements the sources could not represent so far (expected 0).
+    pub fn dropped_gusts(&self) -> u64 {
+        self.sources.iter().map(|s| s.dropped_gusts()).sum()
+    }
+
+    /// Total wind in F_E at `p_ned_m` for an aircraft of attitude `dcm_ned_to_body`: the
+    /// field's plus the held frame gusts, m/s.
+    pub fn wind_ned_m_s(&self, p_ned_m: Vec3, dcm_ned_to_body: &Mat3, t_s: f64) -> Vec3 {
+        self.field.sample(p_ned_m, t_s).wind_ned_m_s + dcm_ned_to_body.transpose() * self.held.wind_body_m_s
+    }
+
+    /// The disturbance at an integrator stage: the field through the four-point model plus
+    /// the held frame gusts; does not advance the sources.
+    pub fn at(&self, kin: &AircraftKinematics, t_s: f64) -> Disturbance {
+        let (d, cg) = self.four_point.evaluate_with_sample(self.field.as_ref(), kin, t_s);
+        with_gusts(d, &cg, &self.held, kin)
+    }
+
+    /// Advance every frame source by `dt_s` (s, finite and ≥ 0; `0` on a run's first call)
+    /// at the aircraft state `kin` at time `t_s`, and return the disturbance to hold over
+    /// the frame. Errors: a non-finite state or step, or a source's failure (a filter
+    /// retune that failed); the atmosphere stays usable but the error is sticky for that
+    /// source.
+    pub fn step(&mut self, kin: &AircraftKinematics, t_s: f64, dt_s: f64) -> Result<Disturbance> {
+        if !(dt_s.is_finite() && dt_s >= 0.0) {
+            return Err(Error::Invalid(format!("atmosphere step dt_s = {dt_s}: must be finite and >= 0 s")));
+        }
+        if !kinematics_finite(kin) || !t_s.is_finite() {
+            return Err(Error::Invalid("atmosphere step: the kinematics or time are not finite".into()));
+        }
+        let (d, cg) = self.four_point.evaluate_with_sample(self.field.as_ref(), kin, t_s);
+        if !self.sources.is_empty() {
+            let v_air = kin.dcm_ned_to_body * kin.velocity_ned_m_s - d.wind_body_m_s - self.held.wind_body_m_s;
+            let input =
+                FrameInput { kinematics: kin, airspeed_m_s: v_air.norm(), height_m: -kin.position_ned_m.z, t_s, dt_s };
+            let mut sum = FrameGusts::default();
+            for s in &mut self.sources {
+                sum = sum.plus(&s.step(&input));
+                if let Some(e) = s.error() {
+                    return Err(Error::Invalid(format!("atmosphere turbulence at t = {t_s:.3} s: {e}")));
+                }
+            }
+            self.held = sum;
+        }
+        Ok(with_gusts(d, &cg, &self.held, kin))
+    }
+}
+
+fn kinematics_finite(k: &AircraftKinematics) -> bool {
+    k.position_ned_m.iter().all(|v| v.is_finite())
+        && k.velocity_ned_m_s.iter().all(|v| v.is_finite())
+        && k.dcm_ned_to_body.iter().all(|v| v.is_finite())
+        && k.body_rates_rad_s.iter().all(|v| v.is_finite())
+}
+
+/// The field's disturbance plus the held gusts, with the F-factor at the total airspeed.
+fn with_gusts(
+    mut d: Disturbance,
+    cg: &crate::field::WindSample,
+    g: &FrameGusts,
+    kin: &AircraftKinematics,
+) -> Disturbance {
+    d.wind_body_m_s += g.wind_body_m_s;
+    d.wind_ned_m_s += kin.dcm_ned_to_body.transpose() * g.wind_body_m_s;
+    d.gust_rates = add_rates(&d.gust_rates, &g.rates);
+    d.gust_rates_from_gradient = add_rates(&d.gust_rates_from_gradient, &g.rates);
+    let airspeed = (kin.velocity_ned_m_s - d.wind_ned_m_s).norm();
+    d.f_factor = crate::downburst::hazard::f_factor(cg, &kin.velocity_ned_m_s, airspeed);
+    d
+}
