@@ -315,3 +315,97 @@ fn with_gusts(
     d.f_factor = crate::downburst::hazard::f_factor(cg, &kin.velocity_ned_m_s, airspeed);
     d
 }
+
+/// A trajectory point as recorded (or as a C or Python caller gives it): time, F_E
+/// position and ground velocity, and the Euler angles. The body rates are not given: the
+/// atmosphere takes them as zero, so its `wind_rate_body_m_s2` is `C_BE dW_E/dt` (equal to
+/// Eq. 5's `Ẇ_B` only for a non-rotating aircraft; add `−ω_B × W_B` for Eq. 5).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TrajectoryPoint {
+    /// Time, s.
+    pub t_s: f64,
+    /// c.g. position in F_E (north, east, down), m.
+    pub position_ned_m: [f64; 3],
+    /// Velocity over the ground in F_E, m/s.
+    pub velocity_ned_m_s: [f64; 3],
+    /// Roll φ, pitch θ, yaw ψ (3-2-1 sequence), rad.
+    pub euler_rad: [f64; 3],
+}
+
+impl TrajectoryPoint {
+    /// The kinematics of the point (body rates zero).
+    pub fn kinematics(&self) -> AircraftKinematics {
+        let [phi, theta, psi] = self.euler_rad;
+        AircraftKinematics {
+            position_ned_m: Vec3::from(self.position_ned_m),
+            velocity_ned_m_s: Vec3::from(self.velocity_ned_m_s),
+            dcm_ned_to_body: crate::frames::dcm_ned_to_body(psi, theta, phi),
+            body_rates_rad_s: Vec3::zeros(),
+        }
+    }
+}
+
+/// The disturbance as flat arrays: what `squall atmosphere` writes per row and what the C
+/// ABI, the Python package and the FMU return.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DisturbanceRecord {
+    /// Total wind at the c.g. in F_E (north, east, down), m/s.
+    pub wind_ned_m_s: [f64; 3],
+    /// Total wind at the c.g. in F_B (u, v, w), m/s.
+    pub wind_body_m_s: [f64; 3],
+    /// p_G, q_G, r1_G, r2_G (Eq. 7), rad/s.
+    pub gust_rates_rad_s: [f64; 4],
+    /// `C_BE dW_E/dt` of the continuous field along the path, body axes, m/s².
+    pub wind_rate_body_m_s2: [f64; 3],
+    /// F-factor (dimensionless).
+    pub f_factor: f64,
+}
+
+impl From<&Disturbance> for DisturbanceRecord {
+    fn from(d: &Disturbance) -> Self {
+        let g = &d.gust_rates;
+        Self {
+            wind_ned_m_s: d.wind_ned_m_s.into(),
+            wind_body_m_s: d.wind_body_m_s.into(),
+            gust_rates_rad_s: [g.p_g_rad_s, g.q_g_rad_s, g.r1_g_rad_s, g.r2_g_rad_s],
+            wind_rate_body_m_s2: d.wind_rate_in_body_m_s2.into(),
+            f_factor: d.f_factor,
+        }
+    }
+}
+
+impl DisturbanceRecord {
+    /// The column names of `squall atmosphere`'s output, in the order of
+    /// [`DisturbanceRecord::values`].
+    pub const COLUMNS: [&'static str; 14] = [
+        "wind_north_m_s",
+        "wind_east_m_s",
+        "wind_down_m_s",
+        "wind_u_m_s",
+        "wind_v_m_s",
+        "wind_w_m_s",
+        "p_g_rad_s",
+        "q_g_rad_s",
+        "r1_g_rad_s",
+        "r2_g_rad_s",
+        "wind_rate_u_m_s2",
+        "wind_rate_v_m_s2",
+        "wind_rate_w_m_s2",
+        "f_factor",
+    ];
+
+    /// The values in the order of [`DisturbanceRecord::COLUMNS`].
+    pub fn values(&self) -> [f64; 14] {
+        let (w, b, g, r) = (self.wind_ned_m_s, self.wind_body_m_s, self.gust_rates_rad_s, self.wind_rate_body_m_s2);
+        [w[0], w[1], w[2], b[0], b[1], b[2], g[0], g[1], g[2], g[3], r[0], r[1], r[2], self.f_factor]
+    }
+}
+
+impl Atmosphere {
+    /// [`Atmosphere::step`] at a trajectory point, the step being the time since the last
+    /// call (`dt_s = 0` on the first).
+    pub fn step_point(&mut self, point: &TrajectoryPoint, dt_s: f64) -> Result<DisturbanceRecord> {
+        let kin = point.kinematics();
+        self.step(&kin, point.t_s, dt_s).map(|d| DisturbanceRecord::from(&d))
+    }
+}
