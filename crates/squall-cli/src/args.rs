@@ -42,6 +42,26 @@ pub enum Command {
     /// Write the verification report (every model against its theory): DIR/verification.md
     /// and plots.
     Verify(VerifyArgs),
+    /// Sample a scenario's [atmosphere] along a recorded trajectory (CSV in, CSV out): the
+    /// wind, gust rates, wind rates and F-factor an aircraft on that path meets.
+    Atmosphere(AtmosphereArgs),
+}
+
+/// `squall atmosphere`.
+#[derive(Debug, Args)]
+pub struct AtmosphereArgs {
+    /// Scenario file (TOML); its [atmosphere] section is used (and the [ils] runway and
+    /// [aircraft] span/tail-arm keys that place and size it; other sections ignored).
+    pub scenario: std::path::PathBuf,
+    /// Trajectory CSV with the header columns t_s,x_m,y_m,z_m,vn_m_s,ve_m_s,vd_m_s,roll_rad,
+    /// pitch_rad,yaw_rad (F_E north-east-down position in m, ground velocity in m/s, Euler
+    /// angles in rad; any order, extra columns passed through), rows in time order.
+    #[arg(long)]
+    pub trajectory: std::path::PathBuf,
+    /// Output CSV: the trajectory's columns, then wind_north_m_s … f_factor (written to a
+    /// temporary file and renamed on success).
+    #[arg(long)]
+    pub out: std::path::PathBuf,
 }
 
 /// `squall run`.

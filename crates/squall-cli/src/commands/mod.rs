@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+mod atmosphere;
 mod boxcmd;
 mod downburst;
 mod profile;
@@ -23,5 +24,6 @@ pub fn run(cli: &Cli) -> CliResult {
         Command::Demo(a) => sim::demo(a),
         Command::Stats(c) => stats::run(c, cli),
         Command::Verify(a) => verify::run(a),
+        Command::Atmosphere(a) => atmosphere::run(a, cli.seed.unwrap_or(1)),
     }
 }

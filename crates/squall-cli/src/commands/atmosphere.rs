@@ -1,0 +1,124 @@
+//! `squall atmosphere`: a scenario's `[atmosphere]` sampled along a recorded trajectory,
+//! in time order, through [`squall::atmosphere::Atmosphere::step_point`] — the reference
+//! the C ABI, the Python package and the FMU are held to.
+
+use crate::args::AtmosphereArgs;
+use crate::error::{CliError, CliResult, fail};
+use squall::atmosphere::{Atmosphere, DisturbanceRecord, TrajectoryPoint};
+use std::io::Write;
+
+/// The trajectory columns, in the order [`TrajectoryPoint`] takes them.
+pub const TRAJECTORY_COLUMNS: [&str; 10] =
+    ["t_s", "x_m", "y_m", "z_m", "vn_m_s", "ve_m_s", "vd_m_s", "roll_rad", "pitch_rad", "yaw_rad"];
+
+pub fn run(a: &AtmosphereArgs, seed: u64) -> CliResult {
+    let text = std::fs::read_to_string(&a.scenario)
+        .map_err(|e| CliError(format!("cannot read scenario {}: {e}", a.scenario.display())))?;
+    let base = a.scenario.parent().unwrap_or(std::path::Path::new("."));
+    let out_dir = match a.out.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    if !out_dir.is_dir() {
+        return fail(format!("--out {}: the directory {} does not exist", a.out.display(), out_dir.display()));
+    }
+    let mut atm = Atmosphere::from_scenario_toml(&text, &a.scenario.display().to_string(), base, seed)?;
+    let shown = a.trajectory.display().to_string();
+    let mut r = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_path(&a.trajectory)
+        .map_err(|e| CliError(format!("cannot read {shown}: {e}")))?;
+    let headers: Vec<String> =
+        r.headers().map_err(|e| CliError(format!("{shown}: {e}")))?.iter().map(str::to_string).collect();
+    let mut index = [0usize; 10];
+    for (k, c) in TRAJECTORY_COLUMNS.iter().enumerate() {
+        index[k] = headers.iter().position(|h| h == c).ok_or_else(|| {
+            CliError(format!("{shown}: missing column {c} (the header needs {})", TRAJECTORY_COLUMNS.join(",")))
+        })?;
+    }
+    // write beside the target and rename on success: a failure leaves no half-written file
+    let tmp = out_dir.join(format!(
+        ".{}.{}.tmp",
+        a.out.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
+        std::process::id()
+    ));
+    let result = write_rows(&mut r, &headers, &index, &shown, &tmp, &mut atm);
+    match result {
+        Ok(n) => {
+            std::fs::rename(&tmp, &a.out)
+                .map_err(|e| CliError(format!("cannot write {}: {e}", a.out.display())))
+                .inspect_err(|_| {
+                    let _ = std::fs::remove_file(&tmp);
+                })?;
+            eprintln!("wrote {n} rows to {}", a.out.display());
+            Ok(())
+        }
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            Err(e)
+        }
+    }
+}
+
+fn write_rows(
+    r: &mut csv::Reader<std::fs::File>,
+    headers: &[String],
+    index: &[usize; 10],
+    shown: &str,
+    tmp: &std::path::Path,
+    atm: &mut Atmosphere,
+) -> CliResult<usize> {
+    let file = std::fs::File::create(tmp).map_err(|e| CliError(format!("cannot create {}: {e}", tmp.display())))?;
+    let mut w = std::io::BufWriter::new(file);
+    let werr = |e: std::io::Error| CliError(format!("cannot write {}: {e}", tmp.display()));
+    writeln!(w, "{},{}", headers.join(","), DisturbanceRecord::COLUMNS.join(",")).map_err(werr)?;
+    let mut last_t: Option<f64> = None;
+    let mut n = 0;
+    let mut rec = csv::StringRecord::new();
+    loop {
+        let more = r.read_record(&mut rec).map_err(|e| match e.kind() {
+            csv::ErrorKind::UnequalLengths { pos, expected_len, len } => CliError(format!(
+                "{shown} line {}: has {len} fields, expected {expected_len}",
+                pos.as_ref().map_or(0, |p| p.line())
+            )),
+            _ => CliError(format!("{shown}: {e}")),
+        })?;
+        if !more {
+            break;
+        }
+        let line = rec.position().map_or(0, |p| p.line());
+        let mut v = [0.0f64; 10];
+        for (k, &i) in index.iter().enumerate() {
+            let field = rec.get(i).unwrap_or("");
+            v[k] = field.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| {
+                CliError(format!("{shown} line {line}: {} = {field:?} is not a finite number", TRAJECTORY_COLUMNS[k]))
+            })?;
+        }
+        let dt = match last_t {
+            None => 0.0,
+            Some(t0) if v[0] >= t0 => v[0] - t0,
+            Some(t0) => {
+                return fail(format!("{shown} line {line}: t_s = {} goes back in time (previous row {t0})", v[0]));
+            }
+        };
+        last_t = Some(v[0]);
+        let point = TrajectoryPoint {
+            t_s: v[0],
+            position_ned_m: [v[1], v[2], v[3]],
+            velocity_ned_m_s: [v[4], v[5], v[6]],
+            euler_rad: [v[7], v[8], v[9]],
+        };
+        let d = atm.step_point(&point, dt).map_err(|e| CliError(format!("{shown} line {line}: {e}")))?;
+        let mut row = rec.iter().collect::<Vec<_>>().join(",");
+        for x in d.values() {
+            row.push(',');
+            row.push_str(&x.to_string());
+        }
+        writeln!(w, "{row}").map_err(werr)?;
+        n += 1;
+    }
+    w.flush().map_err(werr)?;
+    w.into_inner().map_err(|e| werr(e.into_error()))?.sync_all().map_err(werr)?;
+    Ok(n)
+}
