@@ -203,3 +203,113 @@ fn box_sampling_does_not_allocate() {
         });
     }
 }
+
+/// `squall::atmosphere::Atmosphere::step` (and `at`, the integrator stages) allocate
+/// nothing for every source: each time-domain model (M1, M2, Dryden, von Kármán), the M3
+/// and M4 boxes carried by the mean wind, discrete gusts, downburst tables and the gridded
+/// playback of a vertical section.
+#[test]
+fn atmosphere_steps_do_not_allocate_for_any_source() {
+    use squall::atmosphere::{Atmosphere, TrajectoryPoint};
+    let dir = std::env::temp_dir().join(format!("squall-alloc-atm-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let ring = squall::downburst::DownburstCell::new(
+        vec![
+            squall::downburst::VortexRing::new(1000.0, 500.0, 25_000.0, squall::downburst::CoreModel::LambOseen, 100.0)
+                .unwrap(),
+        ],
+        [-3500.0, 0.0],
+    )
+    .unwrap();
+    let s: Vec<f64> = (0..=200).map(|i| 50.0 * i as f64).collect();
+    let h: Vec<f64> = (0..=40).map(|j| 20.0 * j as f64).collect();
+    squall::downburst::grid::VerticalSection::from_field(&ring, s, h, [-10_000.0, 0.0], 0.0)
+        .unwrap()
+        .write_csv(&dir.join("section.csv"))
+        .unwrap();
+    let mean = "[atmosphere.mean_wind]\nspeed_m_s = 8.0\nreference_height_m = 10.0\n";
+    let box_keys = "box_points = [64, 16, 16]\nbox_low_wavenumber_correction = \"off\"\n";
+    let cases: Vec<(&str, String)> = vec![
+        ("m1", format!("{mean}[atmosphere.turbulence]\nmodel = \"m1\"\n")),
+        ("m2", format!("{mean}[atmosphere.turbulence]\nmodel = \"m2\"\n")),
+        ("dryden", format!("{mean}[atmosphere.turbulence]\nmodel = \"dryden\"\nintensity = \"mil-moderate\"\n")),
+        ("von karman", format!("{mean}[atmosphere.turbulence]\nmodel = \"von-karman\"\n")),
+        ("m3 box", format!("{mean}[atmosphere.turbulence]\nmodel = \"m3\"\n{box_keys}")),
+        (
+            "m4 box",
+            format!("{mean}[atmosphere.turbulence]\nmodel = \"m4\"\n{box_keys}box_interpolation = \"tricubic\"\n"),
+        ),
+        (
+            "discrete gusts",
+            "[[atmosphere.gust]]\nshape = \"one-minus-cosine\"\ncomponent = \"w\"\namplitude_m_s = 5.0\n\
+             gradient_distance_m = 100.0\nstart_time_s = 5.0\n[[atmosphere.gust]]\nshape = \"ramp\"\n\
+             component = \"east\"\namplitude_m_s = -3.0\ngradient_distance_m = 300.0\nstart_time_s = 20.0\n"
+                .to_string(),
+        ),
+        (
+            "triple-ring table",
+            format!(
+                "{mean}[[atmosphere.downburst]]\nmodel = \"triple-ring\"\nradius_m = 1000.0\nheight_m = 500.0\n\
+                 circulation_m2_s = 25000.0\ncentre_along_m = -3500.0\n"
+            ),
+        ),
+        (
+            "grid playback",
+            "[atmosphere.grid]\nkind = \"vertical-section\"\npath = \"section.csv\"\norigin_along_m = -10000.0\n"
+                .to_string(),
+        ),
+    ];
+    for (name, section) in cases {
+        let text = format!("name = \"x\"\n{section}");
+        let mut atm = Atmosphere::from_scenario_toml(&text, name, &dir, 1).unwrap();
+        let first = TrajectoryPoint {
+            t_s: 0.0,
+            position_ned_m: [-9000.0, 0.0, -470.0],
+            velocity_ned_m_s: [77.0, 0.0, 4.0],
+            euler_rad: [0.0, 0.02, 0.0],
+        };
+        atm.step_point(&first, 0.0).unwrap();
+        assert_no_alloc(name, || {
+            let mut acc = 0.0;
+            for k in 1..20_000 {
+                let t = k as f64 * 0.01;
+                let p =
+                    TrajectoryPoint { t_s: t, position_ned_m: [-9000.0 + 77.0 * t, 0.0, -470.0 + 4.0 * t], ..first };
+                let d = atm.step_point(&p, 0.01).unwrap();
+                let kin = p.kinematics();
+                acc += d.wind_body_m_s[2] + atm.at(&kin, t + 0.005).gust_rates.p_g_rad_s;
+            }
+            std::hint::black_box(acc);
+        });
+    }
+}
+
+fn full_task_allocations(model: squall_sim::scenario::TurbulenceKind, seconds: f64) -> u64 {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let name = match model {
+        squall_sim::scenario::TurbulenceKind::M2 => "turbulence-m2.toml",
+        _ => "turbulence-m4.toml",
+    };
+    let mut sc = squall_sim::scenario::load(&dir.join(name)).unwrap();
+    if let Some(t) = sc.atmosphere.turbulence.as_mut() {
+        t.box_points = [256, 16, 16];
+        t.box_low_wavenumber_correction = squall::field3d::LowWavenumberCorrection::Off;
+    }
+    sc.sim.max_time_s = seconds;
+    let sim = sc.build(1, &dir).unwrap();
+    allocation_counter::measure(|| {
+        std::hint::black_box(sim.run().unwrap());
+    })
+    .count_total
+}
+
+/// The full turbulence task with M2 and with the M4 box: the run's allocations do not grow
+/// with its length (10 s against 30 s, both in zone 1: the summary allocates per zone
+/// visited, so runs that reach different zones differ by that, not by their frames).
+#[test]
+fn full_task_frames_with_m2_and_the_box_do_not_allocate() {
+    for model in [squall_sim::scenario::TurbulenceKind::M2, squall_sim::scenario::TurbulenceKind::M4] {
+        let (short, long) = (full_task_allocations(model, 10.0), full_task_allocations(model, 30.0));
+        assert_eq!(short, long, "{model:?}: a 30 s run allocated {long} times, a 10 s run {short}");
+    }
+}
