@@ -94,6 +94,7 @@ fn run_allocations(with_m1: bool, seconds: f64) -> u64 {
         box_spectrum: Default::default(),
         box_low_wavenumber_correction: squall::field3d::LowWavenumberCorrection::Off,
         box_interpolation: Default::default(),
+        downburst_mixing_length_m: 30.0,
     });
     sc.sim.max_time_s = seconds;
     let sim = sc.build(1, &dir).unwrap();

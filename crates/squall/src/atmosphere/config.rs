@@ -81,6 +81,10 @@ pub enum IntensityKind {
     MilSevere,
     /// Fixed `sigma_m_s` and `length_scale_m`.
     Fixed,
+    /// ESDU 85020 outside downbursts, plus the turbulence that each downburst's shear
+    /// produces ([`super::ShearProducedGusts`]): `σ² = σ_ESDU²(h) + (c_σ ℓ S)²`, with S
+    /// the strain rate of the cells' flow at the aircraft and ℓ a Blackadar mixing length.
+    Downburst,
 }
 
 /// `[atmosphere.turbulence]`.
@@ -133,6 +137,14 @@ pub struct TurbulenceConfig {
     /// M3/M4 sampling: "trilinear" (default) or "tricubic" (C¹: continuous gust rates).
     #[serde(default)]
     pub box_interpolation: crate::field3d::BoxInterpolation,
+    /// `intensity = "downburst"`: Blackadar's asymptotic mixing length λ in
+    /// `1/ℓ = 1/(κh) + 1/λ`, m (default 30 m).
+    #[serde(default = "thirty")]
+    pub downburst_mixing_length_m: f64,
+}
+
+fn thirty() -> f64 {
+    30.0
 }
 
 fn one() -> f64 {
@@ -286,7 +298,9 @@ impl TurbulenceConfig {
     pub fn intensity(&self, surface_wind_m_s: f64) -> crate::error::Result<Intensity> {
         let form = self.spectrum_form();
         Ok(match self.intensity {
-            IntensityKind::Esdu => Intensity::Esdu(Esdu85020::new(0.03, surface_wind_m_s, 10.0, 43.7f64.to_radians())?),
+            IntensityKind::Esdu | IntensityKind::Downburst => {
+                Intensity::Esdu(Esdu85020::new(0.03, surface_wind_m_s, 10.0, 43.7f64.to_radians())?)
+            }
             IntensityKind::MilLight => Intensity::Mil(MilF8785c::new(Severity::Light, form)),
             IntensityKind::MilModerate => Intensity::Mil(MilF8785c::new(Severity::Moderate, form)),
             IntensityKind::MilSevere => Intensity::Mil(MilF8785c::new(Severity::Severe, form)),

@@ -37,8 +37,10 @@
 
 pub mod config;
 mod prepare;
+mod shear;
 
 pub use prepare::{AtmosphereContext, PreparedAtmosphere, RunwayFrame, downburst_field};
+pub use shear::{KARMAN_CONSTANT, SHEAR_SIGMA_COEFFICIENT, ShearProducedGusts};
 
 use crate::coupling::{AircraftKinematics, Disturbance, FourPointModel, GustRates};
 use crate::error::{Error, Result};

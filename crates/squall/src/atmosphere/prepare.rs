@@ -2,7 +2,9 @@
 //! (mean wind, downburst cells and their tables, grids, the box plan) and the per-seed
 //! instance (the time-domain model's noise, the box's realisation).
 
-use super::config::{AtmosphereConfig, DownburstConfig, GridKind, RingModel, TurbulenceConfig, TurbulenceKind};
+use super::config::{
+    AtmosphereConfig, DownburstConfig, GridKind, IntensityKind, RingModel, TurbulenceConfig, TurbulenceKind,
+};
 use super::{Atmosphere, TimeDomainGusts};
 use crate::coupling::{FourPointGeometry, FourPointModel, GustRateMethod};
 use crate::downburst::{CellTable, DownburstCell, VortexRing, triple_ring};
@@ -146,6 +148,8 @@ pub struct PreparedAtmosphere {
     mean_wind: Option<MeanWindProfile>,
     intensity: Option<Intensity>,
     box_plan: Option<Arc<BoxPlan>>,
+    /// The downburst cells, for `intensity = "downburst"`.
+    cells: Option<Arc<dyn WindField>>,
 }
 
 impl PreparedAtmosphere {
@@ -174,11 +178,16 @@ impl PreparedAtmosphere {
             mean_wind = Some(profile);
             surface_wind = m.speed_m_s.max(0.5);
         }
+        let mut cells = FieldSum::new();
         for (i, d) in config.downburst.iter().enumerate() {
-            field.push(
+            cells.push(
                 downburst_field(d, &context.runway)
                     .map_err(|e| Error::Invalid(format!("atmosphere.downburst[{i}]: {e}")))?,
             );
+        }
+        let cells: Option<Arc<dyn WindField>> = if cells.is_empty() { None } else { Some(Arc::new(cells)) };
+        if let Some(c) = &cells {
+            field.push(Box::new(c.clone()));
         }
         if let Some(g) = &config.grid {
             let path = if g.path.is_absolute() { g.path.clone() } else { base_dir.join(&g.path) };
@@ -204,6 +213,12 @@ impl PreparedAtmosphere {
         let field: Arc<dyn WindField> = if field.is_empty() { Arc::new(crate::field::Calm) } else { Arc::new(field) };
         let (mut intensity, mut box_plan) = (None, None);
         if let Some(t) = &config.turbulence {
+            if t.intensity == IntensityKind::Downburst && cells.is_none() {
+                return Err(Error::Invalid(
+                    "atmosphere.turbulence.intensity = \"downburst\" needs at least one [[atmosphere.downburst]]"
+                        .into(),
+                ));
+            }
             intensity = Some(t.intensity(surface_wind)?);
             if matches!(t.model, TurbulenceKind::M3 | TurbulenceKind::M4) {
                 let spec = BoxSpec {
@@ -236,6 +251,7 @@ impl PreparedAtmosphere {
             mean_wind,
             intensity,
             box_plan,
+            cells,
         })
     }
 
@@ -252,11 +268,11 @@ impl PreparedAtmosphere {
         if let (Some(t), Some(intensity)) = (&self.turbulence, self.intensity) {
             let h = (-ctx.start_position_ned_m.z).max(1.0);
             let dt = ctx.frame_dt_s;
-            match (t.time_domain_kind(), &self.box_plan) {
+            let source: Box<dyn super::FrameGustSource> = match (t.time_domain_kind(), &self.box_plan) {
                 (Some(kind), _) => {
                     let settings = t.settings(&ctx.geometry)?;
                     let model = kind.build(intensity, settings, ctx.start_airspeed_m_s, h, dt, seed)?;
-                    atm = atm.with_source(Box::new(TimeDomainGusts::new(model, kind.yaw_gust(t.sdg_rotary))));
+                    Box::new(TimeDomainGusts::new(model, kind.yaw_gust(t.sdg_rotary)))
                 }
                 (None, Some(plan)) => {
                     let realised = Arc::new(plan.realise(crate::rng::child_seed(seed, "box/field")));
@@ -267,14 +283,29 @@ impl PreparedAtmosphere {
                     };
                     // the box is frozen in the air: carried by the mean wind (Taylor's hypothesis)
                     let gusts = BoxGusts::new(field, ctx.geometry, t.kurtosis, t.patch_time_constant_s, dt, seed)?;
-                    atm = atm.with_source(Box::new(match self.mean_wind {
+                    Box::new(match self.mean_wind {
                         Some(w) => gusts.carried_by(Box::new(w)),
                         None => gusts,
-                    }));
+                    })
                 }
                 (None, None) => return Err(Error::Invalid("atmosphere.turbulence: a box model without a plan".into())),
-            }
-            atm = atm.with_turbulence_profile(intensity);
+            };
+            let source = match (t.intensity, &self.cells) {
+                (IntensityKind::Downburst, Some(cells)) => Box::new(super::ShearProducedGusts::new(
+                    source,
+                    cells.clone(),
+                    intensity,
+                    t.downburst_mixing_length_m,
+                )?),
+                (IntensityKind::Downburst, None) => {
+                    return Err(Error::Invalid(
+                        "atmosphere.turbulence.intensity = \"downburst\" needs at least one [[atmosphere.downburst]]"
+                            .into(),
+                    ));
+                }
+                _ => source,
+            };
+            atm = atm.with_source(source).with_turbulence_profile(intensity);
         }
         if !self.gusts.is_empty() {
             let g =

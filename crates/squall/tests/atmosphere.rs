@@ -1,0 +1,205 @@
+//! `squall::atmosphere`: one object from the `[atmosphere]` section to the `Disturbance`.
+//! Determinism and seed independence of the preparation, the frame-source conventions
+//! (dt = 0 samples without advancing, r1_G/r2_G as each model defines them), errors for bad
+//! input, and turbulence inside a downburst stronger than outside it.
+
+use squall::atmosphere::{
+    Atmosphere, AtmosphereContext, PreparedAtmosphere, TrajectoryPoint, config::AtmosphereConfig,
+};
+use std::path::Path;
+
+fn atmosphere(section: &str, seed: u64) -> Atmosphere {
+    Atmosphere::from_scenario_toml(&format!("name = \"t\"\n{section}"), "test.toml", Path::new("."), seed).unwrap()
+}
+
+fn point(t: f64) -> TrajectoryPoint {
+    TrajectoryPoint {
+        t_s: t,
+        position_ned_m: [-9000.0 + 77.0 * t, 10.0, -470.0 + 4.0 * t],
+        velocity_ned_m_s: [77.0, 0.0, 4.0],
+        euler_rad: [0.01, 0.03, 0.0],
+    }
+}
+
+/// The rows of `n` frames at 100 Hz.
+fn fly(atm: &mut Atmosphere, n: usize) -> Vec<[f64; 14]> {
+    (0..n).map(|k| atm.step_point(&point(k as f64 * 0.01), if k == 0 { 0.0 } else { 0.01 }).unwrap().values()).collect()
+}
+
+const M1: &str =
+    "[atmosphere.mean_wind]\nspeed_m_s = 8.0\nreference_height_m = 10.0\n[atmosphere.turbulence]\nmodel = \"m1\"\n";
+
+#[test]
+fn the_same_seed_gives_the_same_bits_and_the_preparation_is_shared() {
+    let a = fly(&mut atmosphere(M1, 7), 2000);
+    let b = fly(&mut atmosphere(M1, 7), 2000);
+    assert_eq!(a, b);
+    let c = fly(&mut atmosphere(M1, 8), 2000);
+    assert_ne!(a, c);
+    // one preparation, several seeds: the same as building each from the text
+    let text = format!("name = \"t\"\n{M1}");
+    let config = AtmosphereConfig::from_scenario_toml(&text, "t").unwrap();
+    let prepared = PreparedAtmosphere::new(&config, AtmosphereContext::default(), Path::new(".")).unwrap();
+    assert_eq!(fly(&mut prepared.instance(7).unwrap(), 2000), a);
+    assert_eq!(fly(&mut prepared.instance(8).unwrap(), 2000), c);
+}
+
+#[test]
+fn a_zero_step_samples_without_advancing() {
+    let mut atm = atmosphere(M1, 1);
+    fly(&mut atm, 100);
+    let p = point(1.0);
+    let x = atm.step_point(&p, 0.0).unwrap();
+    let y = atm.step_point(&p, 0.0).unwrap();
+    assert_eq!(x, y);
+    let z = atm.step_point(&p, 0.01).unwrap();
+    assert_ne!(x, z);
+}
+
+/// M1's yaw gust is r1_G (filtered from the u source), the MIL Dryden model's is MIL's
+/// r_g = ∂v/∂x = r2_G: the other stays zero. The box gives both.
+#[test]
+fn time_domain_yaw_gusts_go_to_r1_or_r2_as_the_model_defines_them() {
+    let rms = |rows: &[[f64; 14]], c: usize| (rows.iter().map(|r| r[c] * r[c]).sum::<f64>() / rows.len() as f64).sqrt();
+    // without a mean wind, whose gradient in body axes would add a trace of r2 from the field
+    let m1 = fly(&mut atmosphere("[atmosphere.turbulence]\nmodel = \"m1\"\n", 1), 5000);
+    assert!(rms(&m1, 8) > 1e-4 && rms(&m1, 9) == 0.0, "M1 r1 {} r2 {}", rms(&m1, 8), rms(&m1, 9));
+    let dryden =
+        fly(&mut atmosphere("[atmosphere.turbulence]\nmodel = \"dryden\"\nintensity = \"mil-moderate\"\n", 1), 5000);
+    assert!(rms(&dryden, 8) == 0.0 && rms(&dryden, 9) > 1e-4);
+    let m4 = fly(
+        &mut atmosphere(
+            "[atmosphere.turbulence]\nmodel = \"m4\"\nbox_points = [256, 32, 32]\nbox_low_wavenumber_correction = \"off\"\n",
+            1,
+        ),
+        3000,
+    );
+    assert!(rms(&m4, 8) > 1e-4 && rms(&m4, 9) > 1e-4);
+}
+
+#[test]
+fn bad_input_is_an_error_naming_it() {
+    let mut atm = atmosphere(M1, 1);
+    let mut p = point(0.0);
+    p.velocity_ned_m_s[0] = f64::NAN;
+    assert!(atm.step_point(&p, 0.0).unwrap_err().to_string().contains("not finite"));
+    assert!(atm.step_point(&point(0.0), -0.01).unwrap_err().to_string().contains("dt_s"));
+    let e = Atmosphere::from_scenario_toml(
+        "[atmosphere.turbulence]\nmodel = \"m1\"\nkurtosis_x = 5\n",
+        "s.toml",
+        Path::new("."),
+        1,
+    )
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(e.contains("s.toml") && e.contains("kurtosis_x") && e.contains("line 3"), "{e}");
+    let e = Atmosphere::from_scenario_toml(
+        "[atmosphere.turbulence]\nmodel = \"m1\"\nintensity = \"downburst\"\n",
+        "s.toml",
+        Path::new("."),
+        1,
+    )
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(e.contains("needs at least one [[atmosphere.downburst]]"), "{e}");
+}
+
+/// With `intensity = "downburst"` an aircraft crossing the SR1 cell at 300 m, 2 km either
+/// side of its axis, meets turbulence measurably stronger than on the same flight (same
+/// seed, same airspeed through the air) 20 km away, where the cell's shear is negligible.
+#[test]
+fn turbulence_inside_a_downburst_is_stronger_than_outside() {
+    let cell = "[[atmosphere.downburst]]\nmodel = \"single-ring\"\ncirculation_m2_s = 26586.3\nradius_m = 1181.76\n\
+                height_m = 843.45\ncore = \"lamb-oseen\"\nlookup_table = false\n";
+    let turbulence = "[atmosphere.turbulence]\nmodel = \"m1\"\nintensity = \"downburst\"\nkurtosis = 3.0\n";
+    let n = 5200; // 52 s at 77 m/s: x from −2000 m to +2000 m
+    let run = |north: f64| {
+        let mean_only = atmosphere(&format!("{cell}centre_north_m = {north}\ncentre_east_m = 0.0\n"), 3);
+        let mut atm = atmosphere(&format!("{turbulence}{cell}centre_north_m = {north}\ncentre_east_m = 0.0\n"), 3);
+        let mut s = 0.0;
+        for k in 0..n {
+            let t = k as f64 * 0.01;
+            let p = [-2000.0 + 77.0 * t, 0.0, -300.0];
+            // fly at 77 m/s through the air whatever the cell's wind, so the filters see the same airspeed
+            let w = mean_only.field().sample(squall::field::Vec3::from(p), t).wind_ned_m_s;
+            let pt = TrajectoryPoint {
+                t_s: t,
+                position_ned_m: p,
+                velocity_ned_m_s: [77.0 + w.x, w.y, w.z],
+                euler_rad: [0.0; 3],
+            };
+            let r = atm.step_point(&pt, if k == 0 { 0.0 } else { 0.01 }).unwrap();
+            s += (r.wind_ned_m_s[2] - w.z).powi(2);
+        }
+        s / n as f64
+    };
+    let (inside, outside) = (run(0.0), run(-20_000.0));
+    eprintln!("σ_w² of the turbulence inside {inside:.3}, 20 km away {outside:.3} (m/s)²");
+    assert!(inside > 1.5 * outside, "σ_w² inside {inside:.3}, outside {outside:.3} (m/s)²");
+}
+
+/// The scaling follows its law, checked with the strain rate from central differences of
+/// the cell's velocity (not its analytic gradient): σ_c' / σ_c = √(1 + (c_σ ℓ S)²/σ_c²),
+/// ℓ = 1/(1/(κh) + 1/λ).
+#[test]
+fn the_shear_scaling_follows_the_k_epsilon_law() {
+    use squall::atmosphere::{FrameGustSource, FrameGusts, FrameInput, ShearProducedGusts};
+    use squall::coupling::{AircraftKinematics, GustRates};
+    use squall::field::{Mat3, Vec3, WindField};
+    use squall::profile::TurbulenceProfile;
+    struct Unit;
+    impl FrameGustSource for Unit {
+        fn step(&mut self, _: &FrameInput<'_>) -> FrameGusts {
+            FrameGusts {
+                wind_body_m_s: Vec3::new(1.0, 1.0, 1.0),
+                rates: GustRates { p_g_rad_s: 1.0, q_g_rad_s: 1.0, r1_g_rad_s: 1.0, r2_g_rad_s: 1.0 },
+            }
+        }
+    }
+    let ring =
+        squall::downburst::VortexRing::new(1181.76, 843.45, 26586.3, squall::downburst::CoreModel::LambOseen, 118.0)
+            .unwrap();
+    let cell: std::sync::Arc<dyn WindField> =
+        std::sync::Arc::new(squall::downburst::DownburstCell::new(vec![ring], [0.0, 0.0]).unwrap());
+    let ambient = squall::turbulence::Intensity::Esdu(
+        squall::profile::Esdu85020::new(0.03, 8.0, 10.0, 43.7f64.to_radians()).unwrap(),
+    );
+    let lambda = 30.0;
+    let mut src = ShearProducedGusts::new(Box::new(Unit), cell.clone(), ambient, lambda).unwrap();
+    let mut largest = 0.0f64;
+    for (x, y, h) in [(-1000.0, 0.0, 300.0), (-500.0, 200.0, 60.0), (0.0, 0.0, 800.0), (-1100.0, 0.0, 700.0)] {
+        let p = Vec3::new(x, y, -h);
+        let d = 0.5;
+        let mut g = Mat3::zeros();
+        for j in 0..3 {
+            let mut e = Vec3::zeros();
+            e[j] = d;
+            let diff = (cell.sample(p + e, 0.0).wind_ned_m_s - cell.sample(p - e, 0.0).wind_ned_m_s) / (2.0 * d);
+            g.set_column(j, &diff);
+        }
+        let sym = 0.5 * (g + g.transpose());
+        let strain = (2.0 * sym.iter().map(|v| v * v).sum::<f64>()).sqrt();
+        let ell = 1.0 / (1.0 / (0.4 * h) + 1.0 / lambda);
+        let sigma_s = 1.4907119849998598 * ell * strain;
+        let amb = ambient.at_height(h).sigmas_m_s();
+        let kin = AircraftKinematics {
+            position_ned_m: p,
+            velocity_ned_m_s: Vec3::new(77.0, 0.0, 0.0),
+            dcm_ned_to_body: Mat3::identity(),
+            body_rates_rad_s: Vec3::zeros(),
+        };
+        let out = src.step(&FrameInput { kinematics: &kin, airspeed_m_s: 77.0, height_m: h, t_s: 0.0, dt_s: 0.01 });
+        for (c, got) in [out.wind_body_m_s.x, out.wind_body_m_s.y, out.wind_body_m_s.z].into_iter().enumerate() {
+            let want = (1.0 + (sigma_s / amb[c]).powi(2)).sqrt();
+            // central differences over ±0.5 m: truncation ~1e-5 relative 140 m from the core
+            assert!((got - want).abs() < 1e-4 * want, "({x}, {y}, {h}) component {c}: {got} vs {want}");
+        }
+        assert_eq!(out.rates.p_g_rad_s, out.wind_body_m_s.z);
+        assert_eq!(out.rates.r1_g_rad_s, out.wind_body_m_s.x);
+        assert_eq!(out.rates.r2_g_rad_s, out.wind_body_m_s.y);
+        largest = largest.max(out.wind_body_m_s.z);
+    }
+    assert!(largest > 1.3, "the cell should matter somewhere on these points: largest factor {largest}");
+}
