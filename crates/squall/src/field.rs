@@ -153,7 +153,7 @@ impl<A: WindField, B: WindField> WindField for Sum<A, B> {
 /// The sum of any number of fields, built once (the only allocation is at construction).
 #[derive(Default)]
 pub struct FieldSum {
-    terms: Vec<Box<dyn WindField>>,
+    terms: Vec<Arc<dyn WindField>>,
 }
 
 impl FieldSum {
@@ -163,11 +163,15 @@ impl FieldSum {
     }
     /// Add a term.
     pub fn with(mut self, field: impl WindField + 'static) -> Self {
-        self.terms.push(Box::new(field));
+        self.terms.push(Arc::new(field));
         self
     }
     /// Add a boxed term.
     pub fn push(&mut self, field: Box<dyn WindField>) {
+        self.terms.push(Arc::from(field));
+    }
+    /// Add a shared term (sampled through one indirection, not two).
+    pub fn push_shared(&mut self, field: Arc<dyn WindField>) {
         self.terms.push(field);
     }
     /// Number of terms.
@@ -182,7 +186,10 @@ impl FieldSum {
 
 impl WindField for FieldSum {
     fn sample(&self, p: Vec3, t: f64) -> WindSample {
-        self.terms.iter().fold(WindSample::ZERO, |acc, f| acc + f.sample(p, t))
+        match self.terms.split_first() {
+            None => WindSample::ZERO,
+            Some((first, rest)) => rest.iter().fold(first.sample(p, t), |acc, f| acc + f.sample(p, t)),
+        }
     }
 }
 

@@ -156,7 +156,7 @@ impl PreparedAtmosphere {
     /// Check `config` and build what does not depend on the seed. Grid paths resolve
     /// against `base_dir`. Errors name the key (`atmosphere.downburst[1]: radius_m …`).
     pub fn new(config: &AtmosphereConfig, context: AtmosphereContext, base_dir: &Path) -> Result<Self> {
-        let mut field = FieldSum::new();
+        let mut terms: Vec<Arc<dyn WindField>> = Vec::new();
         let mut surface_wind = 8.0;
         let mut mean_wind = None;
         if let Some(m) = &config.mean_wind {
@@ -174,21 +174,20 @@ impl PreparedAtmosphere {
             require_within("atmosphere.mean_wind.from_direction_rad", from, -7.0, 7.0, "within ±2π rad")?;
             let profile =
                 MeanWindProfile::new(m.speed_m_s, m.reference_height_m, MeanWindLaw::PowerLaw { exponent }, from)?;
-            field.push(Box::new(profile));
+            terms.push(Arc::new(profile));
             mean_wind = Some(profile);
             surface_wind = m.speed_m_s.max(0.5);
         }
         let mut cells = FieldSum::new();
         for (i, d) in config.downburst.iter().enumerate() {
-            cells.push(
+            let cell: Arc<dyn WindField> = Arc::from(
                 downburst_field(d, &context.runway)
                     .map_err(|e| Error::Invalid(format!("atmosphere.downburst[{i}]: {e}")))?,
             );
+            cells.push_shared(cell.clone());
+            terms.push(cell);
         }
         let cells: Option<Arc<dyn WindField>> = if cells.is_empty() { None } else { Some(Arc::new(cells)) };
-        if let Some(c) = &cells {
-            field.push(Box::new(c.clone()));
-        }
         if let Some(g) = &config.grid {
             let path = if g.path.is_absolute() { g.path.clone() } else { base_dir.join(&g.path) };
             let nc = path.extension().is_some_and(|e| e == "nc");
@@ -208,9 +207,17 @@ impl PreparedAtmosphere {
                     crate::downburst::grid::Grid3d::read_csv(&path)?
                 }),
             };
-            field.push(f);
+            terms.push(Arc::from(f));
         }
-        let field: Arc<dyn WindField> = if field.is_empty() { Arc::new(crate::field::Calm) } else { Arc::new(field) };
+        // one term is sampled directly, several through one flat sum
+        let field: Arc<dyn WindField> = match terms.len() {
+            0 => Arc::new(crate::field::Calm),
+            1 => terms.remove(0),
+            _ => Arc::new(terms.into_iter().fold(FieldSum::new(), |mut s, t| {
+                s.push_shared(t);
+                s
+            })),
+        };
         let (mut intensity, mut box_plan) = (None, None);
         if let Some(t) = &config.turbulence {
             if t.intensity == IntensityKind::Downburst && cells.is_none() {
