@@ -119,17 +119,37 @@ pub const PART60_VERTICAL_SPEED_CHANGE_M_S: f64 = 500.0 * FOOT_M / 60.0;
 /// 5° in rad.
 pub const PART60_PITCH_CHANGE_RAD: f64 = 5.0 * std::f64::consts::PI / 180.0;
 
+/// The largest `|x[j] − x[i]|` with `i < j` and `t[j] − t[i] ≤ window`: one pass with the
+/// window's running maximum and minimum in monotone deques, O(n) whatever the window
+/// holds.
 fn max_change(t: &[f64], x: &[f64], window: f64) -> f64 {
-    // O(n·k) scan with a moving start; histories are at most minutes long.
+    use std::collections::VecDeque;
+    let n = t.len().min(x.len());
     let mut best: f64 = 0.0;
+    // indices of the window's candidates for its maximum (values decreasing) and minimum
+    // (values increasing)
+    let (mut hi, mut lo): (VecDeque<usize>, VecDeque<usize>) = (VecDeque::new(), VecDeque::new());
     let mut start = 0;
-    for j in 0..t.len() {
-        while t[j] - t[start] > window {
+    for j in 0..n {
+        while start < j && t[j] - t[start] > window {
             start += 1;
         }
-        for i in start..j {
-            best = best.max((x[j] - x[i]).abs());
+        for q in [&mut hi, &mut lo] {
+            while q.front().is_some_and(|&i| i < start) {
+                q.pop_front();
+            }
         }
+        if let (Some(&i), Some(&k)) = (hi.front(), lo.front()) {
+            best = best.max((x[i] - x[j]).abs()).max((x[j] - x[k]).abs());
+        }
+        while hi.back().is_some_and(|&i| x[i] <= x[j]) {
+            hi.pop_back();
+        }
+        hi.push_back(j);
+        while lo.back().is_some_and(|&i| x[i] >= x[j]) {
+            lo.pop_back();
+        }
+        lo.push_back(j);
     }
     best
 }
@@ -200,6 +220,37 @@ mod tests {
         }
         assert!((a.average() - 0.05).abs() < 1e-9);
         assert_eq!(FFactorAverage::new().push(1.0, f64::NAN), 0.0);
+    }
+
+    /// The one-pass window maximum agrees with the pairwise scan, and a long history
+    /// whose window holds every sample stays linear (the pairwise scan would take 10¹¹
+    /// differences here).
+    #[test]
+    fn max_change_matches_the_pairwise_scan_in_linear_time() {
+        let brute = |t: &[f64], x: &[f64], w: f64| {
+            let mut best: f64 = 0.0;
+            for j in 0..t.len() {
+                for i in 0..j {
+                    if t[j] - t[i] <= w {
+                        best = best.max((x[j] - x[i]).abs());
+                    }
+                }
+            }
+            best
+        };
+        let mut s = 12345u64;
+        let t: Vec<f64> = (0..2000).map(|i| i as f64 * 0.05).collect();
+        let x: Vec<f64> =
+            (0..2000).map(|_| (crate::rng::splitmix64(&mut s) >> 11) as f64 / (1u64 << 53) as f64).collect();
+        for w in [0.0, 0.05, 0.3, 7.0, 1e9] {
+            assert_eq!(max_change(&t, &x, w), brute(&t, &x, w), "window {w}");
+        }
+        let n: usize = 400_000;
+        let t: Vec<f64> = (0..n).map(|i| i as f64).collect();
+        let x: Vec<f64> = (0..n).map(|i| ((i * 7919) % 1000) as f64).collect();
+        let start = std::time::Instant::now();
+        assert_eq!(max_change(&t, &x, 1e12), 999.0);
+        assert!(start.elapsed().as_secs_f64() < 5.0, "{:?}", start.elapsed());
     }
 
     #[test]
