@@ -9,7 +9,7 @@
 use crate::error::{Error, Result};
 use serde::Serialize;
 use statrs::distribution::{ContinuousCDF, FisherSnedecor};
-use std::collections::BTreeMap;
+use std::collections::HashMap;
 
 /// One observation in long format.
 #[derive(Debug, Clone, PartialEq)]
@@ -167,15 +167,15 @@ impl TwoWayAnova {
     /// once: a missing or repeated cell is an error naming the rows involved, never
     /// silently dropped. Subjects and treatments keep their order of first appearance.
     pub fn from_observations(obs: &[Observation]) -> Result<Self> {
-        let mut subjects: Vec<String> = Vec::new();
-        let mut treatments: Vec<String> = Vec::new();
-        let mut cells: BTreeMap<(usize, usize), (usize, f64)> = BTreeMap::new();
+        let mut subjects = Labels::default();
+        let mut treatments = Labels::default();
+        let mut cells: HashMap<(usize, usize), (usize, f64)> = HashMap::with_capacity(obs.len());
         for o in obs {
             if !o.value.is_finite() {
                 return Err(Error::Invalid(format!("row {}: value {} is not a finite number", o.row, o.value)));
             }
-            let i = index_of(&mut subjects, &o.subject);
-            let j = index_of(&mut treatments, &o.treatment);
+            let i = subjects.index(&o.subject);
+            let j = treatments.index(&o.treatment);
             if let Some((first, _)) = cells.insert((i, j), (o.row, o.value)) {
                 return Err(Error::Invalid(format!(
                     "row {}: subject {:?} with treatment {:?} already appears in row {first} (one observation per cell)",
@@ -183,52 +183,71 @@ impl TwoWayAnova {
                 )));
             }
         }
+        let (subjects, treatments) = (subjects.names, treatments.names);
         let (s, t) = (subjects.len(), treatments.len());
         if s < 2 || t < 2 {
             return Err(Error::Invalid(format!(
                 "ANOVA needs at least two subjects and two treatments (got {s} and {t})"
             )));
         }
-        let mut y = vec![vec![0.0; t]; s];
-        for i in 0..s {
-            for j in 0..t {
-                match cells.get(&(i, j)) {
-                    Some((_, v)) => y[i][j] = *v,
-                    None => {
-                        return Err(Error::Invalid(format!(
-                            "missing cell: subject {:?} has no value for treatment {:?}",
-                            subjects[i], treatments[j]
-                        )));
-                    }
-                }
+        // Every cell once: with no repeats, a complete table has exactly s·t observations.
+        // Find the first missing cell (in subject, then treatment order) before the s × t
+        // table is allocated, from the per-subject counts (memory of the input's size).
+        if s.checked_mul(t) != Some(cells.len()) {
+            let mut per_subject = vec![0usize; s];
+            for (i, _) in cells.keys() {
+                per_subject[*i] += 1;
             }
+            let i = per_subject.iter().position(|c| *c < t).expect("fewer cells than s·t");
+            let j = (0..t).find(|j| !cells.contains_key(&(i, *j))).expect("a subject short of cells");
+            return Err(Error::Invalid(format!(
+                "missing cell: subject {:?} has no value for treatment {:?} ({} of the {s} × {t} cells are present)",
+                subjects[i],
+                treatments[j],
+                cells.len()
+            )));
+        }
+        let mut y = vec![vec![0.0; t]; s];
+        for ((i, j), (_, v)) in cells {
+            y[i][j] = v;
         }
         Self::from_matrix(&y, subjects, treatments)
     }
 }
 
-fn index_of(list: &mut Vec<String>, key: &str) -> usize {
-    match list.iter().position(|k| k == key) {
-        Some(i) => i,
-        None => {
-            list.push(key.to_string());
-            list.len() - 1
+/// Labels in order of first appearance, with a hash lookup.
+#[derive(Debug, Default)]
+pub(crate) struct Labels {
+    /// The labels, in order of first appearance.
+    pub(crate) names: Vec<String>,
+    lookup: HashMap<String, usize>,
+}
+
+impl Labels {
+    /// The index of `key`, added at the end when new.
+    pub(crate) fn index(&mut self, key: &str) -> usize {
+        if let Some(i) = self.lookup.get(key) {
+            return *i;
         }
+        self.names.push(key.to_string());
+        self.lookup.insert(key.to_string(), self.names.len() - 1);
+        self.names.len() - 1
     }
 }
 
 /// One ANOVA per rating scale (the paper's Table 2), scales in order of first appearance.
 pub fn anova_by_scale(obs: &[(String, Observation)]) -> Result<Vec<(String, TwoWayAnova)>> {
-    let mut scales: Vec<String> = Vec::new();
+    let mut scales = Labels::default();
     let mut groups: Vec<Vec<Observation>> = Vec::new();
     for (scale, o) in obs {
-        let k = index_of(&mut scales, scale);
+        let k = scales.index(scale);
         if groups.len() <= k {
             groups.push(Vec::new());
         }
         groups[k].push(o.clone());
     }
     scales
+        .names
         .into_iter()
         .zip(groups)
         .map(|(s, g)| {
@@ -355,5 +374,19 @@ mod tests {
         let a = TwoWayAnova::from_matrix(&y, vec!["a".into(), "b".into()], vec!["x".into(), "y".into()]).unwrap();
         assert_eq!(a.subject_effect.f_value, Some(f64::INFINITY));
         assert_eq!(a.subject_effect.p_percent, Some(0.0));
+    }
+
+    /// 20 000 distinct rows (each its own subject and treatment) are a missing-cell error
+    /// found without the 20000² table; the lookup is hashed (linear).
+    #[test]
+    fn anova_with_many_distinct_rows() {
+        let obs: Vec<Observation> = (0..20_000)
+            .map(|i| Observation { row: i + 2, subject: format!("s{i}"), treatment: format!("t{i}"), value: 1.0 })
+            .collect();
+        let start = std::time::Instant::now();
+        let e = TwoWayAnova::from_observations(&obs).unwrap_err().to_string();
+        assert!(e.contains("missing cell") && e.contains("\"s0\"") && e.contains("\"t1\""), "{e}");
+        assert!(e.contains("20000 of the 20000 × 20000 cells"), "{e}");
+        assert!(start.elapsed().as_secs_f64() < 10.0, "{:?}", start.elapsed());
     }
 }

@@ -21,8 +21,10 @@
 //! the positions they occupy, "1, 2, 2, 4"). Order of appearance never decides.
 
 use crate::error::{Error, Result};
+use crate::stats::anova::Labels;
 use serde::Serialize;
 use statrs::distribution::{ChiSquared, ContinuousCDF};
+use std::collections::HashMap;
 
 /// One comparison: `judge` preferred `winner` to `loser`.
 #[derive(Debug, Clone, PartialEq)]
@@ -171,8 +173,13 @@ impl PairedComparisons {
     /// by one judge, or a missing pair is an error naming the row or the pair. At least two
     /// judges and three objects are needed.
     pub fn analyse(comparisons: &[Comparison]) -> Result<Self> {
-        let mut objects: Vec<String> = Vec::new();
-        let mut judges: Vec<String> = Vec::new();
+        let mut objects = Labels::default();
+        let mut judges = Labels::default();
+        // (judge, lower object, higher object) → row, and (judge, winner, loser), from the
+        // input alone: nothing is sized by the number of labels before the design is known
+        // to be complete.
+        let mut seen: HashMap<(usize, usize, usize), usize> = HashMap::with_capacity(comparisons.len());
+        let mut coded = Vec::with_capacity(comparisons.len());
         for c in comparisons {
             if c.winner == c.loser {
                 return Err(Error::Invalid(format!(
@@ -180,52 +187,51 @@ impl PairedComparisons {
                     c.row, c.judge, c.winner
                 )));
             }
-            for o in [&c.winner, &c.loser] {
-                if !objects.contains(o) {
-                    objects.push(o.clone());
-                }
-            }
-            if !judges.contains(&c.judge) {
-                judges.push(c.judge.clone());
-            }
+            let (w, l) = (objects.index(&c.winner), objects.index(&c.loser));
+            let k = judges.index(&c.judge);
+            coded.push((k, w, l));
         }
-        let (n, m) = (objects.len(), judges.len());
+        let (n, m) = (objects.names.len(), judges.names.len());
         if n < 3 || m < 2 {
             return Err(Error::Invalid(format!(
                 "paired comparisons need at least two judges and three objects (got {m} and {n})"
             )));
         }
-        let idx = |o: &str| objects.iter().position(|x| x == o).expect("collected above");
-        // first[k][i][j]: row where judge k compared i and j (either order)
-        let mut seen = vec![vec![vec![0usize; n]; n]; m];
-        let mut gamma = vec![vec![0usize; n]; n];
-        let mut wins = vec![vec![0usize; n]; m];
-        for c in comparisons {
-            let k = judges.iter().position(|j| *j == c.judge).expect("collected above");
-            let (w, l) = (idx(&c.winner), idx(&c.loser));
-            let (a, b) = (w.min(l), w.max(l));
-            if seen[k][a][b] != 0 {
+        for (c, &(k, w, l)) in comparisons.iter().zip(&coded) {
+            if let Some(first) = seen.insert((k, w.min(l), w.max(l)), c.row) {
                 return Err(Error::Invalid(format!(
-                    "row {}: judge {:?} already compared {:?} and {:?} in row {}",
-                    c.row, c.judge, c.winner, c.loser, seen[k][a][b]
+                    "row {}: judge {:?} already compared {:?} and {:?} in row {first}",
+                    c.row, c.judge, c.winner, c.loser
                 )));
             }
-            seen[k][a][b] = c.row.max(1);
+        }
+        // With no repeats, a complete design has m·n(n − 1)/2 comparisons; find the first
+        // missing pair (judge, then pair order) from per-judge, per-object counts.
+        let pairs = n.checked_mul(n - 1).map(|p| p / 2);
+        if pairs.and_then(|p| p.checked_mul(m)) != Some(seen.len()) {
+            let mut count: HashMap<(usize, usize), usize> = HashMap::new();
+            for &(k, a, b) in seen.keys() {
+                *count.entry((k, a)).or_default() += 1;
+                *count.entry((k, b)).or_default() += 1;
+            }
+            let short = |k: usize, a: usize| count.get(&(k, a)).copied().unwrap_or(0) < n - 1;
+            let k = (0..m).find(|&k| (0..n).any(|a| short(k, a))).expect("fewer comparisons than a complete design");
+            let a = (0..n).find(|&a| short(k, a)).expect("a judge short of comparisons");
+            let b = (a + 1..n).find(|&b| !seen.contains_key(&(k, a, b))).expect("the first object short of a pair");
+            return Err(Error::Invalid(format!(
+                "judge {:?} never compared {:?} and {:?} (every judge must compare every pair once)",
+                judges.names[k], objects.names[a], objects.names[b]
+            )));
+        }
+        let (objects, judges) = (objects.names, judges.names);
+        let mut gamma = vec![vec![0usize; n]; n];
+        let mut wins = vec![vec![0usize; n]; m];
+        for &(k, w, l) in &coded {
             gamma[w][l] += 1;
             wins[k][w] += 1;
         }
         let mut summaries = Vec::with_capacity(m);
         for k in 0..m {
-            for a in 0..n {
-                for b in a + 1..n {
-                    if seen[k][a][b] == 0 {
-                        return Err(Error::Invalid(format!(
-                            "judge {:?} never compared {:?} and {:?} (every judge must compare every pair once)",
-                            judges[k], objects[a], objects[b]
-                        )));
-                    }
-                }
-            }
             let d = circular_triads(&wins[k]);
             summaries.push(JudgeSummary {
                 judge: judges[k].clone(),
@@ -426,5 +432,21 @@ mod tests {
         let c = vec![cmp(1, "J1", "A", "B"), cmp(2, "J1", "B", "C"), cmp(3, "J2", "A", "C")];
         let e = PairedComparisons::analyse(&c).unwrap_err().to_string();
         assert!(e.contains("never compared"), "{e}");
+    }
+
+    /// 3000 distinct objects with a few comparisons: a missing-pair error without the
+    /// judges × objects² table (860 GB for 3000 judges).
+    #[test]
+    fn paired_with_many_distinct_labels() {
+        let c: Vec<Comparison> = (0..3000)
+            .map(|i| Comparison { row: i + 2, judge: format!("j{i}"), winner: format!("a{i}"), loser: format!("b{i}") })
+            .collect();
+        let e = PairedComparisons::analyse(&c).unwrap_err().to_string();
+        assert!(e.contains("judge \"j0\" never compared \"a0\" and \"a1\""), "{e}");
+        // a repeat is still named with both rows
+        let mut c = c[..2].to_vec();
+        c.push(Comparison { row: 9, judge: "j0".into(), winner: "b0".into(), loser: "a0".into() });
+        let e = PairedComparisons::analyse(&c).unwrap_err().to_string();
+        assert!(e.contains("row 9") && e.contains("in row 2"), "{e}");
     }
 }
