@@ -67,6 +67,7 @@ pub mod frames;
 pub mod gust;
 pub mod ladder;
 mod ladder_table;
+pub mod limits;
 pub mod profile;
 pub mod rng;
 pub mod spectra;

@@ -387,6 +387,27 @@ fn open_netcdf(path: &Path) -> Result<netcdf3::FileReader> {
 }
 
 fn netcdf_f64(r: &mut netcdf3::FileReader, path: &Path, name: &str) -> Result<Vec<f64>> {
+    // The header's dimensions set the size of the array read: check it against the data
+    // the file actually holds before anything is allocated (a corrupted header can ask
+    // for far more).
+    let var = r
+        .data_set()
+        .get_var(name)
+        .ok_or_else(|| Error::Invalid(format!("{}: variable {name} is not defined", path.display())))?;
+    if var.data_type() != netcdf3::DataType::F64 {
+        return Err(Error::Invalid(format!("{}: variable {name} must be f64", path.display())));
+    }
+    let bytes = var.get_dims().iter().try_fold(8u64, |n, d| n.checked_mul(d.size() as u64));
+    let file_bytes = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
+    if bytes.is_none_or(|b| b > file_bytes) {
+        let shape: Vec<String> = var.get_dims().iter().map(|d| d.size().to_string()).collect();
+        return Err(Error::Invalid(format!(
+            "{}: variable {name} ({}) needs {} bytes, more than the file's {file_bytes} bytes: a corrupted header",
+            path.display(),
+            shape.join(" × "),
+            bytes.map_or("over 2^64".to_string(), |b| b.to_string())
+        )));
+    }
     r.read_var(name)
         .map_err(|e| Error::Invalid(format!("{}: variable {name}: {e:?}", path.display())))?
         .get_f64_into()
@@ -406,13 +427,9 @@ fn at(path: &Path, e: Error) -> Error {
 /// a ragged row, a value that is not a finite number.
 pub fn read_numeric_csv(path: &Path, columns: &[&str]) -> Result<Vec<(usize, Vec<f64>)>> {
     let shown = path.display();
-    let mut r = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_path(path)
-        .map_err(|e| Error::Invalid(format!("cannot read {shown}: {e}")))?;
-    let headers: Vec<String> =
-        r.headers().map_err(|e| Error::Invalid(format!("{shown}: {e}")))?.iter().map(str::to_string).collect();
+    let mut r =
+        csv::ReaderBuilder::new().trim(csv::Trim::All).comment(Some(b'#')).from_reader(crate::limits::open_text(path)?);
+    let headers: Vec<String> = r.headers().map_err(|e| csv_error(path, e))?.iter().map(str::to_string).collect();
     if headers != columns {
         return Err(Error::Invalid(format!(
             "{shown}: the header must be {} (found {})",
@@ -427,7 +444,7 @@ pub fn read_numeric_csv(path: &Path, columns: &[&str]) -> Result<Vec<(usize, Vec
                 "{shown} row {}: has {len} fields, expected {expected_len} (ragged row)",
                 pos.as_ref().map_or(0, |p| p.line())
             )),
-            _ => Error::Invalid(format!("{shown}: {e}")),
+            _ => csv_error(path, e),
         })?;
         let line = rec.position().map_or(0, |p| p.line() as usize);
         let mut v = Vec::with_capacity(columns.len());
@@ -442,6 +459,15 @@ pub fn read_numeric_csv(path: &Path, columns: &[&str]) -> Result<Vec<(usize, Vec
     Ok(rows)
 }
 
+/// A CSV error naming the file (an I/O error, such as an overlong line, says it itself).
+fn csv_error(path: &Path, e: csv::Error) -> Error {
+    match e.kind() {
+        csv::ErrorKind::Io(io) if io.kind() == std::io::ErrorKind::InvalidData => Error::Invalid(io.to_string()),
+        csv::ErrorKind::Io(io) => Error::Invalid(format!("cannot read {}: {io}", path.display())),
+        _ => Error::Invalid(format!("{}: {e}", path.display())),
+    }
+}
+
 /// Build sorted axes (the first `dims` columns) and complete value arrays (the remaining
 /// columns) from rows; errors on repeated or missing nodes.
 /// Axes and value columns of a grid read from rows.
@@ -449,6 +475,9 @@ type AxesAndValues = (Vec<Vec<f64>>, Vec<Vec<f64>>);
 
 fn grid_from_rows(path: &Path, rows: &[(usize, Vec<f64>)], dims: usize) -> Result<AxesAndValues> {
     let shown = path.display();
+    if rows.is_empty() {
+        return Err(Error::Invalid(format!("{shown}: no data rows after the header")));
+    }
     let mut axes: Vec<Vec<f64>> = (0..dims)
         .map(|d| {
             let mut a: Vec<f64> = rows.iter().map(|r| r.1[d]).collect();
@@ -457,8 +486,20 @@ fn grid_from_rows(path: &Path, rows: &[(usize, Vec<f64>)], dims: usize) -> Resul
             a
         })
         .collect();
-    let n: usize = axes.iter().map(Vec::len).product();
-    let ncomp = rows.first().map_or(0, |r| r.1.len() - dims);
+    // Every node once: a complete grid has exactly as many rows as nodes, so a grid with
+    // more nodes than rows is incomplete whatever the rows hold (checked before the
+    // values are allocated: a few sparse rows can span an enormous grid).
+    let shape = || axes.iter().map(|a| a.len().to_string()).collect::<Vec<_>>().join(" × ");
+    let n = axes.iter().try_fold(1usize, |n, a| n.checked_mul(a.len())).filter(|n| *n <= rows.len());
+    let Some(n) = n else {
+        let nodes: f64 = axes.iter().map(|a| a.len() as f64).product();
+        return Err(Error::Invalid(format!(
+            "{shown}: the grid is incomplete: {} rows for {nodes} nodes ({})",
+            rows.len(),
+            shape()
+        )));
+    };
+    let ncomp = rows[0].1.len() - dims;
     let mut values = vec![vec![f64::NAN; n]; ncomp];
     let mut seen: HashMap<usize, usize> = HashMap::with_capacity(rows.len());
     for (line, r) in rows {
@@ -478,7 +519,7 @@ fn grid_from_rows(path: &Path, rows: &[(usize, Vec<f64>)], dims: usize) -> Resul
         return Err(Error::Invalid(format!(
             "{shown}: the grid is incomplete: {} of {n} nodes ({}) are present",
             seen.len(),
-            axes.iter().map(|a| a.len().to_string()).collect::<Vec<_>>().join(" × ")
+            shape()
         )));
     }
     for a in axes.iter_mut() {

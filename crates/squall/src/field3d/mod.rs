@@ -220,15 +220,28 @@ impl BoxSpec {
                 "within [1e-3, 1e5] m",
             )?;
         }
+        // the box's three f32 components must be addressable at all
+        let bytes = self.n.iter().try_fold(12usize, |b, &n| b.checked_mul(n)).filter(|b| *b <= isize::MAX as usize);
+        if bytes.is_none() {
+            return Err(Error::Invalid(format!(
+                "a {}×{}×{} box ({:e} points) is too large to address: its three float32 components need more than \
+                 {} bytes",
+                self.n[0],
+                self.n[1],
+                self.n[2],
+                self.n.iter().map(|&n| n as f64).product::<f64>(),
+                isize::MAX
+            )));
+        }
         require_positive("sigma_m_s", self.sigma_m_s, "finite and > 0 m/s")?;
         crate::error::require_within("sigma_m_s", self.sigma_m_s, 0.0, 100.0, "within (0, 100] m/s")?;
         crate::error::require_within("length_scale_m", self.length_scale_m, 1e-2, 1e6, "within [0.01, 1e6] m")?;
         Ok(())
     }
 
-    /// Total points.
+    /// Total points (saturating at `u64::MAX` for a box too large to exist).
     pub fn points(&self) -> u64 {
-        self.n.iter().map(|&n| n as u64).product()
+        self.n.iter().fold(1u64, |p, &n| p.saturating_mul(n as u64))
     }
 }
 

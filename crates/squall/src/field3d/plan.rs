@@ -82,6 +82,10 @@ impl BoxPlan {
     /// Plan a box (FFT plans for the three axes).
     pub fn new(spec: BoxSpec) -> Result<Self> {
         spec.validate()?;
+        crate::limits::check_memory(
+            &format!("a {}×{}×{} box (planned peak of BoxPlan::realise)", spec.n[0], spec.n[1], spec.n[2]),
+            Self::peak_bytes(&spec),
+        )?;
         let mut p = FftPlanner::<f32>::new();
         let fft1 = p.plan_fft_inverse(spec.n[0]);
         let fft2 = p.plan_fft_inverse(spec.n[1]);
@@ -279,19 +283,25 @@ impl BoxPlan {
     /// spectrum in place), the three side planes for the special k3 planes (one per
     /// component), the column batches, and — unless the correction is off — the plan's
     /// cell-averaged factors of the low-wavenumber correction (72 bytes for each cell
-    /// within its reach, which for a very elongated box can be many).
+    /// within its reach, which for a very elongated box can be many). Saturates at
+    /// `u64::MAX` for a box too large to exist.
     pub fn peak_bytes(spec: &BoxSpec) -> u64 {
         let [n1, n2, n3] = spec.n.map(|n| n as u64);
-        let batch = (n2 * n3 / 16).max(1);
+        let mul = |a: u64, b: u64| a.saturating_mul(b);
+        let batch = (mul(n2, n3) / 16).max(1);
         let averaged = if spec.low_wavenumber_correction == LowWavenumberCorrection::Off {
             0
         } else {
             let dk = [0, 1, 2].map(|a| 1.0 / (spec.n[a] as f64 * spec.spacing_m[a]));
             let dk_max = dk.iter().cloned().fold(0.0, f64::max);
-            (0..3).map(|a| 2 * ((4.0 * dk_max / dk[a]).ceil() as u64).min(spec.n[a] as u64 / 2) + 1).product::<u64>()
-                * std::mem::size_of::<[[f64; 3]; 3]>() as u64
+            (0..3)
+                .map(|a| 2 * ((4.0 * dk_max / dk[a]).ceil() as u64).min(spec.n[a] as u64 / 2) + 1)
+                .fold(std::mem::size_of::<[[f64; 3]; 3]>() as u64, mul)
         };
-        3 * 4 * n1 * n2 * n3 + 3 * 8 * n1 * n2 + 8 * batch * n1 + averaged
+        mul(mul(mul(12, n1), n2), n3)
+            .saturating_add(mul(mul(24, n1), n2))
+            .saturating_add(mul(mul(8, batch), n1))
+            .saturating_add(averaged)
     }
 
     /// Exact expected covariance `E[u_i(x) u_j(x + r)] = Σ_k Φ_ij(k) cos(2πk·r) Δk³` of the

@@ -116,9 +116,15 @@ impl TurbulenceBox {
         if dims.len() != 4 || dims[0] != 3 {
             return Err(bad("shape must be (3, N1, N2, N3)"));
         }
+        if dims[1..].contains(&0) {
+            return Err(bad(&format!(
+                "shape (3, {}, {}, {}) has an empty axis; N1, N2 and N3 must be at least 1",
+                dims[1], dims[2], dims[3]
+            )));
+        }
         let body = &bytes[10 + hl..];
-        let n = 3 * dims[1] * dims[2] * dims[3];
-        if body.len() != 4 * n {
+        let n = dims.iter().try_fold(4usize, |n, &d| n.checked_mul(d));
+        if n != Some(body.len()) {
             return Err(bad("data length does not match the shape"));
         }
         let data = body.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
