@@ -148,3 +148,18 @@ fn a_box_too_large_to_exist() {
     }
     assert!(BoxPlan::new(spec([8, 8, 8])).is_ok());
 }
+
+/// A Scully core far thinner than the ring is refused with its bound (it wrote NaN).
+#[test]
+fn a_vanishing_core_radius_is_refused() {
+    for core in [CoreModel::Scully, CoreModel::LambOseen, CoreModel::Rankine] {
+        let e = err_text(VortexRing::new(1000.0, 500.0, 20_000.0, core, 1e-200));
+        assert!(e.contains("core_radius_m") && e.contains("at least 1e-9 of the ring radius"), "{e}");
+    }
+    let r = VortexRing::new(1000.0, 500.0, 20_000.0, CoreModel::Scully, 1e-3).unwrap();
+    let cell = DownburstCell::new(vec![r], [0.0, 0.0]).unwrap();
+    for p in [Vec3::new(1000.0, 0.0, -500.0), Vec3::new(0.0, 0.0, -300.0), Vec3::new(1e7, 0.0, 0.0)] {
+        let s = cell.sample(p, 0.0);
+        assert!(s.wind_ned_m_s.iter().chain(s.gradient_ned_per_s.iter()).all(|v| v.is_finite()), "{p}");
+    }
+}

@@ -46,6 +46,10 @@ pub struct VortexRing {
     pub core_radius_m: f64,
 }
 
+/// The smallest core radius a [`VortexRing`] with a core model accepts, as a fraction of
+/// its radius (the closed form resolves the filament to 10⁻⁹ R).
+pub const MIN_CORE_FRACTION: f64 = 1e-9;
+
 impl VortexRing {
     /// A validated ring.
     pub fn new(
@@ -72,6 +76,15 @@ impl VortexRing {
             _ => {
                 require_positive("core_radius_m", self.core_radius_m, "finite and > 0 m with a core model")?;
             }
+        }
+        if self.core != CoreModel::None && self.core_radius_m < MIN_CORE_FRACTION * self.radius_m {
+            return Err(Error::Invalid(format!(
+                "core_radius_m ({} m) must be at least {MIN_CORE_FRACTION:e} of the ring radius ({} m), i.e. ≥ {} m: \
+                 a thinner core is below the resolution of the ring's closed form (its core factor overflows)",
+                crate::error::compact(self.core_radius_m),
+                self.radius_m,
+                MIN_CORE_FRACTION * self.radius_m
+            )));
         }
         if self.core != CoreModel::None && self.core_radius_m >= self.radius_m.min(self.height_m) {
             return Err(Error::Invalid(format!(
