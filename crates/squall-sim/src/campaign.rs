@@ -126,6 +126,15 @@ impl Campaign {
                 f.seeds.count
             )));
         }
+        if f.seeds.first.checked_add(f.seeds.count - 1).is_none() {
+            return Err(Error::Invalid(format!(
+                "{}: seeds.first + seeds.count − 1 must not exceed {} (the largest seed), got first = {}, count = {}",
+                path.display(),
+                u64::MAX,
+                f.seeds.first,
+                f.seeds.count
+            )));
+        }
         let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
         let mut scenarios = Vec::new();
         for s in &f.scenarios {
@@ -133,7 +142,7 @@ impl Campaign {
             let sc = load(&p)?;
             scenarios.push((sc, p.parent().unwrap_or(Path::new(".")).to_path_buf()));
         }
-        Ok(Self { name: f.name, scenarios, seeds: (f.seeds.first..f.seeds.first + f.seeds.count).collect() })
+        Ok(Self { name: f.name, scenarios, seeds: (f.seeds.first..=f.seeds.first + (f.seeds.count - 1)).collect() })
     }
 
     /// Number of runs.
@@ -168,9 +177,10 @@ impl Campaign {
         RunRecord { index, scenario: sc.name.clone(), seed, result }
     }
 
-    /// Fly one shard on `threads` threads (0 = all cores), calling `progress` after each
-    /// run.
+    /// Fly one shard on `threads` threads (0 = all cores; at most [`MAX_THREADS`], and
+    /// no more than 4 per core are started), calling `progress` after each run.
     pub fn run_shard(&self, shard: Shard, threads: usize, progress: &(dyn Fn() + Sync)) -> Result<ShardResult> {
+        let threads = worker_threads(threads)?;
         let indices: Vec<usize> =
             (0..self.len()).filter(|i| i % shard.count as usize == (shard.index - 1) as usize).collect();
         let pool = rayon::ThreadPoolBuilder::new()
@@ -197,6 +207,21 @@ impl Campaign {
     }
 }
 
+/// The most worker threads a campaign accepts.
+pub const MAX_THREADS: usize = 1024;
+
+/// The threads to start for a request of `threads` (0 = all cores): an error above
+/// [`MAX_THREADS`], otherwise at most 4 per available core (more only contend).
+pub fn worker_threads(threads: usize) -> Result<usize> {
+    if threads > MAX_THREADS {
+        return Err(Error::Invalid(format!(
+            "--threads must be within [0, {MAX_THREADS}] (0 = all cores), got {threads}"
+        )));
+    }
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    Ok(threads.min(4 * cores))
+}
+
 /// Merge shard results into one, in run order. Refuses shards of different campaigns,
 /// overlapping shards and incomplete sets.
 pub fn merge(shards: &[ShardResult]) -> Result<ShardResult> {
@@ -208,6 +233,19 @@ pub fn merge(shards: &[ShardResult]) -> Result<ShardResult> {
                 s.shard.index, s.shard.count, s.campaign, s.fingerprint, first.campaign, first.fingerprint
             )));
         }
+    }
+    // The shards' own runs bound the table: a total beyond them is a gap, found without
+    // allocating the (possibly corrupted, enormous) total.
+    let present: usize = shards.iter().map(|s| s.runs.len()).sum();
+    if first.total_runs > present {
+        let mut have: Vec<usize> = shards.iter().flat_map(|s| s.runs.iter().map(|r| r.index)).collect();
+        have.sort_unstable();
+        have.dedup();
+        let missing = have.iter().enumerate().find(|(k, i)| *k != **i).map_or(have.len(), |(k, _)| k);
+        return Err(Error::Invalid(format!(
+            "{} runs are missing (the first is run {missing}): a shard is absent",
+            first.total_runs - have.iter().filter(|i| **i < first.total_runs).count()
+        )));
     }
     let mut slots: Vec<Option<RunRecord>> = vec![None; first.total_runs];
     for s in shards {

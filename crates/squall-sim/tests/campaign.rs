@@ -39,3 +39,53 @@ fn shard_syntax_is_checked() {
         assert!(Shard::parse(bad).is_err(), "{bad}");
     }
 }
+
+/// A seed range past `u64::MAX` is an error (it gave "0 runs" with exit 0); the largest
+/// seed itself is allowed.
+#[test]
+fn an_overflowing_seed_range_is_refused() {
+    let dir = std::env::temp_dir().join(format!("squall-campaign-seeds-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/downburst-ns.toml");
+    let file = dir.join("c.toml");
+    let write = |first: u64, count: u64| {
+        std::fs::write(
+            &file,
+            format!(
+                "name = \"x\"\nscenarios = [{:?}]\nseeds = {{ first = {first}, count = {count} }}\n",
+                scenario.to_str().unwrap()
+            ),
+        )
+        .unwrap()
+    };
+    write(u64::MAX, 2);
+    let e = Campaign::load(&file).unwrap_err().to_string();
+    assert!(e.contains("seeds.first + seeds.count − 1") && e.contains("18446744073709551615"), "{e}");
+    write(u64::MAX, 1);
+    assert_eq!(Campaign::load(&file).unwrap().seeds, vec![u64::MAX]);
+}
+
+/// Thread requests are bounded: an error above the stated maximum, at most 4 per core.
+#[test]
+fn thread_counts_are_bounded() {
+    use squall_sim::campaign::{MAX_THREADS, worker_threads};
+    let e = worker_threads(100_000).unwrap_err().to_string();
+    assert!(e.contains("--threads must be within [0, 1024]") && e.contains("100000"), "{e}");
+    assert_eq!(worker_threads(0).unwrap(), 0);
+    let cores = std::thread::available_parallelism().unwrap().get();
+    assert_eq!(worker_threads(MAX_THREADS).unwrap(), MAX_THREADS.min(4 * cores));
+    assert!(campaign().run_shard(Shard::ALL, 100_000, &|| {}).is_err());
+}
+
+/// A shard file claiming an enormous campaign is a gap error, not a huge allocation.
+#[test]
+fn merge_is_bounded_by_the_shards_runs() {
+    let mut c = campaign();
+    c.scenarios.truncate(1);
+    c.seeds.truncate(1);
+    let mut r = c.run_shard(Shard::ALL, 1, &|| {}).unwrap();
+    assert_eq!(merge(std::slice::from_ref(&r)).unwrap(), r);
+    r.total_runs = usize::MAX / 2;
+    let e = merge(&[r]).unwrap_err().to_string();
+    assert!(e.contains("runs are missing (the first is run 1)"), "{e}");
+}
