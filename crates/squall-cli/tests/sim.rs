@@ -103,6 +103,13 @@ fn campaign_shards_merge_and_foreign_shards_are_refused() {
         v["runs"].clone()
     };
     assert_eq!(runs(&merged), runs(&all));
+    // bit-exact: the shards merge to the unsharded file byte for byte, and merging the
+    // unsharded file alone reproduces it
+    assert_eq!(std::fs::read(&merged).unwrap(), std::fs::read(&all).unwrap(), "merged shards differ from one run");
+    let again = d.join("again.json");
+    let o = squall(&["campaign", "merge", all.to_str().unwrap(), "--out", again.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(std::fs::read(&again).unwrap(), std::fs::read(&all).unwrap(), "a merge changed the unsharded file");
     // a shard of another campaign
     let other = d.join("o.toml");
     std::fs::write(&other, text.replace("small", "other")).unwrap();
