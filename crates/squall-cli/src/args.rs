@@ -464,10 +464,10 @@ pub enum BoxFormatArg {
 #[derive(Debug, Args)]
 pub struct BoxArgs {
     /// Points N1 N2 N3 (x north, y east, z down).
-    #[arg(long, num_args = 3, value_names = ["N1", "N2", "N3"])]
+    #[arg(long, num_args = 3, value_names = ["N1", "N2", "N3"], required = true)]
     pub n: Vec<i64>,
     /// Spacings D1 D2 D3, m.
-    #[arg(long, num_args = 3, value_names = ["D1", "D2", "D3"], allow_negative_numbers = true)]
+    #[arg(long, num_args = 3, value_names = ["D1", "D2", "D3"], allow_negative_numbers = true, required = true)]
     pub spacing_m: Vec<f64>,
     /// σ of the spectrum (of the continuum; the box captures a fraction), m/s.
     #[arg(long, allow_negative_numbers = true)]

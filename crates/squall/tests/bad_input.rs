@@ -1,6 +1,7 @@
 //! Bad input files and parameters are errors naming the file and the size: no panic, no
 //! allocation sized by a corrupted or sparse file, no endless read.
 
+use squall::downburst::fit::glide_path_profile;
 use squall::downburst::grid::{Grid3d, VerticalSection};
 use squall::downburst::{CoreModel, DownburstCell, VortexRing};
 use squall::field3d::{BoxComponents, BoxField, BoxPlan, BoxSpec, BoxSpectrum, LowWavenumberCorrection, TurbulenceBox};
@@ -147,6 +148,20 @@ fn a_box_too_large_to_exist() {
         assert!(e.contains("GiB of memory") && e.contains("available"), "{e}");
     }
     assert!(BoxPlan::new(spec([8, 8, 8])).is_ok());
+}
+
+/// A profile whose step is lost in the rounding of its coordinates (`x + step == x`), one
+/// beyond ±1e15 m and one needing 2·10⁸ samples are errors instead of loops.
+#[test]
+fn glide_path_profile_is_bounded() {
+    let gs = 3f64.to_radians();
+    let e = err_text(glide_path_profile(&squall::field::Calm, gs, 1e15, 1e15 - 5000.0, 0.05));
+    assert!(e.contains("resolution"), "{e}");
+    let e = err_text(glide_path_profile(&squall::field::Calm, gs, 1e18, 1e18 - 5000.0, 25.0));
+    assert!(e.contains("touchdown_x_m"), "{e}");
+    let e = err_text(glide_path_profile(&squall::field::Calm, gs, 1e9, -4000.0, 5.0));
+    assert!(e.contains("at most 1000000"), "{e}");
+    assert_eq!(glide_path_profile(&squall::field::Calm, gs, 1000.0, 0.0, 25.0).unwrap().len(), 41);
 }
 
 /// A Scully core far thinner than the ring is refused with its bound (it wrote NaN).

@@ -542,7 +542,7 @@ fn fit_recovers_known_rings() {
             RingFitModel::Triple => triple_ring(truth[1], truth[2], truth[0], CoreModel::LambOseen, rc).unwrap(),
         };
         let cell = DownburstCell::new(rings, [truth[3], 0.0]).unwrap();
-        let profile = glide_path_profile(&cell, 3f64.to_radians(), 5000.0, -6000.0, 50.0);
+        let profile = glide_path_profile(&cell, 3f64.to_radians(), 5000.0, -6000.0, 50.0).unwrap();
         let fit = fit_rings(&profile, model, CoreModel::LambOseen, None).unwrap();
         let got = [fit.circulation_m2_s, fit.radius_m, fit.height_m, fit.centre_x_m];
         for k in 0..4 {
@@ -715,7 +715,7 @@ fn constrained_fits_respect_the_near_ground_outflow_and_the_speed_bound() {
     };
     for (radius, outflow, height) in [(1200.0, 11.0, 60.0), (800.0, 14.0, 80.0)] {
         let v = Vicroy::new(radius, height, outflow, [0.0, 0.0]).unwrap();
-        let profile = glide_path_profile(&v, 3f64.to_radians(), 3800.0, -4000.0, 25.0);
+        let profile = glide_path_profile(&v, 3f64.to_radians(), 3800.0, -4000.0, 25.0).unwrap();
         let target = OutflowTarget { height_m: height, peak_outflow_m_s: outflow };
         let options = FitOptions { near_ground: Some(target), ..FitOptions::default() };
         for model in [RingFitModel::Single, RingFitModel::Triple] {

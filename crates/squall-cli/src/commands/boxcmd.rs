@@ -2,17 +2,10 @@
 
 use crate::args::{BoxArgs, BoxComponentsArg, BoxFormatArg, BoxSpectrumArg, LowWavenumberCorrectionArg};
 use crate::error::{CliError, CliResult, fail};
+use crate::output::Output;
 use crate::plot::{self, Panel, Series, Style};
 use squall::field3d::{BoxComponents, BoxPlan, BoxSpec, BoxSpectrum, LowWavenumberCorrection, one_dimensional_spectra};
 use std::io::Write;
-
-/// Memory the kernel reports as available, bytes (None if unknown).
-fn available_memory() -> Option<u64> {
-    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
-    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib * 1024)
-}
 
 pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
     let mut n = [0usize; 3];
@@ -59,22 +52,20 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
         },
     };
     let need = BoxPlan::peak_bytes(&spec);
-    if let Some(avail) = available_memory()
+    if let Some(avail) = squall::limits::available_memory_bytes()
         && need > avail
     {
-        {
-            return fail(format!(
-                "a {}×{}×{} box needs {:.2} GiB of memory ({:.1} bytes per point), but only {:.2} GiB is available",
-                n[0],
-                n[1],
-                n[2],
-                need as f64 / (1u64 << 30) as f64,
-                need as f64 / spec.points() as f64,
-                avail as f64 / (1u64 << 30) as f64
-            ));
-        }
+        return fail(format!(
+            "a {}×{}×{} box needs {:.2} GiB of memory ({:.1} bytes per point), but only {:.2} GiB is available",
+            n[0],
+            n[1],
+            n[2],
+            need as f64 / (1u64 << 30) as f64,
+            need as f64 / spec.points() as f64,
+            avail as f64 / (1u64 << 30) as f64
+        ));
     }
-    // Check the output can be created before the work.
+    // Reserve the outputs before the work (nothing is replaced until all are written).
     let targets: Vec<std::path::PathBuf> = match a.format {
         BoxFormatArg::Npy => vec![a.out.clone()],
         BoxFormatArg::Hawc2 => ["u", "v", "w"]
@@ -85,10 +76,8 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
             })
             .collect(),
     };
-    let mut files = Vec::new();
-    for t in &targets {
-        files.push(std::fs::File::create(t).map_err(|e| CliError(format!("cannot create {}: {e}", t.display())))?);
-    }
+    let files = targets.iter().map(|t| Output::reserve(t)).collect::<CliResult<Vec<Output>>>()?;
+    let plot_out = a.plot.as_deref().map(Output::reserve).transpose()?;
     let plan = BoxPlan::new(spec)?;
     let bar = indicatif::ProgressBar::new(1000);
     bar.set_style(
@@ -98,20 +87,14 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
     let b = plan.realise_with_progress(seed, &|f| bar.set_position((f * 1000.0) as u64));
     bar.finish_and_clear();
     let werr = |t: &std::path::Path, e: std::io::Error| CliError(format!("cannot write {}: {e}", t.display()));
-    match a.format {
-        BoxFormatArg::Npy => {
-            let mut w = std::io::BufWriter::new(&files[0]);
-            b.write_npy(&mut w).and_then(|_| w.flush()).map_err(|e| werr(&targets[0], e))?;
+    for (c, f) in files.iter().enumerate() {
+        let mut w = f.writer()?;
+        match a.format {
+            BoxFormatArg::Npy => b.write_npy(&mut w),
+            BoxFormatArg::Hawc2 => b.write_hawc2(c, &mut w),
         }
-        BoxFormatArg::Hawc2 => {
-            for (c, f) in files.iter().enumerate() {
-                let mut w = std::io::BufWriter::new(f);
-                b.write_hawc2(c, &mut w).and_then(|_| w.flush()).map_err(|e| werr(&targets[c], e))?;
-            }
-        }
-    }
-    for t in &targets {
-        eprintln!("wrote {}", t.display());
+        .and_then(|_| w.flush())
+        .map_err(|e| werr(f.target(), e))?;
     }
     let var: Vec<f64> = (0..3)
         .map(|c| b.component(c).iter().map(|v| (*v as f64).powi(2)).sum::<f64>() / b.component(c).len() as f64)
@@ -136,7 +119,7 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
         2.0 * d.iter().cloned().fold(0.0, f64::max),
         n.iter().zip(&d).map(|(n, d)| *n as f64 * d).fold(0.0, f64::max)
     );
-    if let Some(p) = &a.plot {
+    if let Some(p) = &plot_out {
         let (k, s) = b.spectra_along_x();
         let title = format!(
             "squall box {}×{}×{}, Δ = {} m, L = {} m, {:?}, {:?}{}: spectra along x",
@@ -149,8 +132,12 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
             a.spectrum,
             if plan.low_wavenumber_corrected() { ", low-k corrected" } else { "" }
         );
-        spectra_plot(p, &title, &k, &s, &spec, "box")?;
-        eprintln!("wrote {}", p.display());
+        spectra_plot(p.path(), &title, &k, &s, &spec, "box").map_err(|e| p.named(e))?;
+    }
+    for f in files.into_iter().chain(plot_out) {
+        let shown = f.target().display().to_string();
+        f.commit()?;
+        eprintln!("wrote {shown}");
     }
     Ok(())
 }

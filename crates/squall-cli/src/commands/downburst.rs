@@ -5,6 +5,7 @@ use crate::args::{
     DownburstSectionArgs,
 };
 use crate::error::{CliError, CliResult, fail};
+use crate::output::Output;
 use crate::plot;
 use squall::downburst::fit::{
     FitOptions, OutflowTarget, ProfilePoint, RingFitModel, fit_rings_with, glide_path_profile,
@@ -114,14 +115,25 @@ const GRAD: [&str; 9] = [
 fn sample(a: &DownburstSampleArgs) -> CliResult {
     let field = build(&a.model)?;
     let rows = read_numeric_csv(&a.points, &["x_m", "y_m", "z_m", "t_s"]).map_err(|e| CliError(e.to_string()))?;
-    let out = std::fs::File::create(&a.out).map_err(|e| CliError(format!("cannot create {}: {e}", a.out.display())))?;
-    let mut w = std::io::BufWriter::new(out);
+    let out = Output::reserve(&a.out)?;
+    let mut w = out.writer()?;
     let werr = |e: std::io::Error| CliError(format!("cannot write {}: {e}", a.out.display()));
     writeln!(w, "x_m,y_m,z_m,t_s,wx_m_s,wy_m_s,wz_m_s,{}", GRAD.join(",")).map_err(werr)?;
     let n = rows.len();
-    for (_, v) in &rows {
+    for (line, v) in &rows {
         let s = field.sample(Vec3::new(v[0], v[1], v[2]), v[3]);
         let g = &s.gradient_ned_per_s;
+        if s.wind_ned_m_s.iter().chain(g.iter()).any(|x| !x.is_finite()) {
+            return fail(format!(
+                "{} row {line}: the model gives a non-finite wind or gradient at ({}, {}, {}) m, t = {} s; \
+                 nothing was written",
+                a.points.display(),
+                v[0],
+                v[1],
+                v[2],
+                v[3]
+            ));
+        }
         let grads: Vec<String> =
             (0..3).flat_map(|i| (0..3).map(move |j| (i, j))).map(|(i, j)| g[(i, j)].to_string()).collect();
         writeln!(
@@ -139,9 +151,18 @@ fn sample(a: &DownburstSampleArgs) -> CliResult {
         .map_err(werr)?;
     }
     w.flush().map_err(werr)?;
+    drop(w);
+    out.commit()?;
     eprintln!("wrote {n} samples to {}", a.out.display());
     Ok(())
 }
+
+/// Most samples of the hazard summary along the glide slope (every 0.05 s).
+const MAX_PATH_SAMPLES: f64 = 2e6;
+/// Hazard summary time step, s.
+const PATH_STEP_S: f64 = 0.05;
+/// Profile spacing of --profile-out, m.
+const PROFILE_STEP_M: f64 = 25.0;
 
 fn section(a: &DownburstSectionArgs) -> CliResult {
     for (name, v, hi) in [("--half-width-m", a.half_width_m, 1e6), ("--top-m", a.top_m, 1e5)] {
@@ -152,18 +173,48 @@ fn section(a: &DownburstSectionArgs) -> CliResult {
     if !(a.glide_slope_deg.is_finite() && (0.0..=20.0).contains(&a.glide_slope_deg)) {
         return fail(format!("--glide-slope-deg must be within [0, 20] degrees, got {}", a.glide_slope_deg));
     }
-    if !a.touchdown_x_m.is_finite() {
-        return fail("--touchdown-x-m must be finite");
+    let (xc, yc) = (a.model.x_m, a.model.y_m);
+    let (left, right) = (xc - a.half_width_m, xc + a.half_width_m);
+    let gs = a.glide_slope_deg.to_radians();
+    // Every option before the work: the glide slope must touch down within the section
+    // (from the left edge, so the path is above ground and as long as the section at most).
+    if gs > 0.0 {
+        if !(a.touchdown_x_m.is_finite() && a.touchdown_x_m > left && a.touchdown_x_m <= right) {
+            return fail(format!(
+                "--touchdown-x-m must be within the section, ({left}, {right}] m (--x-m ± --half-width-m), got {}",
+                a.touchdown_x_m
+            ));
+        }
+        if !(a.approach_speed_m_s.is_finite() && a.approach_speed_m_s > 1.0 && a.approach_speed_m_s <= 1000.0) {
+            return fail(format!(
+                "--approach-speed-m-s must be a finite speed within (1, 1000] m/s, got {}",
+                a.approach_speed_m_s
+            ));
+        }
+    } else if a.profile_out.is_some() {
+        return fail("--profile-out needs a glide slope (--glide-slope-deg > 0)");
+    }
+    let start = (a.touchdown_x_m - a.top_m / gs.tan()).max(left);
+    let path_m = (a.touchdown_x_m - start) / gs.cos();
+    let samples = path_m / (a.approach_speed_m_s * PATH_STEP_S);
+    if gs > 0.0 && samples > MAX_PATH_SAMPLES {
+        return fail(format!(
+            "the glide path of {path_m:.0} m at --approach-speed-m-s {} needs {samples:.3e} samples of {PATH_STEP_S} s; \
+             at most {MAX_PATH_SAMPLES:e} are allowed (raise --glide-slope-deg or --approach-speed-m-s, or narrow \
+             --half-width-m)",
+            a.approach_speed_m_s
+        ));
     }
     plot::check_extension(&a.plot)?;
+    let plot_out = Output::reserve(&a.plot)?;
+    let profile_out = a.profile_out.as_deref().map(Output::reserve).transpose()?;
     let field = build(&a.model)?;
-    let (xc, yc) = (a.model.x_m, a.model.y_m);
     let nx = 200;
     let nz = 80;
     let mut cells = Vec::with_capacity(nx * nz);
     for j in 0..nz {
         for i in 0..nx {
-            let x = xc - a.half_width_m + 2.0 * a.half_width_m * (i as f64 + 0.5) / nx as f64;
+            let x = left + 2.0 * a.half_width_m * (i as f64 + 0.5) / nx as f64;
             let z = a.top_m * (j as f64 + 0.5) / nz as f64;
             let w = field.sample(Vec3::new(x, yc, -z), 0.0).wind_ned_m_s;
             cells.push((x, z, w.x, -w.z));
@@ -171,13 +222,8 @@ fn section(a: &DownburstSectionArgs) -> CliResult {
     }
     let arrows: Vec<(f64, f64, f64, f64)> =
         cells.iter().enumerate().filter(|(k, _)| (k % nx) % 8 == 4 && (k / nx) % 6 == 3).map(|(_, c)| *c).collect();
-    let gs = a.glide_slope_deg.to_radians();
-    let glide: Vec<(f64, f64)> = if gs > 0.0 {
-        let x0 = (xc - a.half_width_m).max(a.touchdown_x_m - a.top_m / gs.tan());
-        vec![(x0, (a.touchdown_x_m - x0) * gs.tan()), (a.touchdown_x_m, 0.0)]
-    } else {
-        vec![]
-    };
+    let glide: Vec<(f64, f64)> =
+        if gs > 0.0 { vec![(start, (a.touchdown_x_m - start) * gs.tan()), (a.touchdown_x_m, 0.0)] } else { vec![] };
     let name = match a.model.model {
         DownburstModelArg::Ring => "ring",
         DownburstModelArg::TripleRing => "triple-ring",
@@ -185,16 +231,31 @@ fn section(a: &DownburstSectionArgs) -> CliResult {
         DownburstModelArg::Vicroy => "vicroy",
     };
     let title = format!("squall downburst section --model {name}: vertical wind (colour), wind (arrows), glide slope");
-    plot::section(&a.plot, &title, &cells, nx, nz, &arrows, &glide)?;
-    eprintln!("wrote {}", a.plot.display());
-    if gs > 0.0 {
-        if !(a.approach_speed_m_s.is_finite() && a.approach_speed_m_s > 1.0) {
-            return fail(format!("--approach-speed-m-s must be a finite speed > 1 m/s, got {}", a.approach_speed_m_s));
+    plot::section(plot_out.path(), &title, &cells, nx, nz, &arrows, &glide).map_err(|e| plot_out.named(e))?;
+    if let Some(p) = &profile_out {
+        let prof = glide_path_profile(field.as_ref(), gs, a.touchdown_x_m, start, PROFILE_STEP_M)
+            .map_err(|e| CliError(format!("--profile-out {}: {e}", p.target().display())))?;
+        let mut w = csv::Writer::from_writer(p.writer()?);
+        let werr = |e: csv::Error| CliError(format!("cannot write {}: {e}", p.target().display()));
+        w.write_record(["x_m", "z_m", "wx_m_s", "wz_up_m_s"]).map_err(werr)?;
+        for q in prof {
+            w.write_record([q.x_m.to_string(), q.z_m.to_string(), q.wx_m_s.to_string(), q.w_up_m_s.to_string()])
+                .map_err(werr)?;
         }
-        let start = (a.touchdown_x_m - a.top_m / gs.tan()).max(xc - a.half_width_m);
+        w.flush().map_err(|e| CliError(format!("cannot write {}: {e}", p.target().display())))?;
+    }
+    let shown = a.plot.display();
+    plot_out.commit()?;
+    eprintln!("wrote {shown}");
+    if let Some(p) = profile_out {
+        let shown = p.target().display().to_string();
+        p.commit()?;
+        eprintln!("wrote {shown}");
+    }
+    if gs > 0.0 {
         let from = Vec3::new(start, yc, -(a.touchdown_x_m - start) * gs.tan());
         let to = Vec3::new(a.touchdown_x_m, yc, 0.0);
-        let h = along_path(field.as_ref(), from, to, a.approach_speed_m_s, 0.05, 60.0);
+        let h = along_path(field.as_ref(), from, to, a.approach_speed_m_s, PATH_STEP_S, 60.0);
         let knots = |v: f64| v / squall::units::KNOT_M_S;
         let fpm = |v: f64| v / squall::units::FOOT_M * 60.0;
         println!(
@@ -214,22 +275,6 @@ fn section(a: &DownburstSectionArgs) -> CliResult {
             fpm(h.cues.vertical_speed_change_m_s),
             if h.cues.vertical_speed_cue { "yes" } else { "no" }
         );
-    }
-    if let Some(p) = &a.profile_out {
-        if gs <= 0.0 {
-            return fail("--profile-out needs a glide slope (--glide-slope-deg > 0)");
-        }
-        let start = a.touchdown_x_m - a.top_m / gs.tan();
-        let prof = glide_path_profile(field.as_ref(), gs, a.touchdown_x_m, start.max(xc - a.half_width_m), 25.0);
-        let mut w = csv::Writer::from_path(p).map_err(|e| CliError(format!("cannot create {}: {e}", p.display())))?;
-        let werr = |e: csv::Error| CliError(format!("cannot write {}: {e}", p.display()));
-        w.write_record(["x_m", "z_m", "wx_m_s", "wz_up_m_s"]).map_err(werr)?;
-        for q in prof {
-            w.write_record([q.x_m.to_string(), q.z_m.to_string(), q.wx_m_s.to_string(), q.w_up_m_s.to_string()])
-                .map_err(werr)?;
-        }
-        w.flush().map_err(|e| CliError(format!("cannot write {}: {e}", p.display())))?;
-        eprintln!("wrote {}", p.display());
     }
     Ok(())
 }

@@ -3,6 +3,7 @@
 
 use crate::args::{CampaignCommand, DemoArgs, RunArgs};
 use crate::error::{CliError, CliResult, fail};
+use crate::output::{Output, StagedDir};
 use crate::plot::{Panel, Series, Style, draw};
 use squall::field::Vec3;
 use squall_sim::campaign::{Campaign, Shard, ShardResult, merge};
@@ -13,10 +14,6 @@ use std::path::{Path, PathBuf};
 
 fn werr(p: &Path, e: impl std::fmt::Display) -> CliError {
     CliError(format!("cannot write {}: {e}", p.display()))
-}
-
-fn create_dir(dir: &Path) -> CliResult {
-    std::fs::create_dir_all(dir).map_err(|e| CliError(format!("cannot create directory {}: {e}", dir.display())))
 }
 
 /// Write the time history with units in the header.
@@ -41,7 +38,8 @@ fn panel(title: &str, x: &str, y: &str, series: Vec<Series>) -> Panel {
     Panel { title: title.into(), x_label: x.into(), y_label: y.into(), series, log_x: false, log_y: false }
 }
 
-fn plot_run(dir: &Path, name: &str, r: &RunResult) -> CliResult {
+/// The approach and wind plots of a run, into `approach` and `wind`.
+fn plot_run(approach: &Path, wind: &Path, name: &str, r: &RunResult) -> CliResult {
     let rows = &r.rows;
     let t = |r: &Row| r.t_s;
     let traj = panel(
@@ -64,8 +62,8 @@ fn plot_run(dir: &Path, name: &str, r: &RunResult) -> CliResult {
         vec![series(rows, "alpha", 0, t, |r| r.alpha_deg), series(rows, "theta", 1, t, |r| r.theta_deg)],
     );
     let thrust = panel("thrust", "t (s)", "kN", vec![series(rows, "total thrust", 0, t, |r| r.thrust_kn)]);
-    draw(&dir.join("approach.png"), &format!("{name}: approach"), &[traj, speed, alpha, thrust], 2)?;
-    let wind = panel(
+    draw(approach, &format!("{name}: approach"), &[traj, speed, alpha, thrust], 2)?;
+    let wind_panel = panel(
         "wind at the c.g. (F_E)",
         "t (s)",
         "m/s",
@@ -76,7 +74,7 @@ fn plot_run(dir: &Path, name: &str, r: &RunResult) -> CliResult {
         ],
     );
     let ff = panel("F-factor", "t (s)", "-", vec![series(rows, "F", 0, t, |r| r.f_factor)]);
-    draw(&dir.join("wind.png"), &format!("{name}: wind"), &[wind, ff], 2)
+    draw(wind, &format!("{name}: wind"), &[wind_panel, ff], 2)
 }
 
 /// `squall run`.
@@ -84,14 +82,18 @@ pub fn run(a: &RunArgs, seed: Option<u64>) -> CliResult {
     let sc = load(&a.scenario)?;
     let seed = seed.unwrap_or(sc.seed);
     let base = a.scenario.parent().unwrap_or(Path::new(".")).to_path_buf();
+    let stage = StagedDir::create(&a.out)?;
     let sim = sc.build(seed, &base).map_err(|e| CliError(format!("{}: {e}", a.scenario.display())))?;
     let r = sim.run().map_err(|e| CliError(format!("{}: {e}", a.scenario.display())))?;
-    create_dir(&a.out)?;
-    write_history(&a.out.join("history.csv"), &r.rows)?;
-    let sp = a.out.join("summary.json");
-    let json = serde_json::to_string_pretty(&r.summary).map_err(|e| werr(&sp, e))?;
-    std::fs::write(&sp, json).map_err(|e| werr(&sp, e))?;
-    plot_run(&a.out, &sc.name, &r)?;
+    let write = || -> CliResult {
+        write_history(&stage.path("history.csv")?, &r.rows)?;
+        let sp = stage.path("summary.json")?;
+        let json = serde_json::to_string_pretty(&r.summary).map_err(|e| werr(&sp, e))?;
+        std::fs::write(&sp, json).map_err(|e| werr(&sp, e))?;
+        plot_run(&stage.path("approach.png")?, &stage.path("wind.png")?, &sc.name, &r)
+    };
+    write().map_err(|e| stage.named(e))?;
+    stage.commit()?;
     println!("{}", one_line(&sc.name, seed, &r.summary));
     println!("wrote {}/history.csv, summary.json, approach.png, wind.png", a.out.display());
     Ok(())
@@ -144,11 +146,14 @@ pub fn campaign(c: &CampaignCommand) -> CliResult {
                 Some(s) => Shard::parse(s)?,
                 None => Shard::ALL,
             };
+            squall_sim::campaign::worker_threads(a.threads)?;
+            let out = Output::reserve(&a.out)?;
             let n = (0..camp.len()).filter(|i| i % shard.count as usize == (shard.index - 1) as usize).count();
             let bar = progress_bar(n as u64, &camp.name);
             let r = camp.run_shard(shard, a.threads, &|| bar.inc(1))?;
             bar.finish_and_clear();
-            write_json(&a.out, &r)?;
+            write_json(out.path(), &r).map_err(|e| out.named(e))?;
+            out.commit()?;
             let failed = r.runs.iter().filter(|x| x.result.is_err()).count();
             println!(
                 "{}: shard {}/{} — {} runs, {} failed; wrote {}",
@@ -162,6 +167,7 @@ pub fn campaign(c: &CampaignCommand) -> CliResult {
             Ok(())
         }
         CampaignCommand::Merge(a) => {
+            let out = Output::reserve(&a.out)?;
             let mut shards = Vec::new();
             for p in &a.shards {
                 let text =
@@ -171,7 +177,8 @@ pub fn campaign(c: &CampaignCommand) -> CliResult {
                 shards.push(s);
             }
             let m = merge(&shards)?;
-            write_json(&a.out, &m)?;
+            write_json(out.path(), &m).map_err(|e| out.named(e))?;
+            out.commit()?;
             println!(
                 "merged {} shards, {} runs of {}; wrote {}",
                 shards.len(),
@@ -221,13 +228,26 @@ pub fn demo(a: &DemoArgs) -> CliResult {
     if !(1..=50).contains(&a.pilots) {
         return fail(format!("--pilots must be within [1, 50], got {}", a.pilots));
     }
+    squall_sim::campaign::worker_threads(a.threads)?;
     let start = std::time::Instant::now();
-    create_dir(&a.out)?;
-    let sdir = a.out.join("scenarios");
-    create_dir(&sdir)?;
+    let stage = StagedDir::create(&a.out)?;
+    demo_into(a, &stage, start).map_err(|e| stage.named(e))?;
+    stage.commit()?;
+    println!(
+        "squall demo: {} runs in {:.1} s; wrote {}",
+        10 * a.pilots,
+        start.elapsed().as_secs_f64(),
+        a.out.join("report.md").display()
+    );
+    Ok(())
+}
+
+/// The demo's work, its outputs written into `stage`.
+fn demo_into(a: &DemoArgs, stage: &StagedDir, start: std::time::Instant) -> CliResult {
     let mut parsed: Vec<Scenario> = Vec::new();
     for (name, text) in BUILT_IN {
-        std::fs::write(sdir.join(name), text).map_err(|e| werr(&sdir.join(name), e))?;
+        let p = stage.path(&format!("scenarios/{name}"))?;
+        std::fs::write(&p, text).map_err(|e| werr(&p, e))?;
         parsed.push(parse(text, &format!("built-in {name}"))?);
     }
     let seeds: Vec<u64> = (1..=a.pilots).collect();
@@ -243,8 +263,8 @@ pub fn demo(a: &DemoArgs) -> CliResult {
     let rt = turb.run_shard(Shard::ALL, a.threads, &|| bar.inc(1))?;
     let rd = down.run_shard(Shard::ALL, a.threads, &|| bar.inc(1))?;
     bar.finish_and_clear();
-    write_json(&a.out.join("turbulence-results.json"), &rt)?;
-    write_json(&a.out.join("downburst-results.json"), &rd)?;
+    write_json(&stage.path("turbulence-results.json")?, &rt)?;
+    write_json(&stage.path("downburst-results.json")?, &rd)?;
     // one representative history per downburst scenario (pilot 1) for the plots
     let mut hist: Vec<(String, RunResult)> = Vec::new();
     for s in &parsed[5..10] {
@@ -253,13 +273,10 @@ pub fn demo(a: &DemoArgs) -> CliResult {
     }
     let nt = parsed[0].build(1, Path::new(".")).and_then(|x| x.run()).map_err(|e| CliError(format!("NT: {e}")))?;
     let m1 = parsed[1].build(1, Path::new(".")).and_then(|x| x.run()).map_err(|e| CliError(format!("M1: {e}")))?;
-    plot_run(&a.out, "NT full task, pilot 1", &nt)?;
-    for f in ["approach.png", "wind.png"] {
-        std::fs::rename(a.out.join(f), a.out.join(format!("full-task-nt-{f}"))).map_err(|e| werr(&a.out.join(f), e))?;
-    }
-    plot_run(&a.out, "M1 full task, pilot 1", &m1)?;
-    for f in ["approach.png", "wind.png"] {
-        std::fs::rename(a.out.join(f), a.out.join(format!("full-task-m1-{f}"))).map_err(|e| werr(&a.out.join(f), e))?;
+    for (tag, title, r) in [("nt", "NT full task, pilot 1", &nt), ("m1", "M1 full task, pilot 1", &m1)] {
+        let (ap, wp) =
+            (stage.path(&format!("full-task-{tag}-approach.png"))?, stage.path(&format!("full-task-{tag}-wind.png"))?);
+        plot_run(&ap, &wp, title, r)?;
     }
     let dev = |rows: &[Row]| -> Vec<Row> { rows.iter().filter(|r| r.recovery == 0).copied().collect() };
     let panels = vec![
@@ -300,13 +317,11 @@ pub fn demo(a: &DemoArgs) -> CliResult {
                 .collect(),
         ),
     ];
-    draw(&a.out.join("downburst-approaches.png"), "zone 7 through the shears", &panels, 2)?;
+    draw(&stage.path("downburst-approaches.png")?, "zone 7 through the shears", &panels, 2)?;
     let coverage = box_coverage(&parsed[3], &nt.rows);
-    let report = report(a, &rt, &rd, start.elapsed().as_secs_f64(), &coverage);
-    let rp = a.out.join("report.md");
-    std::fs::write(&rp, report).map_err(|e| werr(&rp, e))?;
-    println!("squall demo: {total} runs in {:.1} s; wrote {}", start.elapsed().as_secs_f64(), rp.display());
-    Ok(())
+    let report = report(a, &rt, &rd, start.elapsed().as_secs_f64(), &coverage, &stage.path("downburst-fpdp.png")?);
+    let rp = stage.path("report.md")?;
+    std::fs::write(&rp, report).map_err(|e| werr(&rp, e))
 }
 
 /// How the M3/M4 box of `scenario` covers the flight of `rows` (the same task flown in
@@ -372,7 +387,7 @@ fn ok_runs<'a>(r: &'a ShardResult, name: &str) -> Vec<&'a Summary> {
     r.runs.iter().filter(|x| x.scenario == name).filter_map(|x| x.result.as_ref().ok()).collect()
 }
 
-fn report(a: &DemoArgs, rt: &ShardResult, rd: &ShardResult, secs: f64, coverage: &str) -> String {
+fn report(a: &DemoArgs, rt: &ShardResult, rd: &ShardResult, secs: f64, coverage: &str, fpdp_png: &Path) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# squall demo: the study of Robinson & Reid (1990)\n");
     let _ = writeln!(
@@ -451,7 +466,7 @@ fn report(a: &DemoArgs, rt: &ShardResult, rd: &ShardResult, secs: f64, coverage:
         );
     }
     if let Err(e) = crate::plot::draw_bars(
-        &a.out.join("downburst-fpdp.png"),
+        fpdp_png,
         "flight-path deterioration parameters per shear (mean ± SD over the pilots; like Fig. 5)",
         &bars,
         2,

@@ -26,8 +26,7 @@ fn read_csv(path: &Path) -> CliResult<Table> {
     let mut r = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .comment(Some(b'#'))
-        .from_path(path)
-        .map_err(|e| CliError(format!("cannot read {shown}: {}", io_msg(&e))))?;
+        .from_reader(squall::limits::open_text(path)?);
     let headers: Vec<String> = r
         .headers()
         .map_err(|e| CliError(format!("{shown}: cannot read the header row: {e}")))?
@@ -50,13 +49,6 @@ fn read_csv(path: &Path) -> CliResult<Table> {
         return fail(format!("{shown}: no data rows after the header"));
     }
     Ok(Table { headers, rows })
-}
-
-fn io_msg(e: &csv::Error) -> String {
-    match e.kind() {
-        csv::ErrorKind::Io(io) => io.to_string(),
-        _ => e.to_string(),
-    }
 }
 
 fn column(t: &Table, path: &Path, name: &str, required: bool) -> CliResult<Option<usize>> {

@@ -4,6 +4,7 @@ use crate::args::{
     PitchGustArg, ProfileModel, SdgRotaryArg, SeverityArg, TurbulenceArgs, TurbulenceModelArg, VonKarmanFilterArg,
 };
 use crate::error::{CliError, CliResult, fail};
+use crate::output::Output;
 use crate::plot::{self, Panel, Series, Style};
 use squall::filters::Discretisation;
 use squall::profile::{Esdu85020, MilF8785c, Severity, TurbulenceProfile, TurbulenceScales};
@@ -17,6 +18,8 @@ use std::io::Write;
 
 /// Largest record kept in memory for `--plot` (6 × 8 bytes per sample).
 const MAX_PLOT_SAMPLES: f64 = 2e7;
+/// Shortest record `--plot` can estimate a PSD from.
+const MIN_PLOT_SAMPLES: usize = 32;
 /// Largest record written at all.
 const MAX_SAMPLES: f64 = 1e9;
 
@@ -51,6 +54,11 @@ pub fn run(a: &TurbulenceArgs, seed: u64) -> CliResult {
     let steps = steps as usize;
     if let Some(p) = &a.plot {
         plot::check_extension(p)?;
+        if steps < MIN_PLOT_SAMPLES {
+            return fail(format!(
+                "--plot needs at least {MIN_PLOT_SAMPLES} samples (--duration-s / --dt-s), got {steps}"
+            ));
+        }
     }
 
     let (intensity, height) = intensity(a)?;
@@ -108,9 +116,9 @@ pub fn run(a: &TurbulenceArgs, seed: u64) -> CliResult {
     let kind = kind_of(a.model);
     let mut model = kind.build(intensity, settings, v, height, a.dt_s, seed)?;
 
-    let file =
-        std::fs::File::create(&a.out).map_err(|e| CliError(format!("cannot create {}: {e}", a.out.display())))?;
-    let mut w = std::io::BufWriter::new(file);
+    let out = Output::reserve(&a.out)?;
+    let plot_out = a.plot.as_deref().map(Output::reserve).transpose()?;
+    let mut w = out.writer()?;
     let werr = |e: std::io::Error| CliError(format!("cannot write {}: {e}", a.out.display()));
     writeln!(w, "t_s,u_m_s,v_m_s,w_m_s,p_rad_s,q_rad_s,r_rad_s").map_err(werr)?;
     let mut kept: Vec<GustSample> = if a.plot.is_some() { Vec::with_capacity(steps) } else { Vec::new() };
@@ -125,14 +133,20 @@ pub fn run(a: &TurbulenceArgs, seed: u64) -> CliResult {
         }
     }
     w.flush().map_err(werr)?;
+    drop(w);
+    if let Some(p) = &plot_out {
+        psd_plot(p.path(), &kept, kind, &intensity.at_height(height), &settings, v, a.dt_s, a.model)
+            .map_err(|e| p.named(e))?;
+    }
+    out.commit()?;
     eprintln!("wrote {steps} samples to {}", a.out.display());
     if let Some(warning) = dropped_gusts_warning(model.dropped_gusts()) {
         eprintln!("{warning}");
     }
-
-    if let Some(p) = &a.plot {
-        psd_plot(p, &kept, kind, &intensity.at_height(height), &settings, v, a.dt_s, a.model)?;
-        eprintln!("wrote {}", p.display());
+    if let Some(p) = plot_out {
+        let shown = p.target().display().to_string();
+        p.commit()?;
+        eprintln!("wrote {shown}");
     }
     Ok(())
 }
@@ -227,8 +241,8 @@ pub(crate) fn psd_plot(
         (Component::R, "r_G", "rad²/s²/Hz", |g| g.r_rad_s),
     ];
     let seg = (r.len() / 16).clamp(16, 1 << 14).next_power_of_two().min(r.len());
-    if r.len() < 32 {
-        return fail("--plot needs at least 32 samples (--duration-s / --dt-s)");
+    if r.len() < MIN_PLOT_SAMPLES {
+        return fail(format!("--plot needs at least {MIN_PLOT_SAMPLES} samples (--duration-s / --dt-s)"));
     }
     let fs = 1.0 / dt;
     let mut panels = Vec::new();

@@ -421,23 +421,47 @@ pub fn fit_rings_with(
     })
 }
 
+/// Most points [`glide_path_profile`] samples.
+pub const MAX_PROFILE_POINTS: usize = 1_000_000;
+
 /// The profile along a straight glide path of angle `glide_slope_rad` that meets the
 /// ground at `touchdown_x_m`, approached from the south (x increasing), sampled every
-/// `step_m` from `x_start_m` up to the touchdown point, from any field.
+/// `step_m` from `x_start_m` up to the touchdown point, from any field. Errors when the
+/// path would take more than [`MAX_PROFILE_POINTS`] samples, or when `step_m` is lost in
+/// the rounding of the coordinates (far from the origin `x + step_m == x`).
 pub fn glide_path_profile(
     field: &dyn WindField,
     glide_slope_rad: f64,
     touchdown_x_m: f64,
     x_start_m: f64,
     step_m: f64,
-) -> Vec<ProfilePoint> {
-    let mut out = Vec::new();
+) -> Result<Vec<ProfilePoint>> {
+    crate::error::require_positive("step_m", step_m, "finite and > 0 m")?;
+    crate::error::require_within("glide_slope_rad", glide_slope_rad, 0.0, 1.5, "within [0, 1.5] rad")?;
+    crate::error::require_within("touchdown_x_m", touchdown_x_m, -1e15, 1e15, "finite, within ±1e15 m")?;
+    crate::error::require_within("x_start_m", x_start_m, -1e15, 1e15, "finite, within ±1e15 m")?;
+    if x_start_m > touchdown_x_m {
+        return Ok(Vec::new());
+    }
+    let points = ((touchdown_x_m - x_start_m) / step_m).floor() + 1.0;
+    if points > MAX_PROFILE_POINTS as f64 {
+        return Err(Error::Invalid(format!(
+            "a glide-path profile from x = {x_start_m} m to {touchdown_x_m} m every {step_m} m has {points:e} points; \
+             at most {MAX_PROFILE_POINTS} are allowed"
+        )));
+    }
+    if x_start_m + step_m == x_start_m || touchdown_x_m + step_m == touchdown_x_m {
+        return Err(Error::Invalid(format!(
+            "step_m = {step_m} m is below the resolution of the coordinates near x = {touchdown_x_m} m"
+        )));
+    }
+    let mut out = Vec::with_capacity(points as usize);
     let mut x = x_start_m;
-    while x <= touchdown_x_m {
+    while x <= touchdown_x_m && out.len() <= points as usize {
         let z = (touchdown_x_m - x) * glide_slope_rad.tan();
         let w = field.sample(Vec3::new(x, 0.0, -z), 0.0).wind_ned_m_s;
         out.push(ProfilePoint { x_m: x, z_m: z, wx_m_s: w.x, w_up_m_s: -w.z });
         x += step_m;
     }
-    out
+    Ok(out)
 }

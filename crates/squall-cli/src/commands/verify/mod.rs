@@ -583,22 +583,34 @@ fn aircraft(checks: &mut Vec<Check>) -> CliResult {
 /// `squall verify`.
 pub fn run(a: &VerifyArgs) -> CliResult {
     let start = std::time::Instant::now();
-    std::fs::create_dir_all(&a.out).map_err(|e| CliError(format!("cannot create {}: {e}", a.out.display())))?;
+    let stage = crate::output::StagedDir::create(&a.out)?;
+    let (checks, failed) = report_into(a, stage.staging(), start).map_err(|e| stage.named(e))?;
+    stage.commit()?;
+    let p = a.out.join("verification.md");
+    println!("squall verify: {checks} checks, {failed} failed; wrote {}", p.display());
+    if failed > 0 {
+        return fail(format!("{failed} verification checks failed; see {}", p.display()));
+    }
+    Ok(())
+}
+
+/// The checks and their report, written into `dir`: (checks, failed).
+fn report_into(a: &VerifyArgs, dir: &std::path::Path, start: std::time::Instant) -> CliResult<(usize, usize)> {
     let mut checks = Vec::new();
     let bar = indicatif::ProgressBar::new(4);
     bar.set_style(
         indicatif::ProgressStyle::with_template("verify [{bar:30}] {pos}/{len} {msg}").expect("valid template"),
     );
     bar.set_message("time-domain models");
-    time_domain(&a.out, &mut checks)?;
+    time_domain(dir, &mut checks)?;
     spectra::spectra_per_component(&mut checks)?;
     spectra::m1_kurtosis(&mut checks)?;
     bar.inc(1);
     bar.set_message("3-D boxes");
-    boxes(&a.out, &mut checks)?;
+    boxes(dir, &mut checks)?;
     bar.inc(1);
     bar.set_message("downbursts");
-    downbursts(&a.out, &mut checks)?;
+    downbursts(dir, &mut checks)?;
     bar.inc(1);
     bar.set_message("aircraft and metrics");
     aircraft(&mut checks)?;
@@ -634,11 +646,7 @@ pub fn run(a: &VerifyArgs) -> CliResult {
         s,
         "\n![Dryden](psd-dryden.png)\n\n![von Kármán](psd-von.png)\n\n![M1](psd-m1.png)\n\n![M2](psd-m2.png)\n\n![box](box-spectra.png)\n\n![narrow box](box-narrow-spectra.png)\n\n![shears](downburst-profiles.png)"
     );
-    let p = a.out.join("verification.md");
+    let p = dir.join("verification.md");
     std::fs::write(&p, s).map_err(|e| CliError(format!("cannot write {}: {e}", p.display())))?;
-    println!("squall verify: {} checks, {failed} failed; wrote {}", checks.len(), p.display());
-    if failed > 0 {
-        return fail(format!("{failed} verification checks failed; see {}", p.display()));
-    }
-    Ok(())
+    Ok((checks.len(), failed))
 }
