@@ -127,8 +127,8 @@ fn max_change(t: &[f64], x: &[f64], window: f64) -> f64 {
     let n = t.len().min(x.len());
     let mut best: f64 = 0.0;
     // indices of the window's candidates for its maximum (values decreasing) and minimum
-    // (values increasing)
-    let (mut hi, mut lo): (VecDeque<usize>, VecDeque<usize>) = (VecDeque::new(), VecDeque::new());
+    // (values increasing); reserved once, so the allocations do not depend on the history
+    let (mut hi, mut lo): (VecDeque<usize>, VecDeque<usize>) = (VecDeque::with_capacity(n), VecDeque::with_capacity(n));
     let mut start = 0;
     for j in 0..n {
         while start < j && t[j] - t[start] > window {
