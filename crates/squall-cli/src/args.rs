@@ -23,7 +23,7 @@ pub enum Command {
     /// Generate a turbulence time history (Dryden, von Kármán, M1, SDG) as CSV, with an
     /// optional PSD-versus-theory plot.
     Turbulence(TurbulenceArgs),
-    /// Generate a 3-D spectral turbulence box (M3/M4) as .npy or HAWC2 binary files.
+    /// Generate a 3-D spectral turbulence box (M3/M4) as .npy, HAWC2 or TurbSim binary files.
     #[command(name = "box")]
     Box_(BoxArgs),
     /// Sample, draw or fit downburst models.
@@ -458,6 +458,10 @@ pub enum BoxFormatArg {
     /// HAWC2/Mann: three headerless little-endian float32 files (OUT_u.bin, OUT_v.bin,
     /// OUT_w.bin), x slowest.
     Hawc2,
+    /// TurbSim full-field binary (.bts, periodic, int16) as OpenFAST's InflowWind reads it;
+    /// needs --mean-speed-m-s (the time step is D1/U); the y and z axes are turned 180°
+    /// about x to TurbSim's (z up), see `squall::field3d::TurbulenceBox::write_turbsim`.
+    Turbsim,
 }
 
 /// `squall box`.
@@ -486,12 +490,21 @@ pub struct BoxArgs {
     #[arg(long, value_enum, default_value_t = LowWavenumberCorrectionArg::Auto, num_args = 0..=1,
           default_missing_value = "on")]
     pub low_wavenumber_correction: LowWavenumberCorrectionArg,
-    /// Output file (.npy), or the prefix of the HAWC2 files.
+    /// Output file (.npy or .bts), or the prefix of the HAWC2 files.
     #[arg(long)]
     pub out: std::path::PathBuf,
     /// Output format.
     #[arg(long, value_enum, default_value_t = BoxFormatArg::Npy)]
     pub format: BoxFormatArg,
+    /// TurbSim only (required there): mean wind speed U along x, m/s, within (0, 500]. The
+    /// time step is D1/U, and U is added to u and written as the reference speed.
+    #[arg(long, allow_negative_numbers = true)]
+    pub mean_speed_m_s: Option<f64>,
+    /// TurbSim only: reference ("hub") height of the grid's centre above ground, m, at
+    /// least (N3 − 1)·D3/2 so the grid is not below ground [default: (N3 − 1)·D3/2 + D3,
+    /// the bottom row one spacing above ground].
+    #[arg(long, allow_negative_numbers = true)]
+    pub hub_height_m: Option<f64>,
     /// Also draw the 1-D spectra along x over F11 and F22 (.png or .svg).
     #[arg(long)]
     pub plot: Option<std::path::PathBuf>,

@@ -218,3 +218,39 @@ fn bad_input_exits_2() {
         "GiB",
     );
 }
+
+#[test]
+fn turbsim_file_and_its_options() {
+    let base =
+        ["box", "--n", "16", "6", "5", "--spacing-m", "4", "3", "2", "--sigma-m-s", "1.5", "--length-scale-m", "20"];
+    let bts = tmp("t.bts");
+    let b = bts.to_str().unwrap();
+    let run = |extra: &[&str]| squall(&[&base[..], &["--out", b], extra].concat());
+    let o = run(&["--format", "turbsim", "--mean-speed-m-s", "8"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let bytes = std::fs::read(&bts).unwrap();
+    assert_eq!(i16::from_le_bytes([bytes[0], bytes[1]]), 8, "periodic format ID");
+    let f32_at = |o: usize| f32::from_le_bytes(bytes[o..o + 4].try_into().unwrap());
+    // dz, dy, dt = D1/U, uRef, zRef (default: half the grid height + one spacing), bottom
+    assert_eq!(
+        [f32_at(18), f32_at(22), f32_at(26), f32_at(30), f32_at(34), f32_at(38)],
+        [2.0, 3.0, 0.5, 8.0, 6.0, 2.0]
+    );
+    let nchar = i32::from_le_bytes(bytes[66..70].try_into().unwrap()) as usize;
+    assert!(std::str::from_utf8(&bytes[70..70 + nchar]).unwrap().starts_with("squall "));
+    assert_eq!(bytes.len(), 70 + nchar + 2 * 3 * 16 * 6 * 5);
+    for (extra, mention) in [
+        (&["--format", "turbsim"][..], "--format turbsim needs --mean-speed-m-s"),
+        (&["--format", "turbsim", "--mean-speed-m-s", "0"][..], "--mean-speed-m-s must be within (0, 500] m/s, got 0"),
+        (
+            &["--format", "turbsim", "--mean-speed-m-s", "8", "--hub-height-m", "3.5"][..],
+            "--hub-height-m must be within [4, 1e5] m",
+        ),
+        (&["--mean-speed-m-s", "8"][..], "apply to --format turbsim only"),
+    ] {
+        let o = run(extra);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}");
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(e.contains(mention), "{extra:?}: {e}");
+    }
+}

@@ -3,7 +3,10 @@
 use crate::args::{BoxArgs, BoxComponentsArg, BoxFormatArg, BoxSpectrumArg, LowWavenumberCorrectionArg};
 use crate::error::{CliError, CliResult, fail};
 use crate::plot::{self, Panel, Series, Style};
-use squall::field3d::{BoxComponents, BoxPlan, BoxSpec, BoxSpectrum, LowWavenumberCorrection, one_dimensional_spectra};
+use squall::field3d::{
+    BoxComponents, BoxPlan, BoxSpec, BoxSpectrum, LowWavenumberCorrection, TurbSimOptions, one_dimensional_spectra,
+    turbsim_default_hub_height_m, turbsim_min_hub_height_m,
+};
 use std::io::Write;
 
 /// Memory the kernel reports as available, bytes (None if unknown).
@@ -39,6 +42,7 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
     if let Some(p) = &a.plot {
         plot::check_extension(p)?;
     }
+    let turbsim = turbsim_options(a, n, d, seed)?;
     let spec = BoxSpec {
         n,
         spacing_m: d,
@@ -76,7 +80,7 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
     }
     // Check the output can be created before the work.
     let targets: Vec<std::path::PathBuf> = match a.format {
-        BoxFormatArg::Npy => vec![a.out.clone()],
+        BoxFormatArg::Npy | BoxFormatArg::Turbsim => vec![a.out.clone()],
         BoxFormatArg::Hawc2 => ["u", "v", "w"]
             .iter()
             .map(|c| {
@@ -108,6 +112,22 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
                 let mut w = std::io::BufWriter::new(f);
                 b.write_hawc2(c, &mut w).and_then(|_| w.flush()).map_err(|e| werr(&targets[c], e))?;
             }
+        }
+        BoxFormatArg::Turbsim => {
+            let o = turbsim.as_ref().expect("checked before the work");
+            let mut w = std::io::BufWriter::with_capacity(1 << 20, &files[0]);
+            b.write_turbsim(o, &mut w).and_then(|_| w.flush()).map_err(|e| werr(&targets[0], e))?;
+            eprintln!(
+                "TurbSim: {} steps of {:.6} s (periodic), grid {} × {} from {} m to {} m above ground, zRef {} m, uRef {} m/s",
+                n[0],
+                d[0] / o.mean_speed_m_s,
+                n[1],
+                n[2],
+                o.hub_height_m - turbsim_min_hub_height_m(n[2], d[2]),
+                o.hub_height_m + turbsim_min_hub_height_m(n[2], d[2]),
+                o.hub_height_m,
+                o.mean_speed_m_s
+            );
         }
     }
     for t in &targets {
@@ -153,6 +173,46 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
         eprintln!("wrote {}", p.display());
     }
     Ok(())
+}
+
+/// The TurbSim options from --mean-speed-m-s and --hub-height-m (None for other formats,
+/// which take neither).
+fn turbsim_options(a: &BoxArgs, n: [usize; 3], d: [f64; 3], seed: u64) -> CliResult<Option<TurbSimOptions>> {
+    if a.format != BoxFormatArg::Turbsim {
+        if a.mean_speed_m_s.is_some() || a.hub_height_m.is_some() {
+            return fail("--mean-speed-m-s and --hub-height-m apply to --format turbsim only");
+        }
+        return Ok(None);
+    }
+    let Some(u) = a.mean_speed_m_s else {
+        return fail(
+            "--format turbsim needs --mean-speed-m-s U, the mean wind speed along x within (0, 500] m/s \
+             (the file's time step is D1/U)",
+        );
+    };
+    if !(u.is_finite() && u > 0.0 && u <= 500.0) {
+        return fail(format!("--mean-speed-m-s must be within (0, 500] m/s, got {u}"));
+    }
+    let min = turbsim_min_hub_height_m(n[2], d[2]);
+    let hub = a.hub_height_m.unwrap_or_else(|| turbsim_default_hub_height_m(n[2], d[2]));
+    if !(hub.is_finite() && hub >= min && hub <= 1e5) {
+        return fail(format!(
+            "--hub-height-m must be within [{min}, 1e5] m for {} rows {} m apart (half the grid's height, so its \
+             bottom row is not below ground), got {hub}",
+            n[2], d[2]
+        ));
+    }
+    let mut description = format!(
+        "squall {} box, seed {seed}, {:?} {:?}, sigma {} m/s, L {} m; squall's x, y east, z down turned 180 deg \
+         about x",
+        env!("CARGO_PKG_VERSION"),
+        a.spectrum,
+        a.components,
+        a.sigma_m_s,
+        a.length_scale_m
+    );
+    description.truncate(200);
+    Ok(Some(TurbSimOptions { mean_speed_m_s: u, hub_height_m: hub, description }))
 }
 
 /// A box's two-sided 1-D spectra along x (`k`, cycles/m; `s`, per component) against the

@@ -53,11 +53,13 @@ mod gusts;
 mod plan;
 mod sampler;
 mod storage;
+mod turbsim;
 pub use factor::*;
 pub use gusts::*;
 pub use plan::*;
 pub use sampler::*;
 pub use storage::*;
+pub use turbsim::*;
 
 /// Which factorisation of Φ.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
