@@ -93,7 +93,9 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
     for t in &targets {
         files.push(std::fs::File::create(t).map_err(|e| CliError(format!("cannot create {}: {e}", t.display())))?);
     }
+    let clock = std::time::Instant::now();
     let plan = BoxPlan::new(spec)?;
+    let plan_s = clock.elapsed().as_secs_f64();
     let bar = indicatif::ProgressBar::new(1000);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {percent}% ({elapsed})").expect("valid template"),
@@ -101,42 +103,55 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
     bar.set_message(format!("box {}×{}×{}", n[0], n[1], n[2]));
     let b = plan.realise_with_progress(seed, &|f| bar.set_position((f * 1000.0) as u64));
     bar.finish_and_clear();
+    let generation_s = clock.elapsed().as_secs_f64() - plan_s;
     let werr = |t: &std::path::Path, e: std::io::Error| CliError(format!("cannot write {}: {e}", t.display()));
-    match a.format {
-        BoxFormatArg::Npy => {
-            let mut w = std::io::BufWriter::new(&files[0]);
-            b.write_npy(&mut w).and_then(|_| w.flush()).map_err(|e| werr(&targets[0], e))?;
-        }
-        BoxFormatArg::Hawc2 => {
-            for (c, f) in files.iter().enumerate() {
-                let mut w = std::io::BufWriter::new(f);
-                b.write_hawc2(c, &mut w).and_then(|_| w.flush()).map_err(|e| werr(&targets[c], e))?;
+    let write_files = || -> CliResult {
+        match a.format {
+            BoxFormatArg::Npy => {
+                let mut w = std::io::BufWriter::new(&files[0]);
+                b.write_npy(&mut w).and_then(|_| w.flush()).map_err(|e| werr(&targets[0], e))?;
+            }
+            BoxFormatArg::Hawc2 => {
+                for (c, f) in files.iter().enumerate() {
+                    let mut w = std::io::BufWriter::new(f);
+                    b.write_hawc2(c, &mut w).and_then(|_| w.flush()).map_err(|e| werr(&targets[c], e))?;
+                }
+            }
+            BoxFormatArg::Turbsim => {
+                let o = turbsim.as_ref().expect("checked before the work");
+                let mut w = std::io::BufWriter::with_capacity(1 << 20, &files[0]);
+                b.write_turbsim(o, &mut w).and_then(|_| w.flush()).map_err(|e| werr(&targets[0], e))?;
+                eprintln!(
+                    "TurbSim: {} steps of {:.6} s (periodic), grid {} × {} from {} m to {} m above ground, zRef {} m, uRef {} m/s",
+                    n[0],
+                    d[0] / o.mean_speed_m_s,
+                    n[1],
+                    n[2],
+                    o.hub_height_m - turbsim_min_hub_height_m(n[2], d[2]),
+                    o.hub_height_m + turbsim_min_hub_height_m(n[2], d[2]),
+                    o.hub_height_m,
+                    o.mean_speed_m_s
+                );
             }
         }
-        BoxFormatArg::Turbsim => {
-            let o = turbsim.as_ref().expect("checked before the work");
-            let mut w = std::io::BufWriter::with_capacity(1 << 20, &files[0]);
-            b.write_turbsim(o, &mut w).and_then(|_| w.flush()).map_err(|e| werr(&targets[0], e))?;
-            eprintln!(
-                "TurbSim: {} steps of {:.6} s (periodic), grid {} × {} from {} m to {} m above ground, zRef {} m, uRef {} m/s",
-                n[0],
-                d[0] / o.mean_speed_m_s,
-                n[1],
-                n[2],
-                o.hub_height_m - turbsim_min_hub_height_m(n[2], d[2]),
-                o.hub_height_m + turbsim_min_hub_height_m(n[2], d[2]),
-                o.hub_height_m,
-                o.mean_speed_m_s
-            );
-        }
-    }
+        Ok(())
+    };
+    // The statistics run on the other core while the file is written (the write is the
+    // kernel's copy into the page cache), so they add nothing to the wall time.
+    let (written, (var, frac, statistics_s)) = std::thread::scope(|scope| {
+        let stats = scope.spawn(|| {
+            let t = std::time::Instant::now();
+            let var: Vec<f64> = (0..3).map(|c| mean_square(b.component(c))).collect();
+            (var, plan.captured_fractions(), t.elapsed().as_secs_f64())
+        });
+        let written = write_files();
+        (written, stats.join().expect("the statistics do not panic"))
+    });
+    written?;
+    let writing_s = clock.elapsed().as_secs_f64() - plan_s - generation_s;
     for t in &targets {
         eprintln!("wrote {}", t.display());
     }
-    let var: Vec<f64> = (0..3)
-        .map(|c| b.component(c).iter().map(|v| (*v as f64).powi(2)).sum::<f64>() / b.component(c).len() as f64)
-        .collect();
-    let frac = plan.captured_fractions();
     let s2 = a.sigma_m_s.powi(2);
     eprintln!(
         "variance u, v, w: {:.4}, {:.4}, {:.4} m²/s² = {:.3}, {:.3}, {:.3} σ² (σ² = {s2:.4} m²/s²)",
@@ -156,6 +171,10 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
         2.0 * d.iter().cloned().fold(0.0, f64::max),
         n.iter().zip(&d).map(|(n, d)| *n as f64 * d).fold(0.0, f64::max)
     );
+    eprintln!(
+        "time: plan {plan_s:.2} s, generation {generation_s:.2} s, writing {writing_s:.2} s (the statistics \
+         alongside: {statistics_s:.2} s)"
+    );
     if let Some(p) = &a.plot {
         let (k, s) = b.spectra_along_x();
         let title = format!(
@@ -173,6 +192,20 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
         eprintln!("wrote {}", p.display());
     }
     Ok(())
+}
+
+/// The mean of the squares, in f64 with eight running sums (independent additions the
+/// compiler vectorises: a 4096×64×64 box's three components in a few tens of ms).
+fn mean_square(v: &[f32]) -> f64 {
+    let mut acc = [0.0f64; 8];
+    let blocks = v.chunks_exact(8);
+    let tail: f64 = blocks.remainder().iter().map(|x| f64::from(*x).powi(2)).sum();
+    for block in blocks {
+        for (a, x) in acc.iter_mut().zip(block) {
+            *a += f64::from(*x) * f64::from(*x);
+        }
+    }
+    (acc.iter().sum::<f64>() + tail) / v.len() as f64
 }
 
 /// The TurbSim options from --mean-speed-m-s and --hub-height-m (None for other formats,

@@ -327,21 +327,31 @@ impl BoxPlan {
     /// Exact expected variances `E[u_c²] = Σ_k Φ_cc(k) Δk³` of the three components of the
     /// discrete box, m²/s² (every mode once, with the tensor the synthesis uses); divided by
     /// σ² they are the fractions of the continuum's variance that the box holds
-    /// ([`BoxPlan::captured_fractions`]). One pass over the k-grid, summed per x1 slab in
-    /// parallel and added in index order.
+    /// ([`BoxPlan::captured_fractions`]).
+    ///
+    /// `Φ_cc` is even in each of k1, k2, k3 (Eq. 9 holds the k_i in squares on the diagonal),
+    /// and so is its cell average (sub-points placed symmetrically in each cell), so the sum
+    /// runs over the indices `0 ≤ m ≤ N/2` of each axis only, each standing for its mirror
+    /// images: weight 2 for `0 < m < N/2`, 1 for `m = 0` and, for an even N, the Nyquist
+    /// index (one mode, taken at the −N/2 that `fftfreq` and the synthesis use) — an eighth
+    /// of the modes, equal to the full sum to rounding. Summed per x1 row in parallel and
+    /// added in index order.
     pub fn expected_variances(&self) -> [f64; 3] {
         let s = &self.spec;
         let dk3: f64 = self.dk.iter().product();
-        let partial: Vec<[f64; 3]> = (0..s.n[0])
+        let weight = |m: usize, n: usize| if m == 0 || 2 * m == n { 1.0 } else { 2.0 };
+        let partial: Vec<[f64; 3]> = (0..=s.n[0] / 2)
             .into_par_iter()
             .map(|i1| {
                 let mut sum = [0.0; 3];
                 let k1 = freq(i1, s.n[0], s.spacing_m[0]);
-                for i2 in 0..s.n[1] {
-                    for i3 in 0..s.n[2] {
+                for i2 in 0..=s.n[1] / 2 {
+                    let w12 = weight(i1, s.n[0]) * weight(i2, s.n[1]);
+                    for i3 in 0..=s.n[2] / 2 {
                         let g = self.cell_factor([k1, self.k2_axis[i2], freq(i3, s.n[2], s.spacing_m[2])]);
+                        let w = w12 * weight(i3, s.n[2]);
                         for (c, v) in sum.iter_mut().enumerate() {
-                            *v += g[c][0] * g[c][0] + g[c][1] * g[c][1] + g[c][2] * g[c][2];
+                            *v += w * (g[c][0] * g[c][0] + g[c][1] * g[c][1] + g[c][2] * g[c][2]);
                         }
                     }
                 }
@@ -352,6 +362,27 @@ impl BoxPlan {
         for p in &partial {
             for c in 0..3 {
                 total[c] += p[c];
+            }
+        }
+        total.map(|v| v * dk3)
+    }
+
+    /// [`BoxPlan::expected_variances`] by the plain sum over every mode of the grid, for the
+    /// test that the symmetric sum equals it.
+    #[doc(hidden)]
+    pub fn expected_variances_every_mode(&self) -> [f64; 3] {
+        let s = &self.spec;
+        let dk3: f64 = self.dk.iter().product();
+        let mut total = [0.0; 3];
+        for i1 in 0..s.n[0] {
+            let k1 = freq(i1, s.n[0], s.spacing_m[0]);
+            for i2 in 0..s.n[1] {
+                for i3 in 0..s.n[2] {
+                    let g = self.cell_factor([k1, self.k2_axis[i2], freq(i3, s.n[2], s.spacing_m[2])]);
+                    for (c, v) in total.iter_mut().enumerate() {
+                        *v += g[c][0] * g[c][0] + g[c][1] * g[c][1] + g[c][2] * g[c][2];
+                    }
+                }
             }
         }
         total.map(|v| v * dk3)

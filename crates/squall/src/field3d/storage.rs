@@ -73,29 +73,13 @@ impl TurbulenceBox {
         w.write_all(b"\x93NUMPY\x01\x00")?;
         w.write_all(&(h.len() as u16).to_le_bytes())?;
         w.write_all(&h)?;
-        let mut buf = Vec::with_capacity(1 << 16);
-        for chunk in self.data.chunks(1 << 14) {
-            buf.clear();
-            for v in chunk {
-                buf.extend_from_slice(&v.to_le_bytes());
-            }
-            w.write_all(&buf)?;
-        }
-        Ok(())
+        write_f32_le(&self.data, w)
     }
 
     /// Write component `c` in the HAWC2/Mann binary format: headerless little-endian
     /// float32, x (i1) slowest, then y, then z fastest — one file per component (u, v, w).
     pub fn write_hawc2(&self, c: usize, w: &mut impl std::io::Write) -> std::io::Result<()> {
-        let mut buf = Vec::with_capacity(1 << 16);
-        for chunk in self.component(c).chunks(1 << 14) {
-            buf.clear();
-            for v in chunk {
-                buf.extend_from_slice(&v.to_le_bytes());
-            }
-            w.write_all(&buf)?;
-        }
-        Ok(())
+        write_f32_le(self.component(c), w)
     }
 
     /// Read back a `.npy` written by [`TurbulenceBox::write_npy`].
@@ -123,5 +107,24 @@ impl TurbulenceBox {
         }
         let data = body.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
         Ok(Self { n: [dims[1], dims[2], dims[3]], spacing_m, sigma_m_s, data })
+    }
+}
+
+/// Write `values` as little-endian f32: on a little-endian machine the data's own bytes in one
+/// `write_all` (no copy, so a file is written at the disk's speed), elsewhere converted in
+/// 64 KiB blocks.
+fn write_f32_le(values: &[f32], w: &mut impl std::io::Write) -> std::io::Result<()> {
+    if cfg!(target_endian = "little") {
+        w.write_all(bytemuck::cast_slice(values))
+    } else {
+        let mut buf = Vec::with_capacity(1 << 16);
+        for chunk in values.chunks(1 << 14) {
+            buf.clear();
+            for v in chunk {
+                buf.extend_from_slice(&v.to_le_bytes());
+            }
+            w.write_all(&buf)?;
+        }
+        Ok(())
     }
 }
