@@ -1,9 +1,12 @@
 //! The box as a TurbSim full-field binary file (`.bts`), the format OpenFAST's InflowWind
 //! reads as `WindType = 3`.
 //!
-//! ## Format (TurbSim User's Guide, Jonkman 2009, App. "binary full-field files";
-//! TurbSim's writer `WrBinTURBSIM` and InflowWind's reader `IfW_TurbSim_Init`)
-//! Little-endian, no record markers:
+//! ## Format
+//! As TurbSim writes it and OpenFAST reads it (TurbSim User's Guide v1.50, Jonkman 2009,
+//! NREL/TP-500-46198, on the binary full-field `.bts` output; the layout below checked
+//! against OpenFAST's source: TurbSim's writer `WrBinTURBSIM` in `TS_FileIO.f90` and
+//! InflowWind's reader `IfW_TurbSim_Init` in `InflowWind_IO.f90`). Little-endian, no record
+//! markers:
 //! * `i16` format ID: **8**, periodic (7 is the non-periodic form; InflowWind treats an
 //!   ID-8 file as periodic in time, period `NSteps·Δt`);
 //! * `i32` NZ, NY, NTower (0: no tower points), NSteps;
@@ -22,7 +25,7 @@
 //! ## Axes: squall's box → TurbSim
 //! The box ([`TurbulenceBox`]) holds u, v, w along x (north, the flow's direction), y
 //! (east), z (**down**) of F_E at `x = i1·Δ1`, `y = i2·Δ2`, `z = i3·Δ3`. TurbSim's axes
-//! (User's Guide, coordinate system) are x downwind, z **up** and y completing the
+//! (the User's Guide's coordinate system) are x downwind, z **up** and y completing the
 //! right-handed set (to the left looking downwind); its rows run `y = −(NY − 1)Δy/2 + iy·Δy`
 //! and its columns `z = zBottom + iz·Δz`, bottom first. The box is turned 180° about x, a
 //! rotation (not a mirror, so M4's u–w cross-correlation and `∇·u = 0` carry over):
