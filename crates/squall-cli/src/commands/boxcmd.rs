@@ -4,7 +4,10 @@ use crate::args::{BoxArgs, BoxComponentsArg, BoxFormatArg, BoxSpectrumArg, LowWa
 use crate::error::{CliError, CliResult, fail};
 use crate::output::Output;
 use crate::plot::{self, Panel, Series, Style};
-use squall::field3d::{BoxComponents, BoxPlan, BoxSpec, BoxSpectrum, LowWavenumberCorrection, one_dimensional_spectra};
+use squall::field3d::{
+    BoxComponents, BoxPlan, BoxSpec, BoxSpectrum, LowWavenumberCorrection, TurbSimOptions, one_dimensional_spectra,
+    turbsim_default_hub_height_m, turbsim_min_hub_height_m,
+};
 use std::io::Write;
 
 pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
@@ -32,6 +35,7 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
     if let Some(p) = &a.plot {
         plot::check_extension(p)?;
     }
+    let turbsim = turbsim_options(a, n, d, seed)?;
     let spec = BoxSpec {
         n,
         spacing_m: d,
@@ -67,7 +71,7 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
     }
     // Reserve the outputs before the work (nothing is replaced until all are written).
     let targets: Vec<std::path::PathBuf> = match a.format {
-        BoxFormatArg::Npy => vec![a.out.clone()],
+        BoxFormatArg::Npy | BoxFormatArg::Turbsim => vec![a.out.clone()],
         BoxFormatArg::Hawc2 => ["u", "v", "w"]
             .iter()
             .map(|c| {
@@ -78,7 +82,9 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
     };
     let files = targets.iter().map(|t| Output::reserve(t)).collect::<CliResult<Vec<Output>>>()?;
     let plot_out = a.plot.as_deref().map(Output::reserve).transpose()?;
+    let clock = std::time::Instant::now();
     let plan = BoxPlan::new(spec)?;
+    let plan_s = clock.elapsed().as_secs_f64();
     let bar = indicatif::ProgressBar::new(1000);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {percent}% ({elapsed})").expect("valid template"),
@@ -86,20 +92,52 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
     bar.set_message(format!("box {}×{}×{}", n[0], n[1], n[2]));
     let b = plan.realise_with_progress(seed, &|f| bar.set_position((f * 1000.0) as u64));
     bar.finish_and_clear();
+    let generation_s = clock.elapsed().as_secs_f64() - plan_s;
     let werr = |t: &std::path::Path, e: std::io::Error| CliError(format!("cannot write {}: {e}", t.display()));
-    for (c, f) in files.iter().enumerate() {
-        let mut w = f.writer()?;
+    let write_files = || -> CliResult {
         match a.format {
-            BoxFormatArg::Npy => b.write_npy(&mut w),
-            BoxFormatArg::Hawc2 => b.write_hawc2(c, &mut w),
+            BoxFormatArg::Npy => {
+                let mut w = files[0].writer()?;
+                b.write_npy(&mut w).and_then(|_| w.flush()).map_err(|e| werr(files[0].target(), e))?;
+            }
+            BoxFormatArg::Hawc2 => {
+                for (c, f) in files.iter().enumerate() {
+                    let mut w = f.writer()?;
+                    b.write_hawc2(c, &mut w).and_then(|_| w.flush()).map_err(|e| werr(f.target(), e))?;
+                }
+            }
+            BoxFormatArg::Turbsim => {
+                let o = turbsim.as_ref().expect("checked before the work");
+                let mut w = files[0].writer()?;
+                b.write_turbsim(o, &mut w).and_then(|_| w.flush()).map_err(|e| werr(files[0].target(), e))?;
+                eprintln!(
+                    "TurbSim: {} steps of {:.6} s (periodic), grid {} × {} from {} m to {} m above ground, zRef {} m, uRef {} m/s",
+                    n[0],
+                    d[0] / o.mean_speed_m_s,
+                    n[1],
+                    n[2],
+                    o.hub_height_m - turbsim_min_hub_height_m(n[2], d[2]),
+                    o.hub_height_m + turbsim_min_hub_height_m(n[2], d[2]),
+                    o.hub_height_m,
+                    o.mean_speed_m_s
+                );
+            }
         }
-        .and_then(|_| w.flush())
-        .map_err(|e| werr(f.target(), e))?;
-    }
-    let var: Vec<f64> = (0..3)
-        .map(|c| b.component(c).iter().map(|v| (*v as f64).powi(2)).sum::<f64>() / b.component(c).len() as f64)
-        .collect();
-    let frac = plan.captured_fractions();
+        Ok(())
+    };
+    // The statistics run on the other core while the file is written (the write is the
+    // kernel's copy into the page cache), so they add nothing to the wall time.
+    let (written, (var, frac, statistics_s)) = std::thread::scope(|scope| {
+        let stats = scope.spawn(|| {
+            let t = std::time::Instant::now();
+            let var: Vec<f64> = (0..3).map(|c| mean_square(b.component(c))).collect();
+            (var, plan.captured_fractions(), t.elapsed().as_secs_f64())
+        });
+        let written = write_files();
+        (written, stats.join().expect("the statistics do not panic"))
+    });
+    written?;
+    let writing_s = clock.elapsed().as_secs_f64() - plan_s - generation_s;
     let s2 = a.sigma_m_s.powi(2);
     eprintln!(
         "variance u, v, w: {:.4}, {:.4}, {:.4} m²/s² = {:.3}, {:.3}, {:.3} σ² (σ² = {s2:.4} m²/s²)",
@@ -118,6 +156,10 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
         if plan.low_wavenumber_corrected() { "low-wavenumber corrected" } else { "no low-wavenumber correction" },
         2.0 * d.iter().cloned().fold(0.0, f64::max),
         n.iter().zip(&d).map(|(n, d)| *n as f64 * d).fold(0.0, f64::max)
+    );
+    eprintln!(
+        "time: plan {plan_s:.2} s, generation {generation_s:.2} s, writing {writing_s:.2} s (the statistics \
+         alongside: {statistics_s:.2} s)"
     );
     if let Some(p) = &plot_out {
         let (k, s) = b.spectra_along_x();
@@ -140,6 +182,60 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
         eprintln!("wrote {shown}");
     }
     Ok(())
+}
+
+/// The mean of the squares, in f64 with eight running sums (independent additions the
+/// compiler vectorises: a 4096×64×64 box's three components in a few tens of ms).
+fn mean_square(v: &[f32]) -> f64 {
+    let mut acc = [0.0f64; 8];
+    let blocks = v.chunks_exact(8);
+    let tail: f64 = blocks.remainder().iter().map(|x| f64::from(*x).powi(2)).sum();
+    for block in blocks {
+        for (a, x) in acc.iter_mut().zip(block) {
+            *a += f64::from(*x) * f64::from(*x);
+        }
+    }
+    (acc.iter().sum::<f64>() + tail) / v.len() as f64
+}
+
+/// The TurbSim options from --mean-speed-m-s and --hub-height-m (None for other formats,
+/// which take neither).
+fn turbsim_options(a: &BoxArgs, n: [usize; 3], d: [f64; 3], seed: u64) -> CliResult<Option<TurbSimOptions>> {
+    if a.format != BoxFormatArg::Turbsim {
+        if a.mean_speed_m_s.is_some() || a.hub_height_m.is_some() {
+            return fail("--mean-speed-m-s and --hub-height-m apply to --format turbsim only");
+        }
+        return Ok(None);
+    }
+    let Some(u) = a.mean_speed_m_s else {
+        return fail(
+            "--format turbsim needs --mean-speed-m-s U, the mean wind speed along x within (0, 500] m/s \
+             (the file's time step is D1/U)",
+        );
+    };
+    if !(u.is_finite() && u > 0.0 && u <= 500.0) {
+        return fail(format!("--mean-speed-m-s must be within (0, 500] m/s, got {u}"));
+    }
+    let min = turbsim_min_hub_height_m(n[2], d[2]);
+    let hub = a.hub_height_m.unwrap_or_else(|| turbsim_default_hub_height_m(n[2], d[2]));
+    if !(hub.is_finite() && hub >= min && hub <= 1e5) {
+        return fail(format!(
+            "--hub-height-m must be within [{min}, 1e5] m for {} rows {} m apart (half the grid's height, so its \
+             bottom row is not below ground), got {hub}",
+            n[2], d[2]
+        ));
+    }
+    let mut description = format!(
+        "squall {} box, seed {seed}, {:?} {:?}, sigma {} m/s, L {} m; squall's x, y east, z down turned 180 deg \
+         about x",
+        env!("CARGO_PKG_VERSION"),
+        a.spectrum,
+        a.components,
+        a.sigma_m_s,
+        a.length_scale_m
+    );
+    description.truncate(200);
+    Ok(Some(TurbSimOptions { mean_speed_m_s: u, hub_height_m: hub, description }))
 }
 
 /// A box's two-sided 1-D spectra along x (`k`, cycles/m; `s`, per component) against the
