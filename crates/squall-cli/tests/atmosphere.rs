@@ -168,12 +168,9 @@ fn bad_rows_are_named_by_line_and_leave_no_file() {
         ]);
         err(&o, mention);
         assert!(!out.exists(), "a failed run left {}", out.display());
-        let leftovers: Vec<_> = std::fs::read_dir(out.parent().unwrap())
-            .unwrap()
-            .filter_map(|e| e.ok())
-            .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
-            .collect();
-        assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
+        let leftovers: Vec<_> =
+            std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok()).map(|e| e.file_name()).collect();
+        assert!(leftovers.is_empty(), "files left in the output directory: {leftovers:?}");
     }
     // an existing output is kept when a later run fails
     std::fs::write(&out, "keep me").unwrap();

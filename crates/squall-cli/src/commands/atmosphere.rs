@@ -4,6 +4,7 @@
 
 use crate::args::AtmosphereArgs;
 use crate::error::{CliError, CliResult, fail};
+use crate::output::Output;
 use squall::atmosphere::{Atmosphere, DisturbanceRecord, TrajectoryPoint};
 use std::io::Write;
 
@@ -15,13 +16,8 @@ pub fn run(a: &AtmosphereArgs, seed: u64) -> CliResult {
     let text = std::fs::read_to_string(&a.scenario)
         .map_err(|e| CliError(format!("cannot read scenario {}: {e}", a.scenario.display())))?;
     let base = a.scenario.parent().unwrap_or(std::path::Path::new("."));
-    let out_dir = match a.out.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => std::path::PathBuf::from("."),
-    };
-    if !out_dir.is_dir() {
-        return fail(format!("--out {}: the directory {} does not exist", a.out.display(), out_dir.display()));
-    }
+    // reserved before the work: written beside the target, renamed on success
+    let out = Output::reserve(&a.out)?;
     let mut atm = Atmosphere::from_scenario_toml(&text, &a.scenario.display().to_string(), base, seed)?;
     let shown = a.trajectory.display().to_string();
     let mut r = csv::ReaderBuilder::new()
@@ -37,28 +33,10 @@ pub fn run(a: &AtmosphereArgs, seed: u64) -> CliResult {
             CliError(format!("{shown}: missing column {c} (the header needs {})", TRAJECTORY_COLUMNS.join(",")))
         })?;
     }
-    // write beside the target and rename on success: a failure leaves no half-written file
-    let tmp = out_dir.join(format!(
-        ".{}.{}.tmp",
-        a.out.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
-        std::process::id()
-    ));
-    let result = write_rows(&mut r, &headers, &index, &shown, &tmp, &mut atm);
-    match result {
-        Ok(n) => {
-            std::fs::rename(&tmp, &a.out)
-                .map_err(|e| CliError(format!("cannot write {}: {e}", a.out.display())))
-                .inspect_err(|_| {
-                    let _ = std::fs::remove_file(&tmp);
-                })?;
-            eprintln!("wrote {n} rows to {}", a.out.display());
-            Ok(())
-        }
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(e)
-        }
-    }
+    let n = write_rows(&mut r, &headers, &index, &shown, &out, &mut atm)?;
+    out.commit()?;
+    eprintln!("wrote {n} rows to {}", a.out.display());
+    Ok(())
 }
 
 fn write_rows(
@@ -66,12 +44,11 @@ fn write_rows(
     headers: &[String],
     index: &[usize; 10],
     shown: &str,
-    tmp: &std::path::Path,
+    out: &Output,
     atm: &mut Atmosphere,
 ) -> CliResult<usize> {
-    let file = std::fs::File::create(tmp).map_err(|e| CliError(format!("cannot create {}: {e}", tmp.display())))?;
-    let mut w = std::io::BufWriter::new(file);
-    let werr = |e: std::io::Error| CliError(format!("cannot write {}: {e}", tmp.display()));
+    let mut w = out.writer()?;
+    let werr = |e: std::io::Error| CliError(format!("cannot write {}: {e}", out.target().display()));
     writeln!(w, "{},{}", headers.join(","), DisturbanceRecord::COLUMNS.join(",")).map_err(werr)?;
     let mut last_t: Option<f64> = None;
     let mut n = 0;
