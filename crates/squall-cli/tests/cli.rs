@@ -28,7 +28,7 @@ fn profile_prints_mil_values() {
     let o = squall(&["profile", "--height-m", "100"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let s = stdout(&o);
-    // model-spec.md §2.5: h = 100 m → Lu = 262.794 m; σw = 0.1 × 30 kt = 1.5433 m/s.
+    // docs/models.md §2.5: h = 100 m → Lu = 262.794 m; σw = 0.1 × 30 kt = 1.5433 m/s.
     assert!(s.contains("262.79"), "{s}");
     assert!(s.contains("1.5433"), "{s}");
 }
@@ -38,7 +38,7 @@ fn profile_json_esdu() {
     let o = squall(&["profile", "--height-m", "100", "--model", "esdu-85020", "--json"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    // model-spec.md §2.5 ESDU 85020 example at z = 100 m.
+    // docs/models.md §2.5, ESDU 85020 example (docs/verification.md, check 15) at z = 100 m.
     assert!((v["sigma_u_m_s"].as_f64().unwrap() - 1.3044).abs() < 2e-3);
     assert!((v["length_u_m"].as_f64().unwrap() - 230.8).abs() < 0.3);
     assert!((v["mean_wind_m_s"].as_f64().unwrap() - 11.918).abs() < 0.02);

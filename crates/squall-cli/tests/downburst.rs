@@ -27,7 +27,7 @@ fn err(o: &Output, mention: &str) {
 }
 
 /// A positive circulation is a downburst: downflow on the axis (wz > 0, NED) and outflow
-/// at the ground; the values are the model-spec reference field; 16 columns.
+/// at the ground; the values are the reference field of docs/verification.md, check 19; 16 columns.
 #[test]
 fn sample_writes_wind_and_gradient() {
     let pts = tmp("pts.csv");

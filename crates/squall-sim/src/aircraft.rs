@@ -1,9 +1,9 @@
 //! The 747-class aircraft at approach: mass properties, aerodynamics, engines, gear and
-//! ground effect, from the public data collected in `reference/aircraft-747.md`.
+//! ground effect, from the public data collected in `docs/aircraft-747.md`.
 //!
 //! * **Basic coefficients** CL, CD, Cm against body α for flaps 20, 25 and 30: Hanke &
 //!   Nordwall, NASA CR-114494 (1970) — the paper's Ref. 22, the data behind the UTIAS 747 —
-//!   as digitised by S. McLeod and re-sampled at 2° (aircraft-747.md §1.3). Outside the
+//!   as digitised by S. McLeod and re-sampled at 2° (docs/aircraft-747.md §1.3). Outside the
 //!   digitised −4° … 22° the end values hold (no post-stall model; the stall flag is raised
 //!   at α ≥ 19°).
 //! * **Increments** (elevator, stabilizer, pitch rate, α̇) and the **lateral-directional**
@@ -11,7 +11,7 @@
 //!   condition 1 "power approach" (§1.4), applied in stability axes.
 //! * **Ground effect**: Hanke's flaps-30 increments ΔC_GE(α) times the height factors K_A
 //!   (drag) and K_B (lift, moment) of the main-gear height (§1.3); the factors are
-//!   piecewise linear through Hanke's quoted points \[assume: shape between the points\].
+//!   piecewise linear through Hanke's quoted points (squall's choice: the shape between the points).
 //! * **Engines**: four, at the JSBSim B747 positions, thrust line 2.5° nose up (Etkin &
 //!   Reid App. E), each a first-order lag on the throttle demand (§1.5).
 //!
@@ -51,7 +51,7 @@ pub enum Flaps {
 
 /// α grid of the Hanke tables, deg.
 const ALPHA_DEG: [f64; 14] = [-4.0, -2.0, 0.0, 2.0, 4.0, 6.0, 8.0, 10.0, 12.0, 14.0, 16.0, 18.0, 20.0, 22.0];
-/// Hanke & Nordwall CL vs α (aircraft-747.md §1.3), rows flaps 20, 25, 30.
+/// Hanke & Nordwall CL vs α (docs/aircraft-747.md §1.3), rows flaps 20, 25, 30.
 const CL_TABLE: [[f64; 14]; 3] = [
     [-0.139, 0.114, 0.354, 0.578, 0.805, 1.031, 1.241, 1.455, 1.648, 1.824, 1.958, 2.056, 2.086, 2.062],
     [0.097, 0.338, 0.591, 0.806, 1.010, 1.207, 1.407, 1.623, 1.823, 2.018, 2.161, 2.251, 2.257, 2.184],
@@ -96,7 +96,7 @@ fn interp(grid: &[f64], values: &[f64], x: f64) -> f64 {
 
 /// Ground-effect height factors of Hanke & Nordwall against main-gear height, (K_A, K_B):
 /// K_B (lift, moment) 1 on the ground, 0.5 at 34 ft, 0 at 90 ft; K_A (drag) reaches 0 at
-/// 82 ft (aircraft-747.md §1.3), piecewise linear between those points \[assume\].
+/// 82 ft (docs/aircraft-747.md §1.3), piecewise linear between those points (squall's choice).
 pub fn ground_effect_factors(gear_height_m: f64) -> (f64, f64) {
     let h = gear_height_m.max(0.0);
     let kb = interp(&[0.0, 10.36, 27.43], &[1.0, 0.5, 0.0], h);
@@ -105,7 +105,7 @@ pub fn ground_effect_factors(gear_height_m: f64) -> (f64, f64) {
 }
 
 /// Roskam Airplane J, flight condition 1 "power approach" derivatives (per rad; stability
-/// axes; aircraft-747.md §1.4), with the CDα/CDu swap of one transcription resolved.
+/// axes; docs/aircraft-747.md §1.4), with the CDα/CDu swap of one transcription resolved.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 #[allow(missing_docs)]
@@ -175,7 +175,7 @@ pub struct AircraftData {
     /// Mass, kg (paper: 226,800 kg = 500,000 lb).
     pub mass_kg: f64,
     /// Body-axis inertias (Ixx, Iyy, Izz), kg m². Default: Roskam Airplane J FC1 power
-    /// approach, unscaled (the upper end of aircraft-747.md §1.2's range; the gains of §3.2
+    /// approach, unscaled (the upper end of docs/aircraft-747.md §1.2's range; the gains of §3.2
     /// were checked with Iyy = 4.135e7).
     pub inertia_kg_m2: [f64; 3],
     /// Product of inertia Ixz (positive in Roskam's convention, `I = [[Ixx,0,−Ixz],…]`),
@@ -192,14 +192,14 @@ pub struct AircraftData {
     pub tail_arm_m: f64,
     /// Flap setting of the basic tables.
     pub flaps: Flaps,
-    /// Landing-gear drag increment ΔCD (Hanke's basic CD is taken without gear \[assume\]).
+    /// Landing-gear drag increment ΔCD (Hanke's basic CD is taken without gear, squall's choice).
     pub gear_drag_coefficient: f64,
     /// Gear down (drag increment, ground contact).
     pub gear_down: bool,
     /// Ground effect on (Hanke's increments).
     pub ground_effect: bool,
-    /// Main-gear contact point in body axes, m [assume: 747 main gear ≈ 3 m aft of and
-    /// 5.8 m below the c.g.].
+    /// Main-gear contact point in body axes, m (squall's choice: 747 main gear ≈ 3 m aft of and
+    /// 5.8 m below the c.g.).
     pub main_gear_body_m: [f64; 3],
     /// Stability and control derivatives.
     pub derivatives: Derivatives,
@@ -209,11 +209,11 @@ pub struct AircraftData {
     pub thrust_inclination_rad: f64,
     /// Maximum thrust per engine at approach speeds, N (661 kN total, the figure the
     /// 3-DOF check model used: 4 × 193.5 kN static JT9D-3A with the JSBSim lapse and
-    /// installation losses, aircraft-747.md §1.5).
+    /// installation losses, docs/aircraft-747.md §1.5).
     pub max_thrust_per_engine_n: f64,
     /// Flight-idle thrust per engine, N (JSBSim normalised idle 0.05 × 193.5 kN).
     pub idle_thrust_per_engine_n: f64,
-    /// Spool-up time constant, s (FAR 33.73 spool-up within 5 s; first order \[assume\]).
+    /// Spool-up time constant, s (FAR 33.73 spool-up within 5 s; first order, squall's choice).
     pub spool_up_time_constant_s: f64,
     /// Spool-down time constant, s.
     pub spool_down_time_constant_s: f64,
@@ -226,7 +226,7 @@ pub struct AircraftData {
     /// Rudder travel ±, rad.
     pub rudder_limit_rad: f64,
     /// Stick-shaker angle of attack (body), rad: 13.3° (FAR 25.207 margin on Hanke's
-    /// CLmax, aircraft-747.md §0.4/§5).
+    /// CLmax, docs/aircraft-747.md §4).
     pub stick_shaker_alpha_rad: f64,
     /// Stall angle of attack (CL peak, flaps 30), rad.
     pub stall_alpha_rad: f64,
@@ -580,7 +580,7 @@ mod tests {
     #[test]
     fn hanke_tables_reproduce_the_quoted_slopes_and_cl_max() {
         let ac = Aircraft::new(AircraftData::default()).unwrap();
-        // aircraft-747.md §1.3: CLα ≈ 6.3 /rad and Cmα ≈ −1.7 /rad near trim (0–4°)
+        // docs/aircraft-747.md §1.3: CLα ≈ 6.3 /rad and Cmα ≈ −1.7 /rad near trim (0–4°)
         let (cl0, _, cm0) = ac.basic_coefficients(0.0);
         let (cl4, _, cm4) = ac.basic_coefficients(4f64.to_radians());
         let cla = (cl4 - cl0) / 4f64.to_radians();
@@ -614,7 +614,7 @@ mod tests {
         let a = ac.loads(&air, &c, &[0.0; 4]);
         let b = ac.loads(&air, &c, &[45_000.0; 4]);
         let dm = b.moment_body_n_m.y - a.moment_body_n_m.y;
-        // arm ≈ 2.2 m (aircraft-747.md §1.1) plus the inclination: 180 kN × ≈ 2.4 m
+        // arm ≈ 2.2 m (docs/aircraft-747.md §1.1) plus the inclination: 180 kN × ≈ 2.4 m
         assert!(dm > 180e3 * 2.0 && dm < 180e3 * 2.8, "thrust pitching moment {dm}");
         assert!((b.moment_body_n_m.x - a.moment_body_n_m.x).abs() < 1e-6, "symmetric thrust rolls");
     }

@@ -14,7 +14,7 @@
 //! * [`EomForm::Eq5`] integrates the **air-relative** velocity with Eq. 5 exactly as the
 //!   paper writes it, `V̇_B = A_B/m + g_B − Ẇ_B − ω × (V_B + W_B)`, with `Ẇ_B` the rate of the
 //!   body-axis wind components (`Disturbance::wind_component_rate_body_m_s2`).
-//! * [`EomForm::Eq5MisusedEarthRate`] is the pitfall of aircraft-747.md §0.5, kept so the
+//! * [`EomForm::Eq5MisusedEarthRate`] is the pitfall of docs/models.md §1.3, kept so the
 //!   tests can show it is wrong: Eq. 5 with the earth-frame rate `C_BE dW_E/dt` in place of
 //!   `Ẇ_B`, which counts `ω × W` twice.
 //!

@@ -1,12 +1,12 @@
 //! Flight-path deterioration parameters, Robinson & Reid (1990) Eqs. 19–22 (after Frost,
-//! Turkel & McCarthy, AIAA 82-0215), with the typos fixed as in model-spec.md §4.1:
+//! Turkel & McCarthy, AIAA 82-0215), with the typos fixed as in docs/models.md §4.1:
 //!
 //! `GS+ = (1/T_GS+) ∫_{H ≥ H_G/S} (H/H_G/S) dt`, `GS− = (1/T_GS−) ∫_{H < H_G/S} (H/H_G/S) dt`,
 //! `V+ = (1/T_V+) ∫_{V ≥ V_A} (V − V_A) dt`, `V− = (1/T_V−) ∫_{V < V_A} (V − V_A) dt` (m/s),
 //! T_• the time spent in each condition; a parameter is undefined (`None`) when its time is
 //! zero.
 //!
-//! **Window** (aircraft-747.md §0.6): H/H_G/S blows up as the glide-slope height goes to
+//! **Window** (docs/models.md §4.1): H/H_G/S blows up as the glide-slope height goes to
 //! zero, so samples count only while `H_G/S ≥ min_glide_slope_height_m` (default 30 m) and,
 //! when a go-around is flagged, only before it (the climb-out would otherwise dominate GS+).
 
@@ -151,7 +151,7 @@ mod tests {
             .collect()
     }
 
-    /// model-spec.md §5 check 24: V = V_A + A sin ωt over whole periods ⇒ V± = ±2A/π
+    /// docs/verification.md, check 24: V = V_A + A sin ωt over whole periods ⇒ V± = ±2A/π
     /// (A = 5: 3.18310); H = H_G/S (1 + a sin ωt) ⇒ GS± = 1 ± 2a/π.
     #[test]
     fn sine_tests() {

@@ -1,4 +1,4 @@
-//! Pilot and autopilot models (aircraft-747.md §3): a classic multi-loop ILS coupler with an
+//! Pilot and autopilot models (docs/aircraft-747.md §3): a classic multi-loop ILS coupler with an
 //! autothrottle, a pilot-like variant (pure delay, looser gains) and a tighter
 //! autopilot-like variant, the flare, and the windshear recovery law the paper's pilots
 //! were trained to fly ("apply full throttle, pitch up to the stick-shaker warning, and not
@@ -75,7 +75,7 @@ pub struct PilotGains {
 }
 
 impl PilotGains {
-    /// aircraft-747.md §3.2 "pilot-like" set (lateral values are our starting values).
+    /// docs/aircraft-747.md §3.2 "pilot-like" set (lateral values are our starting values).
     pub fn pilot_like() -> Self {
         Self {
             pitch_gain_deg_per_deg: 2.0,
@@ -108,7 +108,7 @@ impl PilotGains {
         }
     }
 
-    /// aircraft-747.md §3.2 "autopilot-like" set.
+    /// docs/aircraft-747.md §3.2 "autopilot-like" set.
     pub fn autopilot_like() -> Self {
         Self {
             pitch_gain_deg_per_deg: 3.0,
@@ -199,7 +199,7 @@ impl Default for PilotGains {
 pub enum Trigger {
     /// Never (fly the approach to touchdown whatever happens).
     Never,
-    /// The rule of aircraft-747.md §3.3 (F-factor, speed loss, below the glide slope).
+    /// The rule of docs/aircraft-747.md §3.3 (F-factor, speed loss, below the glide slope).
     #[default]
     Rule,
     /// At `at_time_s`.

@@ -78,7 +78,7 @@ fn default_seed() -> u64 {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum PilotModel {
-    /// aircraft-747.md §3.2 pilot-like gains with a 0.3 s delay.
+    /// docs/aircraft-747.md §3.2 pilot-like gains with a 0.3 s delay.
     #[default]
     PilotLike,
     /// The tighter autopilot-like gains.

@@ -7,7 +7,7 @@
 //! * [`TaskKind::Full`]: the full turbulence task, zones 1–7: 1) heading and altitude hold;
 //!   2) VOR radial intercept; 3) VOR radial track; 4) deceleration while tracking; 5) descent;
 //!   6) sidestep to capture the ILS; 7) ILS approach to touchdown. Fig. 3's dimensions are
-//!   not in the text, so the geometry is ours \[assume\] and every number is a scenario key
+//!   not in the text, so the geometry is squall's choice and every number is a scenario key
 //!   ([`FullTaskGeometry`]): the VOR radial runs parallel to the runway, offset
 //!   `vor_offset_m` to the right, so zone 6 is a true sidestep onto the localizer.
 //!
@@ -111,7 +111,7 @@ impl IlsGeometry {
     }
 }
 
-/// Geometry of the full task (zones 1–7) [assume; Fig. 3 gives no numbers in the text].
+/// Geometry of the full task (zones 1–7) (squall's choice; Fig. 3 gives no numbers in the text).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FullTaskGeometry {

@@ -1,10 +1,10 @@
 //! Trim in steady, straight, wings-level flight relative to the air mass.
 //!
-//! Unknowns: body α, stabilizer i_h (with the elevator at zero, as aircraft-747.md §0.3
+//! Unknowns: body α, stabilizer i_h (with the elevator at zero, as docs/aircraft-747.md §2.1
 //! trims it) and the thrust per engine; equations: body x and z force and the pitching
 //! moment, with θ = α + γ and β = 0. Newton iteration on a finite-difference Jacobian.
 //! The expected result for the default aircraft at 77 m/s on −3° at sea level is α ≈ 3.1°,
-//! θ ≈ 0.1°, stabilizer ≈ −1.7°, thrust ≈ 180 kN (aircraft-747.md §0.3, derived there from the
+//! θ ≈ 0.1°, stabilizer ≈ −1.7°, thrust ≈ 180 kN (docs/aircraft-747.md §2.1, derived from the
 //! same tables); the test in `tests/flight.rs` checks it.
 
 use crate::aircraft::{AirState, Aircraft, Controls, G_M_S2, density_kg_m3};
@@ -14,7 +14,7 @@ use squall::coupling::RelativeRates;
 use squall::error::{Error, Result};
 use squall::field::Vec3;
 
-/// Stabilizer travel allowed to the trim, rad (±15° \[assume\]).
+/// Stabilizer travel allowed to the trim, rad (±15°, squall's choice).
 pub const STABILIZER_LIMIT_RAD: f64 = 0.26;
 
 /// A trimmed condition.
@@ -163,7 +163,7 @@ mod tests {
 
     #[test]
     fn trims_at_the_reference_condition() {
-        // aircraft-747.md §0.3 [derived] is for sea-level density out of ground effect:
+        // docs/aircraft-747.md §2.1 (derived) is for sea-level density out of ground effect:
         // α ≈ 3.1°, θ ≈ 0.1°, CL ≈ 1.20, i_h ≈ −1.7°, T ≈ 180 kN. Measured here: 3.13°,
         // 0.13°, 1.187, −1.62°, 181.2 kN.
         let d = AircraftData { ground_effect: false, ..Default::default() };

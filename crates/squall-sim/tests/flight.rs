@@ -1,4 +1,4 @@
-//! End-to-end flight tests (issue 6 "must show"): trim holding, drift with the air mass,
+//! End-to-end flight tests (what the 6-DOF demonstration must show): trim holding, drift with the air mass,
 //! the Eq. 5 trap, the no-shear landing, and the paper's downburst sequence with the
 //! recovery law.
 
@@ -101,7 +101,7 @@ fn approach(field: Arc<dyn WindField>, form: EomForm, trigger: Trigger) -> RunRe
 fn eq5_with_body_component_rate_equals_inertial_integration_and_the_trap_does_not() {
     // Through a strong downburst, with the pilot flying: Eq. 5 with Ẇ_B the rate of the
     // body components reproduces the run that integrates inertial velocity (no wind rate
-    // at all); Eq. 5 with the earth-frame rate (the aircraft-747.md §0.5 pitfall) does not.
+    // at all); Eq. 5 with the earth-frame rate (the pitfall of docs/models.md §1.3) does not.
     let a = approach(Arc::new(ring_cell(25_000.0)), EomForm::Inertial, Trigger::Never);
     let b = approach(Arc::new(ring_cell(25_000.0)), EomForm::Eq5, Trigger::Never);
     let c = approach(Arc::new(ring_cell(25_000.0)), EomForm::Eq5MisusedEarthRate, Trigger::Never);

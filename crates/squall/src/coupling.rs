@@ -38,7 +38,7 @@
 //! tail sees the c.g.'s wind `l_h/V` earlier, so `q_G` carries the same information as the
 //! pitch-gust time delay of Eq. 17. Etkin's exact point locations were not available; the
 //! geometry is configurable and defaults to the 747 (`s_y = b/2 = 29.82 m`,
-//! `l_h = 32.5 m`, aircraft-747.md §1.1).
+//! `l_h = 32.5 m`, docs/aircraft-747.md §1.1).
 
 use crate::error::{Result, require_finite_vec, require_positive};
 use crate::field::{Mat3, Vec3, WindField};

@@ -6,7 +6,7 @@
 //! source (Robinson & Reid 1990, M1: u_G with r1_G, w_G with p_G), so a system has one `b`
 //! and several output rows.
 //!
-//! Discretisation (model-spec.md §2.3 "Exact discrete time"):
+//! Discretisation (docs/models.md §2.3, "Exact discrete time"):
 //! * [`Discretisation::Exact`]: `Φ = e^{AΔt}` and the noise covariance
 //!   `Q = ∫₀^{Δt} e^{Aτ} b bᵀ e^{Aᵀτ} dτ` by Van Loan's method (*IEEE Trans. Autom. Control*
 //!   23(3), 1978): with `M = [[−A, bbᵀ], [0, Aᵀ]]Δt` and `e^M = [[·, F12], [0, F22]]`,
@@ -638,7 +638,7 @@ impl DiscreteShaping {
 }
 
 /// Unit-σ transfer functions of the MIL-F-8785C shaping filters for unit-intensity noise
-/// (model-spec.md §2.3, the √π of the spec's intensity-π noise folded into the gain). `t`
+/// (docs/models.md §2.3, the √π of the specification's intensity-π noise folded into the gain). `t`
 /// is `L/V` (s), `v` the airspeed (m/s), `b` the span (m). Each returns a
 /// [`TransferFunction`] (ascending powers of s, fixed storage: no allocation).
 pub mod tf {
@@ -702,7 +702,7 @@ mod tests {
         StateSpace::from_transfer_function(tf.num(), tf.den()).unwrap()
     }
 
-    /// Check 9: Lyapunov variance of the Dryden filters with unit σ is 1; the u AR(1)
+    /// docs/verification.md, check 9: Lyapunov variance of the Dryden filters with unit σ is 1; the u AR(1)
     /// coefficients at V = 77 m/s, L = 300 m, Δt = 0.02 s are a = 0.99487982 and
     /// gain 0.10106505.
     #[test]
@@ -719,7 +719,7 @@ mod tests {
         assert!(((c * d.g[0]).abs() - 0.10106505).abs() < 1e-8, "{}", c * d.g[0]);
     }
 
-    /// Check 14: the von Kármán rational approximations: variances 0.9687 and 0.9623 σ²,
+    /// docs/verification.md, check 14: the von Kármán rational approximations: variances 0.9687 and 0.9623 σ²,
     /// PSD ratios to the exact spectra at ΩL = 0.1, 1, 3, 10.
     #[test]
     fn von_karman_approximations() {

@@ -9,7 +9,7 @@
 //! Heights are **above ground level** (`h = −z_NED` on squall's flat earth), never above
 //! sea level. Every function here takes `h_m` in metres and returns SI values.
 //!
-//! Sources (formulas restated in `model-spec.md` §2.5):
+//! Sources (formulas restated in `docs/models.md` §2.5):
 //! * MIL-F-8785C §3.7.3 (low altitude, `h < 1000 ft`) and Fig. 7 (probability of exceedance
 //!   of high-altitude intensity), as digitised in JSBSim `FGWinds.cpp` (`POE_Table`).
 //! * ESDU 85020 (1985, amended), eqs. 4.2, 4.4, 4.5, 7.1, 7.2 and A2.14 as restated in the
@@ -197,7 +197,7 @@ const POE_SIGMA_FT_S: [[f64; 12]; 7] = [
 ///   interpolates its parameters — documented difference, ≤ 3 % in σ at 1500 ft).
 ///
 /// The low-altitude form is also MIL-HDBK-1797's, whose `L_v = L_u/2, L_w = h/2` with
-/// doubled scales in the spectra give the same spectra (model-spec.md §2.3).
+/// doubled scales in the spectra give the same spectra (docs/models.md §2.3).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MilF8785c {
     /// W20, mean wind speed at 20 ft (6.096 m) AGL that sets the low-altitude intensity, m/s.
@@ -626,7 +626,7 @@ mod tests {
         (a - b).abs() <= rel * b.abs().max(1e-300)
     }
 
-    /// model-spec.md §5 check 12: MIL-F-8785C low-altitude table (moderate, W20 = 30 kt).
+    /// docs/verification.md, check 12: MIL-F-8785C low-altitude table (moderate, W20 = 30 kt).
     #[test]
     fn mil_low_altitude_table() {
         let m = MilF8785c::new(Severity::Moderate, SpectrumForm::Dryden);
@@ -678,7 +678,7 @@ mod tests {
         }
     }
 
-    /// model-spec.md §5 check 13: POE table values and interpolation at 2000 ft.
+    /// docs/verification.md, check 13: POE table values and interpolation at 2000 ft.
     #[test]
     fn mil_exceedance_interpolation() {
         let at = |sev: Severity, h_ft: f64| {
@@ -707,7 +707,7 @@ mod tests {
         let mid = m.at_height(1500.0 * FOOT_M);
         assert!(close(mid.sigma_w_m_s, 0.5 * (lo.sigma_w_m_s + hi.sigma_w_m_s), 1e-12));
         assert!(close(mid.length_u_m, 0.5 * (lo.length_u_m + hi.length_u_m), 1e-12));
-        // (5.0634 + 9.7250)/2 ft/s = 7.3942 ft/s, the value model-spec.md quotes for 1500 ft.
+        // (5.0634 + 9.7250)/2 ft/s = 7.3942 ft/s, the value docs/models.md §2.5 gives for 1500 ft.
         assert!(close(mid.sigma_w_m_s / FOOT_M, 7.3942, 1e-4));
     }
 
@@ -718,7 +718,7 @@ mod tests {
         assert!(MilF8785c::try_custom(10.0, Exceedance::P1e6, SpectrumForm::Dryden).is_ok());
     }
 
-    /// model-spec.md §5 check 15: ESDU 85020 example (z0 = 0.03 m, U10 = 8 m/s, φ = 43.7°).
+    /// docs/verification.md, check 15: ESDU 85020 example (z0 = 0.03 m, U10 = 8 m/s, φ = 43.7°).
     #[test]
     fn esdu_85020_example_profile() {
         let e = Esdu85020::new(0.03, 8.0, 10.0, 43.7f64.to_radians()).unwrap();

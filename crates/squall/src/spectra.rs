@@ -11,10 +11,12 @@
 //! * Correlations (Eq. 8): longitudinal f(r) and lateral g(r), von Kármán in closed form
 //!   with modified Bessel functions, Dryden exponential.
 //!
-//! Formulas, provenance and reference values: model-spec.md §2.1, §2.3, §2.6.
+//! Formulas and provenance: docs/models.md §2.1, §2.3, §2.6; reference values:
+//! docs/verification.md, checks 1–4 and 9–11.
 //!
 //! Rotary gusts (Dryden form for both models, MIL-F-8785C; the von Kármán variants use the
-//! same p filter shape and the von Kármán w, v spectra inside q and r \[R\]):
+//! same p filter shape and the von Kármán w, v spectra inside q and r; read second-hand,
+//! docs/models.md §2.3):
 //! `Φp = (σw²/Lw) 0.8 (πLw/(4b))^{1/3}/(1 + (4bΩ/π)²)`,
 //! `Φq = Ω²/(1 + (4bΩ/π)²) Φw`, `Φr = Ω²/(1 + (3bΩ/π)²) Φv`.
 
@@ -182,7 +184,7 @@ pub fn temporal_psd_per_hz(spatial: impl Fn(f64) -> f64, airspeed_m_s: f64, f_hz
 }
 
 /// von Kármán longitudinal correlation `f(r/L) = c ξ^{1/3} K_{1/3}(ξ)`, `ξ = r/(aL)`,
-/// `c = 2^{2/3}/Γ(1/3)`, argument `r/L` (model-spec.md §2.1).
+/// `c = 2^{2/3}/Γ(1/3)`, argument `r/L` (docs/models.md §2.1).
 pub fn von_karman_f(r_over_l: f64) -> f64 {
     let xi = r_over_l.abs() / VON_KARMAN_A;
     if xi == 0.0 {
@@ -254,7 +256,7 @@ mod tests {
         (a - b).abs() / b.abs()
     }
 
-    /// Check 1: a = Γ(1/3)/(√π Γ(5/6)).
+    /// docs/verification.md, check 1: a = Γ(1/3)/(√π Γ(5/6)).
     #[test]
     fn von_karman_constant() {
         let a = gamma(1.0 / 3.0) / (PI.sqrt() * gamma(5.0 / 6.0));
@@ -262,15 +264,15 @@ mod tests {
         assert!(rel(gamma(1.0 / 3.0), 2.678_938_534_707_747_6) < 1e-12);
     }
 
-    /// Check 2: ∫E dk = 1.5σ²; peak at 2πaLk = √2.4 with E_max = 2.1964217 σ²L.
+    /// docs/verification.md, check 2: ∫E dk = 1.5σ²; peak at 2πaLk = √2.4 with E_max = 2.1964217 σ²L.
     #[test]
     fn energy_spectrum_integral_and_peak() {
         let (s, l) = (1.7, 300.0);
         let int = integrate_0_inf(|k| von_karman_energy(k, s, l));
         assert!(rel(int, 1.5 * s * s) < 1e-6, "{int}");
         let kp = 2.4f64.sqrt() / (2.0 * PI * VON_KARMAN_A * l);
-        // model-spec.md quotes k L = 0.184139, which is this value with a rounded to 1.339;
-        // with the exact a it is 0.1841408 (hand: √2.4/(2π·1.33898528) = 0.18414077).
+        // k L = 0.184139, as often quoted, is this value with a rounded to 1.339;
+        // with the exact a it is 0.1841408 (docs/models.md §2.1) (hand: √2.4/(2π·1.33898528) = 0.18414077).
         assert!((kp * l - 0.184_140_77).abs() < 1e-8, "{}", kp * l);
         assert!((2.4f64.sqrt() / (2.0 * PI * 1.339) - 0.184139).abs() < 1e-6);
         assert!(rel(von_karman_energy(kp, s, l), 2.1964217 * s * s * l) < 1e-7);
@@ -298,7 +300,7 @@ mod tests {
         assert_eq!(von_karman_tensor([0.0; 3], 1.0, 300.0), [[0.0; 3]; 3]);
     }
 
-    /// Check 3: the 1-D spectra are the 3-D tensor integrated over k2, k3; reference
+    /// docs/verification.md, check 3: the 1-D spectra are the 3-D tensor integrated over k2, k3; reference
     /// values F11, F22 (σ = L = 1, two-sided in cycles/m) at k1 = 0 … 1.
     #[test]
     fn one_dimensional_spectra_from_the_tensor() {
@@ -331,7 +333,7 @@ mod tests {
         }
     }
 
-    /// Check 4: f, g table and their integrals ∫f = L, ∫g = L/2.
+    /// docs/verification.md, check 4: f, g table and their integrals ∫f = L, ∫g = L/2.
     #[test]
     fn von_karman_correlations() {
         let table = [
@@ -353,7 +355,7 @@ mod tests {
         assert!((von_karman_f(1e-6) - 1.0).abs() < 1e-3);
     }
 
-    /// Check 9: Dryden variances and correlation closed forms.
+    /// docs/verification.md, check 9: Dryden variances and correlation closed forms.
     #[test]
     fn dryden_variances_and_correlations() {
         let scales = TurbulenceScales::isotropic(1.0, 1.0).unwrap();
@@ -372,7 +374,7 @@ mod tests {
         assert_eq!(d.correlation(Component::P, 1.0), None);
     }
 
-    /// Check 10: rotary-gust variances (σw = 1 ft/s, Lw = 1750 ft, b = 100 ft, all in ft).
+    /// docs/verification.md, check 10: rotary-gust variances (σw = 1 ft/s, Lw = 1750 ft, b = 100 ft, all in ft).
     #[test]
     fn rotary_gust_variances() {
         let scales = TurbulenceScales::isotropic(1.0, 1750.0).unwrap();
@@ -383,7 +385,7 @@ mod tests {
         assert!(rel(d.variance(Component::R), 8.364721e-6) < 1e-6, "{}", d.variance(Component::R));
     }
 
-    /// Check 11: MIL-HDBK-1797's lateral/vertical forms with 2L equal MIL-F-8785C's with L
+    /// docs/verification.md, check 11: MIL-HDBK-1797's lateral/vertical forms with 2L equal MIL-F-8785C's with L
     /// when Lv = Lu/2 and Lw = h/2 (here: the 1797 expressions evaluated with L' = L/2).
     #[test]
     fn mil_hdbk_1797_equivalence() {

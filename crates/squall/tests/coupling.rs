@@ -1,5 +1,5 @@
-//! Wind-to-aircraft coupling (Robinson & Reid 1990, Eqs. 3–7): model-spec.md §5 check 28,
-//! the Eq. 5 frame convention (aircraft-747.md §0.5) and the rate along the trajectory.
+//! Wind-to-aircraft coupling (Robinson & Reid 1990, Eqs. 3–7): docs/verification.md, check 28,
+//! the Eq. 5 frame convention (docs/models.md §1.3) and the rate along the trajectory.
 
 use proptest::prelude::*;
 use squall::coupling::{
@@ -37,7 +37,7 @@ fn kin(p: Vec3, v: Vec3, e: EulerAngles, w: Vec3) -> AircraftKinematics {
 }
 
 proptest! {
-    /// Check 28: the four-point model (and the gradient form) recover the body rates
+    /// docs/verification.md, check 28: the four-point model (and the gradient form) recover the body rates
     /// (p, q, r) of a rigidly rotating wind field, with r1_G = r2_G = r, to 1e-9.
     #[test]
     fn four_point_recovers_rigid_rotation(
@@ -84,7 +84,7 @@ proptest! {
     }
 }
 
-/// Check 28, second part: in a frozen field flown straight and level at V, the tail sees
+/// docs/verification.md, check 28, second part: in a frozen field flown straight and level at V, the tail sees
 /// the c.g.'s wind l_h/V earlier, so q_G = −[w(t) − w(t − l_h/V)]/l_h (the information of
 /// Eq. 17's pitch-gust time delay).
 #[test]

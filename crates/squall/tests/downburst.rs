@@ -1,4 +1,4 @@
-//! Downburst ring vortices (issue 5): model-spec.md §3.1 reference values and shape
+//! Downburst ring vortices: docs/models.md §3.1 reference values and shape
 //! metrics, Biot–Savart, the ground image, divergence and curl, gradients, robustness.
 
 use proptest::prelude::*;
@@ -19,7 +19,7 @@ fn ur_wup(f: &impl WindField, r: f64, z: f64) -> (f64, f64) {
     (w.x, -w.z)
 }
 
-/// Check 18/19: the reference field of model-spec.md §3.1 (single ring R = 1000 m,
+/// docs/verification.md, checks 18 and 19: the reference field of docs/models.md §3.1 (single ring R = 1000 m,
 /// h = 500 m, Γ = 28 000 m²/s, no core; second set R = h = 1000 m, Γ = 20 000 m²/s), the
 /// triple ring, and the values near the core.
 #[test]
@@ -379,7 +379,7 @@ fn bad_parameters_are_errors() {
     assert!(c.with_strength(StrengthProfile { onset_s: 0.0, rise_s: -1.0, hold_s: 1.0, decay_s: 1.0 }).is_err());
 }
 
-/// Check 21: Oseguera–Bowles — r_max = 1.1209064 R, ζ* = 0.99942, u_max = 0.2618592 λR,
+/// docs/verification.md, check 21: Oseguera–Bowles — r_max = 1.1209064 R, ζ* = 0.99942, u_max = 0.2618592 λR,
 /// w(0, ∞) = −6.355866 λ z_m, the example (R = 1000 m, z_m = 75 m, u_max = 11 m/s ⇒
 /// λ = 0.04200731) and continuity (div = 0 from the analytic gradient).
 #[test]
@@ -414,7 +414,7 @@ fn oseguera_bowles_reference() {
     }
 }
 
-/// Check 22: Vicroy — u(r_p, z_m) = u_m, the sign change of w at 2^{1/(2α)} r_p =
+/// docs/verification.md, check 22: Vicroy — u(r_p, z_m) = u_m, the sign change of w at 2^{1/(2α)} r_p =
 /// 1.189207 r_p, 1/(e^{c1} − e^{c2}) = 1.3539294, the example (r_p = 1000 m, z_m = 75 m,
 /// u_m = 11 m/s ⇒ λ = 0.02319771), continuity.
 #[test]
@@ -646,7 +646,7 @@ fn gridded_input_errors() {
     assert!(Grid3d::read_netcdf(&write("bad.nc", "not netcdf")).is_err());
 }
 
-/// The hazard along an approach through the model-spec reference ring (R = 1 km,
+/// The hazard along an approach through the reference ring of docs/verification.md, check 19 (R = 1 km,
 /// h = 500 m, Γ = 28 000 m²/s): a glide path through the centre sees the outflow go from
 /// headwind to tailwind (ΔV ≈ 2 × 14.8 m/s near the ground, far above Part 60's 15 kt) and a
 /// positive 1-km F-factor in the downdraft; a calm field gives zero everywhere.

@@ -1,4 +1,4 @@
-//! 3-D spectral boxes M3/M4 (issue 4): the factor, the synthesis against direct summation,
+//! 3-D spectral boxes M3/M4 (docs/models.md §2.1): the factor, the synthesis against direct summation,
 //! captured variances, cross-correlation, spectra, the sampler and determinism.
 
 use squall::field::central_difference;
@@ -22,7 +22,7 @@ fn spec(n: [usize; 3], d: f64, l: f64, c: BoxComponents) -> BoxSpec {
     }
 }
 
-/// Check 5: G Gᵀ = Φ to round-off for random k, including k3 = 0 and k2 = k3 = 0; k·G = 0
+/// docs/verification.md, check 5: G Gᵀ = Φ to round-off for random k, including k3 = 0 and k2 = k3 = 0; k·G = 0
 /// for M4 (so k·U = 0); M3 is diagonal with the right auto-spectra.
 #[test]
 fn factor_reproduces_the_tensor() {
@@ -113,7 +113,7 @@ fn tiny_grid_fft_equals_direct_summation() {
     }
 }
 
-/// Check 6: the captured-variance fraction is 0.8079 for N = 64, Δ = 20 m, L = 300 m
+/// docs/verification.md, check 6: the captured-variance fraction is 0.8079 for N = 64, Δ = 20 m, L = 300 m
 /// (deterministic sum) and the Monte-Carlo variance over 16 seeds lies within 4 standard
 /// errors (of the 16-seed mean, estimated from their spread) of it; with N3 = 16, 32, 64
 /// the box variance stays at its own expected value. 18 checks with a t statistic on 15
@@ -511,7 +511,7 @@ fn low_wavenumber_correction_makes_narrow_boxes_right() {
 /// The 1-D spectra of both energy spectra equal the tensor Φ_ii integrated over k2 and k3
 /// (numerical quadrature in polar coordinates, `F11 = ∫ 2πρ E/(4πk⁴) ρ² dρ`,
 /// `F22 = ∫ 2πρ E/(4πk⁴)(k1² + ρ²/2) dρ`), von Kármán also equals the reference values of
-/// model-spec.md §2.1 (σ = L = 1), both E integrate to 1.5 σ², and a Dryden box has its
+/// docs/verification.md, check 3 (σ = L = 1), both E integrate to 1.5 σ², and a Dryden box has its
 /// exact expected variance.
 #[test]
 fn dryden_and_von_karman_spectra() {

@@ -64,9 +64,9 @@ fn variance_se(sp: &Spectra1d, c: Component, n: usize, dt: f64) -> f64 {
 }
 
 /// Dryden and von Kármán models: variances of u, v, w, p, q, r against σ² and the closed
-/// forms of model-spec.md §2.3; Welch PSD within ±10 % per octave over the two decades
+/// forms of docs/models.md §2.3; Welch PSD within ±10 % per octave over the two decades
 /// 0.1 ≤ ΩL ≤ 10 of each component (where the von Kármán rational filters are documented
-/// to hold, model-spec.md §2.6); autocorrelation against f and g.
+/// to hold, docs/models.md §2.6); autocorrelation against f and g.
 #[test]
 fn mil_models_match_their_spectra() {
     // Exact discretisation samples the continuous process, so a coarse step loses nothing
@@ -124,7 +124,7 @@ fn mil_models_match_their_spectra() {
                 let ratio = est / th;
                 // Required ±10 %; the statistical SE is ≤ 3.3 % (asserted below), and the
                 // von Kármán rational filters deviate by up to +5 % after variance
-                // normalisation (model-spec.md §2.6 ratios ÷ 0.9687 or 0.9623).
+                // normalisation (docs/models.md §2.6 ratios ÷ 0.9687 or 0.9623).
                 assert!((ratio - 1.0).abs() < 0.10, "{von_karman} {c:?} band {f_lo:.3}–{f_hi:.3} Hz: ratio {ratio:.4}");
                 assert!(3.0 * rel_se < 0.10, "band too narrow for a ±10 % test: SE {rel_se}");
                 f_lo = f_hi;
@@ -190,8 +190,8 @@ fn patchy_modulation_gives_kurtosis_5_and_keeps_the_spectrum() {
     }
 }
 
-/// The modulator's construction is exact: E m⁴/(E m²)² = K/3 for K = 4, 5, 7 (check 7:
-/// 5/3 for χ²₃/3), tested on independent samples (one draw every 10 T_σ).
+/// The modulator's construction is exact: E m⁴/(E m²)² = K/3 for K = 4, 5, 7 (docs/verification.md,
+/// check 7: 5/3 for χ²₃/3), tested on independent samples (one draw every 10 T_σ).
 #[test]
 fn modulator_moments_are_exact() {
     for k in [4.0, 5.0, 7.0] {

@@ -409,7 +409,7 @@ fn report(a: &DemoArgs, rt: &ShardResult, rd: &ShardResult, secs: f64, coverage:
     let _ = writeln!(s, "## Flight-path deterioration parameters per wind shear (like Fig. 5)\n");
     let _ = writeln!(
         s,
-        "Eqs. 19–22 with the typos fixed (model-spec.md §4.1), evaluated while the glide-slope height is ≥ 30 m and up \
+        "Eqs. 19–22 with the typos fixed (docs/models.md §4.1), evaluated while the glide-slope height is ≥ 30 m and up \
          to the go-around, if any; mean ± SD over the pilots. SR/TR 1 and 2 are single and triple rings fitted to two \
          shear profiles (`scenarios/profiles/`), substitutes for the JAWS AB and CD sets, which are not public.\n"
     );
@@ -637,9 +637,10 @@ fn report(a: &DemoArgs, rt: &ShardResult, rd: &ShardResult, secs: f64, coverage:
     let _ = writeln!(s, "\n![full task NT](full-task-nt-approach.png)\n\n![full task M1](full-task-m1-approach.png)\n");
     let _ = writeln!(
         s,
-        "## What this is and is not\n\nThe pilots are models (aircraft-747.md §3), not the paper's six airline pilots, so \
+        "## What this is and is not\n\nThe pilots are models (docs/aircraft-747.md §3), not the paper's six airline pilots, so \
          these numbers show the models' effect on a closed-loop 747 rather than reproduce Fig. 5's values, which are \
-         only given graphically. The recovery is the windshear law of §3.3 triggered by its documented rule."
+         only given graphically. The recovery is the windshear law of docs/aircraft-747.md §3.3 \
+         triggered by its documented rule."
     );
     s
 }

@@ -2,8 +2,8 @@
 //!
 //! * **Oseguera & Bowles**, "A simple, analytic 3-dimensional downburst model based on
 //!   boundary layer stagnation flow", NASA TM-100632 (1988): stagnation-point flow fitted to
-//!   TASS, satisfying continuity. Formulas as restated in model-spec.md §3.2 (recalled, then
-//!   verified there for continuity and shape): with `ζ = z/z_m`, `c1 = −0.15`,
+//!   TASS, satisfying continuity. Formulas as restated in docs/models.md §3.2 (recalled, then
+//!   verified for continuity and shape): with `ζ = z/z_m`, `c1 = −0.15`,
 //!   `c2 = −3.2175`,
 //!   `u = (λR²/(2r))[1 − e^{−(r/R)²}][e^{c1ζ} − e^{c2ζ}]`,
 //!   `w = −λ e^{−(r/R)²}[(z_m/c1)(e^{c1ζ} − 1) − (z_m/c2)(e^{c2ζ} − 1)]`.

@@ -372,7 +372,7 @@ mod tests {
         (k, k * (1.0 - sum))
     }
 
-    /// Check 16: reference values in the parameter convention, and the modulus trap.
+    /// docs/verification.md, check 16: reference values in the parameter convention, and the modulus trap.
     #[test]
     fn reference_values() {
         let cases = [

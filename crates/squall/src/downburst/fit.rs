@@ -333,7 +333,7 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
 
 /// A starting guess from the profile: the centre between the strongest headwind and
 /// tailwind, the radius half their separation, the height half the radius, and Γ from the
-/// wind difference with the h/R = 0.5 outflow ratio 0.52768 Γ/R (model-spec.md §3.1).
+/// wind difference with the h/R = 0.5 outflow ratio 0.52768 Γ/R (docs/models.md §3.1).
 pub fn initial_guess(data: &[ProfilePoint]) -> [f64; 4] {
     let (imin, imax) = data.iter().enumerate().fold((0, 0), |(a, b), (i, d)| {
         (if d.wx_m_s < data[a].wx_m_s { i } else { a }, if d.wx_m_s > data[b].wx_m_s { i } else { b })

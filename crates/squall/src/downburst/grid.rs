@@ -3,7 +3,7 @@
 //! that Robinson & Reid flew (triple-Doppler analyses at 150 m resolution, Frost et al.,
 //! DOT/FAA PM-85-18) — and a full 3-D grid.
 //!
-//! **The JAWS tables themselves are not public** (model-spec.md §3.4: no numeric copy in
+//! **The JAWS tables themselves are not public** (docs/models.md §3.4: no numeric copy in
 //! any source available to us), so squall ships none; the readers are tested on fields the
 //! library writes itself from its ring models (round trip).
 //!

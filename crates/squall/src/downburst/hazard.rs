@@ -5,7 +5,7 @@
 //!   (tailwind positive), its rate taken along the trajectory (`∂W/∂t + (∇W) V_E`), w_h the
 //!   vertical wind (up positive) and V the airspeed. F > 0 is a loss of climb performance
 //!   of about F·V; the widely quoted hazard threshold is F averaged over 1 km ≥ 0.105
-//!   (aircraft-747.md §4: not confirmed against the primary text). [`FFactorAverage`] keeps
+//!   (docs/models.md §3.5: not confirmed against the primary text). [`FFactorAverage`] keeps
 //!   that 1-km average in constant memory and time (10 m bins).
 //! * **Part 60 cues** (14 CFR Part 60 App. A Attachment 5; TP 9685 App. 2-D): a windshear
 //!   model must be able to produce a rapid airspeed change ≥ 15 kt, a rapid vertical-speed

@@ -1,7 +1,7 @@
 //! The hot path of an untilted cell: a ring and its ground image evaluated together, one in
 //! each lane of an SSE2 register, with the partial derivatives written out by the chain rule.
 //!
-//! It computes the same closed form as [`super::ring::ring_velocity`] (model-spec.md §3.1,
+//! It computes the same closed form as [`super::ring::ring_velocity`] (docs/models.md §3.1,
 //! the radial bracket in `K − E` form, the same core models, filament step and near-axis
 //! series) — that generic version, evaluated with dual numbers, is the reference the tests
 //! hold this one to (`kernel_equals_dual_numbers`). A ring and its image differ only in the

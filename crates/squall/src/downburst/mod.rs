@@ -5,12 +5,12 @@
 //!
 //! Conventions at the API: positions in F_E (NED, m), ring heights above ground, and a
 //! **positive circulation is a downburst** (downflow on the axis: `W_z > 0` NED; outflow at
-//! the ground). Internally the ring formulas use the model-spec convention (z up, Γ > 0
+//! the ground). Internally the ring formulas use the convention of docs/models.md §3.1 (z up, Γ > 0
 //! upward through the centre), so a downburst ring carries `Γ_spec = −circulation`.
 //!
 //! The ground image: each ring's field is mirrored through the ground plane,
 //! `u_img(p) = M u(M p)`, `M = diag(1, 1, −1)`, which makes `W_z = 0` on the ground
-//! exactly (model-spec.md §3.1).
+//! exactly (docs/models.md §3.1).
 
 pub mod analytic;
 pub mod elliptic;
@@ -103,7 +103,7 @@ pub fn triple_ring_strengths() -> [(f64, f64); 3] {
 }
 
 /// Eq. 18: the triple ring of reference radius `r0` and circulation `gamma_ref`, all three
-/// in the plane at `height_m` [A: model-spec.md §3.1, the paper does not say], sharing the
+/// in the plane at `height_m` (squall's choice, docs/models.md §3.1: the paper does not say), sharing the
 /// core model; core radii scale with the ring radius (`core_radius_m` is that of r0).
 pub fn triple_ring(
     r0_m: f64,

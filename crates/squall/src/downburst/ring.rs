@@ -1,6 +1,6 @@
 //! One vortex ring: closed form with complete elliptic integrals, core models.
 //!
-//! Formulas (model-spec.md §3.1, verified there against direct Biot–Savart quadrature), in
+//! Formulas (docs/models.md §3.1, verified against direct Biot–Savart quadrature), in
 //! the ring's own cylindrical coordinates (r, z), **z up along the axis**, ring radius R in
 //! the plane z = 0, circulation Γ with **Γ > 0 ⇔ upward flow through the centre**:
 //! `A = (r+R)² + z²`, `B = (r−R)² + z²`, `m = 4rR/A`, `m1 = 1 − m = B/A`,
@@ -10,7 +10,7 @@
 //! `u_r ≈ (3/4)ΓR² z r/(R² + z²)^{5/2}` replaces the cancelling closed form.
 //!
 //! The filament (B → 0) is singular (~Γ/(2πd)); a core model multiplies the ring's
-//! velocity by `f_c(d/r_c)`, `d² = (r − R)² + z²` \[A\]: Rankine `min(1, (d/r_c)²)`,
+//! velocity by `f_c(d/r_c)`, `d² = (r − R)² + z²` (squall's choice): Rankine `min(1, (d/r_c)²)`,
 //! Lamb–Oseen `1 − exp(−1.25643 (d/r_c)²)`, Scully `d²/(d² + r_c²)` (with the axis-smooth
 //! `d² → AB/(4R²)`, see `ring_velocity`); with no core model
 //! the velocity at d < 1e-9 R is returned as zero (documented, never NaN); with a core
@@ -237,7 +237,7 @@ mod tests {
         ring_velocity(r, z, 1.0, 1.0, CoreModel::None, 0.0)
     }
 
-    /// Check 17: closed-form reference points (R = 1, Γ = 1, ring at z = 0).
+    /// docs/verification.md, check 17: closed-form reference points (R = 1, Γ = 1, ring at z = 0).
     #[test]
     fn reference_points() {
         let cases = [

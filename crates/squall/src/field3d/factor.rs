@@ -5,7 +5,7 @@
 use super::*;
 
 /// The spectral factor G(k) (k in cycles/m) with `G Gᵀ = Φ(k)` (the closed form of
-/// model-spec.md §2.1 for M4, the diagonal of Eq. 14 for M3).
+/// docs/models.md §2.1 for M4, the diagonal of Eq. 14 for M3).
 pub fn spectral_factor(
     k: [f64; 3],
     sigma_m_s: f64,
@@ -27,7 +27,7 @@ pub fn spectral_factor(
             }
         }
         BoxComponents::Correlated => {
-            // model-spec.md §2.1 closed form
+            // docs/models.md §2.1 closed form
             let s = f.sqrt();
             let kk = kk2.sqrt();
             let q = (k2 * k2 + k3 * k3).sqrt();

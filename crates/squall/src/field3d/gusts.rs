@@ -5,8 +5,8 @@
 use super::*;
 
 /// A box whose amplitude follows the height: `W_c(p) = s_c(h) B_c(p)` with
-/// `s_c(h) = σ_c(h)/σ_box` from a [`crate::profile::TurbulenceProfile`] (model-spec.md §2.1:
-/// the paper does not say how a homogeneous box meets height-varying intensity \[A\]); the
+/// `s_c(h) = σ_c(h)/σ_box` from a [`crate::profile::TurbulenceProfile`] (docs/models.md §2.1:
+/// the paper does not say how a homogeneous box meets height-varying intensity; squall's choice); the
 /// gradient includes `B_c ∂s_c/∂z` (central difference of the profile over ±0.5 m).
 /// Length scales stay those of the box.
 #[derive(Debug, Clone)]

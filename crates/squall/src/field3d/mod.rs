@@ -5,10 +5,10 @@
 //! * **M3, uncorrelated** (Eq. 14, as Campbell NASA TP-2313): `G = diag(√Φ11, √Φ22, √Φ33)` —
 //!   each component has its isotropic auto-spectrum, no cross-spectra;
 //! * **M4, correlated** (Eq. 13): the lower-triangular Cholesky factor in closed form
-//!   (model-spec.md §2.1), so the components carry the cross-correlations of Eq. 8 and
+//!   (docs/models.md §2.1), so the components carry the cross-correlations of Eq. 8 and
 //!   `k·U = 0` (divergence-free).
 //!
-//! ## Discrete synthesis (model-spec.md §2.1)
+//! ## Discrete synthesis (docs/models.md §2.1)
 //! Grid N1 × N2 × N3 with spacings Δ_j, wavenumbers `k_j = fftfreq(N_j, Δ_j)` (cycles/m),
 //! `Δk_j = 1/(N_j Δ_j)`. Each mode gets `Û(k) = G(k) ẑ(k) √(Δk1 Δk2 Δk3)` with ẑ a complex
 //! standard normal (E|ẑ|² = 1), and `u(x) = Σ_k Û(k) e^{2πi k·x}`. Then
@@ -110,7 +110,7 @@ pub fn energy_spectrum(spectrum: BoxSpectrum, k_cyc_m: f64, sigma_m_s: f64, leng
 
 /// The 1-D spectra along x of the continuum, `(F11(k1), F22(k1))` (= F33), two-sided, in
 /// m²/s² per (cycle/m), k1 in cycles/m: Φ_11 and Φ_22 integrated over k2 and k3.
-/// von Kármán (model-spec.md §2.1): `F11 = 2σ²L/(1 + y²)^{5/6}`,
+/// von Kármán (docs/models.md §2.1): `F11 = 2σ²L/(1 + y²)^{5/6}`,
 /// `F22 = σ²L(1 + (8/3)y²)/(1 + y²)^{11/6}`, `y = 2πaLk1`; Dryden: `F11 = 2σ²L/(1 + y²)`,
 /// `F22 = σ²L(1 + 3y²)/(1 + y²)²`, `y = 2πLk1`.
 pub fn one_dimensional_spectra(

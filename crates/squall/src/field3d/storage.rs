@@ -32,7 +32,7 @@ impl TurbulenceBox {
     /// The **two-sided** 1-D spectra along x per cycle/m, averaged over every
     /// (y, z) line: `S_c(k1_m) = ⟨|Σ_i u_c(i) e^{−2πi m i/N1}|²⟩ Δ1/N1` for `m = 0..=N1/2`.
     /// Returns `(k1 in cycles/m, [S_u, S_v, S_w])`; compare with F11 and F22 of
-    /// [`crate::spectra`] (model-spec.md §2.1).
+    /// [`crate::spectra`] (docs/models.md §2.1).
     pub fn spectra_along_x(&self) -> (Vec<f64>, [Vec<f64>; 3]) {
         let [n1, n2, n3] = self.n;
         let fft = RealFftPlanner::<f64>::new().plan_fft_forward(n1);

@@ -1,6 +1,6 @@
 //! Two-way analysis of variance without replication (subjects × treatments, one
 //! observation per cell), as Robinson & Reid (1990) Tables 1 and 2 use it ("one-sided
-//! ANOVA" in the paper; structurally the two-factor design). Formulas in model-spec.md §4.2:
+//! ANOVA" in the paper; structurally the two-factor design). Formulas in docs/models.md §4.2:
 //!
 //! `SS_subj = t Σ_i (ȳ_i· − ȳ)²`, `SS_treat = s Σ_j (ȳ_·j − ȳ)²`, `SS_tot = Σ (y_ij − ȳ)²`,
 //! `SS_res = SS_tot − SS_subj − SS_treat`; df `s − 1`, `t − 1`, `(s − 1)(t − 1)`, `st − 1`;
@@ -262,7 +262,7 @@ pub fn anova_by_scale(obs: &[(String, Observation)]) -> Result<Vec<(String, TwoW
 mod tests {
     use super::*;
 
-    /// model-spec.md §5 check 25 / the paper's Table 1: from its sums of squares,
+    /// docs/verification.md, check 25, and the paper's Table 1: from its sums of squares,
     /// F(5, 15) = 1.5537 → 23.3 % and F(3, 15) = 1.9336 → 16.8 %.
     #[test]
     fn table_1_from_the_papers_sums_of_squares() {
@@ -280,7 +280,7 @@ mod tests {
         assert!((ss_s + ss_t + ss_r - 44.4733).abs() < 1e-9);
     }
 
-    /// Critical values quoted in model-spec.md §4.2: P(F > F_crit) = 10/5/2.5 %.
+    /// Critical values quoted in docs/models.md §4.2: P(F > F_crit) = 10/5/2.5 %.
     #[test]
     fn critical_f_values() {
         for (f, df1, p) in [
@@ -296,7 +296,7 @@ mod tests {
         }
     }
 
-    /// model-spec.md §4.2: the F values implied by Table 2's P values (subjects F(5, 15),
+    /// docs/models.md §4.2: the F values implied by Table 2's P values (subjects F(5, 15),
     /// treatments F(3, 15)) give back the printed percentages.
     #[test]
     fn table_2_implied_f_values() {

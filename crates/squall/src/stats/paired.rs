@@ -1,6 +1,6 @@
 //! Paired comparisons (Kendall & Babington Smith, *Biometrika* 31, 1940; Kendall, *Rank
 //! Correlation Methods*), as used by Robinson & Reid (1990) Table 3 through Seaver &
-//! Stillwell (NUREG/CR-2743). Formulas in model-spec.md §4.3:
+//! Stillwell (NUREG/CR-2743). Formulas in docs/models.md §4.3:
 //!
 //! * circular triads of a judge: `d = C(n,3) − Σ_i C(a_i, 2)` (a_i = wins of object i);
 //! * coefficient of consistence: `ζ = 1 − 24d/(n³ − n)` (n odd), `1 − 24d/(n³ − 4n)` (n even);
@@ -11,7 +11,7 @@
 //!   paper's 0.122 corresponds to), with `χ² = m(n − 1)W` on n − 1 degrees of freedom.
 //!
 //! The paper's κ "coefficient of within-pilot consistency" is ζ; its W is Kendall's W
-//! (model-spec.md §4.3 shows W = 0.1222 for rank sums 11, 16, 16, 17).
+//! (docs/models.md §4.3 shows W = 0.1222 for rank sums 11, 16, 16, 17).
 //!
 //! Overall ranking: by rank sum (smaller is better). Objects with equal rank sums are
 //! ordered head to head: within the tied group each object scores its wins against the
@@ -272,7 +272,7 @@ impl PairedComparisons {
 mod tests {
     use super::*;
 
-    /// model-spec.md §4.3: for n = 4, d_max = 2 and ζ ∈ {1, 0.5, 0}; score vectors
+    /// docs/models.md §4.3: for n = 4, d_max = 2 and ζ ∈ {1, 0.5, 0}; score vectors
     /// (3,2,1,0) → d = 0, (3,1,1,1) and (2,2,2,0) → d = 1, (2,2,1,1) → d = 2.
     #[test]
     fn circular_triads_and_consistence_for_four_objects() {

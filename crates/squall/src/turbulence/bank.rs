@@ -34,7 +34,7 @@ pub(super) enum Out {
     VonKarmanW,
     /// MIL p on σw, L_w.
     Roll,
-    /// r1 \[A\]: first-order filter on the u source, scale L_u, σu.
+    /// r1 (squall's choice, docs/models.md §2.3): first-order filter on the u source, scale L_u, σu.
     YawFromU,
     /// MIL q from w (family from the flag).
     PitchFromW(bool),
@@ -84,7 +84,7 @@ impl Out {
 }
 
 /// Gains that scale the von Kármán rational approximations to unit variance (their raw
-/// variance is 0.9687 for u and 0.9623 for v, w; model-spec.md §2.6): keeps σ exact, raises
+/// variance is 0.9687 for u and 0.9623 for v, w; docs/models.md §2.6): keeps σ exact, raises
 /// the PSD by ≈ 3–4 %. The filters are `√T G(Ts)`, so their variance does not depend on T:
 /// the gains are computed once (Lyapunov equation at T = 1 s) and cached.
 pub(super) fn von_karman_normalisation() -> (f64, f64) {

@@ -124,7 +124,7 @@ pub fn sdg_unit_psd(cal: &SdgCalibration, l: f64, omega_rad_m: f64) -> f64 {
 
 /// The theoretical one-sided temporal PSD per Hz of component `c` of a model at airspeed
 /// `airspeed_m_s` (continuous process, no aliasing): the target spectra (exact von Kármán
-/// for the von Kármán model, so plots show the rational filters' error), the \[A\] r1 filter
+/// for the von Kármán model, so plots show the rational filters' error), squall's r1 filter (docs/models.md §2.3)
 /// and the Eq. 17 delay for M1 (`|1 − e^{−iωτ}|² Φ_w / l_h²`, τ = l_h/V), Campbell's PSD
 /// for the discrete gusts. σ(t) modulation leaves these unchanged (Eq. 15).
 pub fn model_psd_per_hz(

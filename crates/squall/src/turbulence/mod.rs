@@ -14,25 +14,25 @@
 //!   Dryden u, v, w; roll and yaw gust filters; pitch gust by the tail delay of Eq. 17; noise
 //!   shared as stated (u_G with r1_G, w_G with p_G, v_G alone); all outputs multiplied by the
 //!   same σ(t). Van de Moesdijk's p and r filters were not available: p is MIL-F-8785C's,
-//!   r1 the analogous first-order filter on the u source (model-spec.md §2.3 \[A\]). The
+//!   r1 the analogous first-order filter on the u source (docs/models.md §2.3, squall's choice). The
 //!   paper found delay-based pitch gusts unrealistic; [`PitchGust::MilFilter`] switches to
 //!   the MIL q filter.
 //! * **M2** (paper: RAE statistical discrete gusts, Tomlinson TM FS-46 — not available):
-//!   the documented substitute of model-spec.md §2.4 — ramp-plus-exponential-washout
+//!   the documented substitute of docs/models.md §2.4 — ramp-plus-exponential-washout
 //!   elements in octave bands of gust length, Poisson arrivals, random sign; variance and
 //!   kurtosis exact by Campbell's theorem. The paper's intermittency F = 0.4 for kurtosis 5
 //!   is mapped as `kurtosis = 3/(1 − F)` (F read as the fraction of time without turbulence;
 //!   Tomlinson's definition could not be checked). Rotary gusts ([`SdgRotary`]): by default
 //!   p, q and r are gust trains of their own whose elements are the gradients of gust
 //!   elements across the span (along the aircraft for q), calibrated by Campbell's theorem to
-//!   the same kurtosis and to the MIL-F-8785C (Dryden) p, q, r variances \[A\]; the paper's
+//!   the same kurtosis and to the MIL-F-8785C (Dryden) p, q, r variances (squall's choice); the paper's
 //!   construction — p_G and r1_G from independent w and u trains at each wingtip, pitch from
 //!   Eq. 17 — is [`SdgRotary::PaperWingtips`]. The difference of two independent trains
 //!   halves the excess kurtosis (5 → 4) and has variance 2σ²/b², 5–7 times MIL's.
 //! * **σ(t)** (paper: Eqs. 15–16, Press AGARD 115): `w = σ(t) z(t)` with
 //!   `σ²/σ0² = (1 − c) + c (y1² + … + yn²)/n`, y_i independent unit-variance
 //!   second-order low-pass Gaussian processes (R_yy smooth at 0, Eq. 16). Then
-//!   `kurtosis = 3(1 + 2c²/n)` exactly; n = 3, c = 1 gives the paper's 5 (model-spec.md
+//!   `kurtosis = 3(1 + 2c²/n)` exactly; n = 3, c = 1 gives the paper's 5 (docs/models.md
 //!   §2.2). Any kurtosis in [3, 9] is reachable.
 
 use crate::error::{Error, Result, require_positive, require_within};

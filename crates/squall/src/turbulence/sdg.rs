@@ -4,7 +4,7 @@
 use super::*;
 
 /// Gust lengths of the SDG bands as multiples of the component's length scale L:
-/// octaves from L/32 to 2L \[A\].
+/// octaves from L/32 to 2L (squall's choice, docs/models.md §2.4).
 pub const SDG_BAND_LENGTHS_OVER_L: [f64; 7] = [1.0 / 32.0, 1.0 / 16.0, 1.0 / 8.0, 0.25, 0.5, 1.0, 2.0];
 
 /// Arrivals of a band more than this many gust lengths before the end of a step are not
@@ -25,7 +25,7 @@ pub fn sdg_element(s_m: f64, gust_length_m: f64) -> f64 {
     }
 }
 
-/// Campbell-theorem calibration of the SDG trains (model-spec.md §2.4): with ramp =
+/// Campbell-theorem calibration of the SDG trains (docs/models.md §2.4): with ramp =
 /// washout = H_j, `∫g² = (5/6)H_j`, `∫g⁴ = 0.45 H_j`. Band amplitudes
 /// `A_j = a σ (H_j/L)^{1/3}` and arrival rates per metre `ν_j = c/H_j` (equal coverage)
 /// give `var = c a² σ² (5/6) Σh^{2/3}` and excess kurtosis
@@ -93,7 +93,7 @@ pub enum SdgRotary {
     /// calibrated to the model's kurtosis and to the MIL-F-8785C Dryden variance of its
     /// component ([`sdg_rotary_reference`]); element shapes and bands as the velocity
     /// trains, band weights from [`SdgRotaryCalibration`]. Consistent with the paper's aim
-    /// (kurtosis 5 for all gust series) and with MIL's rotary intensities \[A\]. The trains
+    /// (kurtosis 5 for all gust series) and with MIL's rotary intensities (squall's choice). The trains
     /// are independent of u, v, w (as MIL's p; MIL's q and r share their parents' noise,
     /// a correlation this construction does not reproduce).
     #[default]
@@ -110,7 +110,7 @@ pub enum SdgRotary {
 /// of band j is the difference of a gust element of length H_j across a separation ℓ,
 /// divided by ℓ, for an element as wide as it is long: amplitude factor
 /// `D(x) = x/√(1 + x²/2)`, `x = ℓ/H_j` (the gradient `x` for H_j ≫ ℓ, two independent
-/// elements `√2` for H_j ≪ ℓ) \[A\]. Band weights `w_j = (H_j/L)^{1/3} D(ℓ/H_j)`, coverage
+/// elements `√2` for H_j ≪ ℓ) (squall's choice). Band weights `w_j = (H_j/L)^{1/3} D(ℓ/H_j)`, coverage
 /// and amplitude solved from Campbell's moments as in [`SdgCalibration`]:
 /// `c = 0.45 Σw⁴/((K − 3)(5/6)²(Σw²)²)`, `A_j = w_j/√(c (5/6) Σw²)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -159,7 +159,7 @@ impl SdgRotaryCalibration {
 /// The reference of a rotary gust train of [`SdgRotary::GradientTrains`]: its separation ℓ
 /// (the length of the MIL-F-8785C rate filter: 4b/π for p and q, 3b/π for r), the σ and L
 /// of its parent component (w for p and q, v for r) and the MIL-F-8785C Dryden variance in
-/// closed form (model-spec.md §2.3):
+/// closed form (docs/models.md §2.3):
 /// * `var p = 0.1π²(π/4)^{1/3} σw²/(Lw^{2/3} b^{4/3})`;
 /// * `var q = (σw²/Lw²) (2ρ + 3)/(2ρ(1 + ρ)²)`, ρ = 4b/(π Lw), the integral of
 ///   `Ω²/(1 + (4bΩ/π)²) Φw` (partial fractions);

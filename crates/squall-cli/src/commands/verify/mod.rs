@@ -346,7 +346,7 @@ fn downbursts(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
             measured: *g,
             expected: want,
             tolerance: 1e-7,
-            basis: "model-spec.md §5 check 19".into(),
+            basis: "docs/verification.md, check 19".into(),
         });
     }
     // the ring and its ground image against Biot–Savart's law integrated directly around
@@ -464,7 +464,7 @@ fn aircraft(checks: &mut Vec<Check>) -> CliResult {
             measured: m,
             expected: e,
             tolerance: tol,
-            basis: "aircraft-747.md §0.3 [derived from the same tables]".into(),
+            basis: "docs/aircraft-747.md §2.1 (derived from the same tables)".into(),
         });
     }
     // the study's pilots are individuals: V− through SR1 spreads over seeds 1–6
@@ -492,7 +492,7 @@ fn aircraft(checks: &mut Vec<Check>) -> CliResult {
             v_minus.iter().map(|v| format!("{v:.2}")).collect::<Vec<_>>().join(", ")
         ),
     });
-    // FPDP sine test (model-spec.md §4.1): V = V_A + A sin ωt over whole periods → V± = ±2A/π
+    // FPDP sine test (docs/verification.md, check 24): V = V_A + A sin ωt over whole periods → V± = ±2A/π
     let samples: Vec<_> = (0..=40_000)
         .map(|i| {
             let t = i as f64 * 0.01;
@@ -512,7 +512,7 @@ fn aircraft(checks: &mut Vec<Check>) -> CliResult {
         measured: f.v_plus_m_s.unwrap_or(f64::NAN),
         expected: 10.0 / std::f64::consts::PI,
         tolerance: 1e-3,
-        basis: "model-spec.md §4.1: 2A/π".into(),
+        basis: "docs/models.md §4.1: 2A/π".into(),
     });
     // GS±, V− and the window: H = H_G/S (1 + a sin ωt), V = V_A + A sin ωt over whole periods
     // while H_G/S ≥ 30 m and before the go-around, then samples that must not count (H_G/S
