@@ -16,6 +16,7 @@
 
 #![warn(clippy::undocumented_unsafe_blocks)]
 
+pub mod fmi2;
 mod status;
 
 pub use status::{MessageBuffer, SQUALL_LAST_ERROR_CAPACITY, SquallStatus, squall_error_message};
