@@ -1,5 +1,5 @@
 //! One atmosphere step through the C ABI against the Rust call, on the same path and the
-//! same atmosphere (SR1 downburst with M1 turbulence, 100 Hz 3° approach). Run:
+//! same atmosphere (SR1 downburst with M1 turbulence, and SR1 alone; 100 Hz 3° approach). Run:
 //! `cargo bench -p squall-ffi --bench ffi_step`; figures in BENCHMARKS.md.
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -14,10 +14,13 @@ use std::path::Path;
 const DT_S: f64 = 0.01;
 const POINTS: usize = 7000;
 
-fn scenario() -> String {
+fn scenario_without_turbulence() -> String {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/downburst-sr1.toml");
-    let text = std::fs::read_to_string(path).expect("scenarios/downburst-sr1.toml");
-    text + "\n[atmosphere.turbulence]\nmodel = \"m1\"\nintensity = \"esdu\"\nkurtosis = 5.0\n"
+    std::fs::read_to_string(path).expect("scenarios/downburst-sr1.toml")
+}
+
+fn scenario() -> String {
+    scenario_without_turbulence() + "\n[atmosphere.turbulence]\nmodel = \"m1\"\nintensity = \"esdu\"\nkurtosis = 5.0\n"
 }
 
 fn path() -> Vec<SquallKinematics> {
@@ -69,6 +72,43 @@ fn step(c: &mut Criterion) {
     let handle = unsafe { squall_atmosphere_new(c_text.as_ptr(), 1, std::ptr::null_mut(), 0) };
     assert!(!handle.is_null());
     let mut out = SquallDisturbance::default();
+    let mut i = 0;
+    g.bench_function("C ABI squall_atmosphere_step", |b| {
+        b.iter(|| {
+            i = (i + 1) % POINTS;
+            // SAFETY: a live handle used by this thread only; pointers to live values.
+            let s = unsafe { squall_atmosphere_step(handle, black_box(&path[i]), DT_S, &mut out) };
+            black_box((s, out))
+        })
+    });
+    g.finish();
+    // SAFETY: the live handle, freed once.
+    unsafe { squall_atmosphere_free(handle) };
+
+    // The SR1 field alone (no turbulence: no filter retunes, whose microseconds would hide
+    // the boundary's nanoseconds), along the same path.
+    let text = scenario_without_turbulence();
+    let mut g = c.benchmark_group("atmosphere step, SR1 field only, 100 Hz approach");
+    let mut atm = Atmosphere::from_scenario_toml(&text, "bench", Path::new("."), 1).expect("scenario");
+    let mut i = 0;
+    g.bench_function("Rust Atmosphere::step (kinematics given)", |b| {
+        b.iter(|| {
+            i = (i + 1) % POINTS;
+            black_box(atm.step(black_box(&kinematics[i]), points[i].t_s, DT_S))
+        })
+    });
+    let mut atm = Atmosphere::from_scenario_toml(&text, "bench", Path::new("."), 1).expect("scenario");
+    let mut i = 0;
+    g.bench_function("Rust Atmosphere::step_point (Euler angles given)", |b| {
+        b.iter(|| {
+            i = (i + 1) % POINTS;
+            black_box(atm.step_point(black_box(&points[i]), DT_S))
+        })
+    });
+    let c_text = CString::new(text).expect("no NUL");
+    // SAFETY: NUL-terminated text; no error buffer.
+    let handle = unsafe { squall_atmosphere_new(c_text.as_ptr(), 1, std::ptr::null_mut(), 0) };
+    assert!(!handle.is_null());
     let mut i = 0;
     g.bench_function("C ABI squall_atmosphere_step", |b| {
         b.iter(|| {

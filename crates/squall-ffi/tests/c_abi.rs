@@ -6,8 +6,8 @@
 //! compiled with `g++ -std=c++17 -Wall -Wextra -Werror` and run.
 //!
 //! The libraries: cargo builds a library target with all its crate types (here cdylib,
-//! staticlib and rlib) before the integration tests that link its rlib, and copies them to
-//! `target/<profile>/`, the parent of the test executable's `deps/` directory.
+//! staticlib and rlib) before the integration tests that link its rlib, into
+//! `target/<profile>/deps/`, the test executable's own directory (see `lib_dir`).
 
 use squall::Vec3;
 use squall::atmosphere::{Atmosphere, TrajectoryPoint};
@@ -21,10 +21,13 @@ fn repo_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// `target/<profile>/`, where cargo puts `libsquall_ffi.so` and `libsquall_ffi.a`.
+/// `target/<profile>/deps/`, the test executable's directory: cargo builds the library
+/// target once with all its crate types before the integration tests that link its rlib,
+/// and leaves `libsquall_ffi.so` and `libsquall_ffi.a` there (it copies them up to
+/// `target/<profile>/` only for `cargo build`, so those copies may be missing or stale).
 fn lib_dir() -> PathBuf {
     let exe = std::env::current_exe().expect("test executable path");
-    let dir = exe.parent().and_then(Path::parent).expect("target/<profile>/deps/<test>").to_path_buf();
+    let dir = exe.parent().expect("target/<profile>/deps/<test>").to_path_buf();
     for lib in ["libsquall_ffi.so", "libsquall_ffi.a"] {
         assert!(dir.join(lib).is_file(), "{lib} not found in {}: cargo should have built it", dir.display());
     }

@@ -69,12 +69,12 @@ pub struct Fmi2Instance {
 impl Fmi2Instance {
     fn log(&self, status: Fmi2Status, message: &str) {
         let Some(logger) = self.logger else { return };
-        let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
-        // SAFETY: the logger is the environment's, called with its own environment pointer,
-        // NUL-terminated strings, and a "%s" format consuming exactly the one argument.
-        unsafe {
-            logger(self.environment, self.name.as_ptr(), status, c"logError".as_ptr(), c"%s".as_ptr(), text.as_ptr())
-        };
+        // The message is the format string (importers such as FMPy do not expand printf
+        // arguments), with `%` doubled so a printf-style logger prints it as written.
+        let text = CString::new(message.replace('\0', " ").replace('%', "%%")).unwrap_or_default();
+        // SAFETY: the logger is the environment's, called with its own environment pointer
+        // and NUL-terminated strings; the format has no conversions, so no arguments follow.
+        unsafe { logger(self.environment, self.name.as_ptr(), status, c"logError".as_ptr(), text.as_ptr()) };
     }
 
     fn error(&self, message: &str) -> Fmi2Status {

@@ -1,0 +1,123 @@
+//! Packages the FMI 2.0 co-simulation FMU, `target/fmu/squall.fmu` (`modelDescription.xml`,
+//! `binaries/linux64/squall.so` = this crate's cdylib, `resources/default.toml` = the SR1
+//! scenario), checks its contents, and, where FMPy is installed (the Python of
+//! `SQUALL_FMPY_PYTHON`, or `target/fmpy-venv/bin/python`), runs FMPy's `validate_fmu` and
+//! a simulation on it. `cargo test -p squall-ffi --test fmu` is the command that builds it.
+
+use squall::atmosphere::{Atmosphere, TrajectoryPoint};
+use squall_ffi::fmi2::description::{MODEL_IDENTIFIER, model_description_xml};
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+/// `target/<profile>/deps/`, where cargo leaves `libsquall_ffi.so` when it builds the
+/// library for this test (the test executable's directory).
+fn deps_dir() -> PathBuf {
+    let exe = std::env::current_exe().expect("test executable path");
+    exe.parent().expect("target/<profile>/deps/<test>").to_path_buf()
+}
+
+/// The target directory (`target/`).
+fn target_dir() -> PathBuf {
+    deps_dir().parent().and_then(Path::parent).expect("target/<profile>/deps").to_path_buf()
+}
+
+fn repo_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Write the FMU to `out` from the shared library `lib` and the default scenario text.
+fn package_fmu(lib: &Path, default_scenario: &str, out: &Path) -> zip::result::ZipResult<()> {
+    let file = std::fs::File::create(out)?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+    zip.start_file("modelDescription.xml", options)?;
+    zip.write_all(model_description_xml().as_bytes())?;
+    zip.start_file(format!("binaries/linux64/{MODEL_IDENTIFIER}.so"), options.unix_permissions(0o755))?;
+    zip.write_all(&std::fs::read(lib)?)?;
+    zip.start_file("resources/default.toml", options)?;
+    zip.write_all(default_scenario.as_bytes())?;
+    zip.finish()?;
+    Ok(())
+}
+
+/// The FMU under `target/fmu/`, written afresh once per test run.
+fn build_fmu() -> PathBuf {
+    static FMU: OnceLock<PathBuf> = OnceLock::new();
+    FMU.get_or_init(write_fmu).clone()
+}
+
+fn write_fmu() -> PathBuf {
+    let dir = target_dir().join("fmu");
+    std::fs::create_dir_all(&dir).expect("create target/fmu");
+    let fmu = dir.join("squall.fmu");
+    let scenario = std::fs::read_to_string(repo_root().join("scenarios/downburst-sr1.toml")).expect("SR1 scenario");
+    package_fmu(&deps_dir().join("libsquall_ffi.so"), &scenario, &fmu).expect("write the FMU");
+    fmu
+}
+
+#[test]
+fn the_fmu_holds_the_description_the_library_and_the_default_scenario() {
+    let fmu = build_fmu();
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(&fmu).expect("open the FMU")).expect("a zip");
+    let mut names: Vec<String> = zip.file_names().map(|n| n.expect("a UTF-8 entry name").into_owned()).collect();
+    names.sort();
+    assert_eq!(names, ["binaries/linux64/squall.so", "modelDescription.xml", "resources/default.toml"]);
+    let mut xml = String::new();
+    zip.by_name("modelDescription.xml").expect("entry").read_to_string(&mut xml).expect("UTF-8");
+    assert_eq!(xml, model_description_xml());
+    let lib = std::fs::read(deps_dir().join("libsquall_ffi.so")).expect("the cdylib");
+    let mut packed = Vec::new();
+    zip.by_name("binaries/linux64/squall.so").expect("entry").read_to_end(&mut packed).expect("read");
+    assert!(packed == lib, "the packed library is the built one");
+}
+
+fn fmpy_python() -> Option<PathBuf> {
+    let candidates =
+        [std::env::var_os("SQUALL_FMPY_PYTHON").map(PathBuf::from), Some(target_dir().join("fmpy-venv/bin/python"))];
+    candidates
+        .into_iter()
+        .flatten()
+        .find(|p| Command::new(p).args(["-c", "import fmpy"]).output().map(|o| o.status.success()).unwrap_or(false))
+}
+
+#[test]
+fn fmpy_validates_and_simulates_the_fmu() {
+    let Some(python) = fmpy_python() else {
+        println!("skipped: FMPy not found (set SQUALL_FMPY_PYTHON, or pip install fmpy into target/fmpy-venv)");
+        return;
+    };
+    let fmu = build_fmu();
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fmpy_check.py");
+    let out = Command::new(&python).arg(&script).arg(&fmu).output().expect("run python");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}\n{stdout}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains("validate_fmu: no problems"), "{stdout}");
+    assert!(stdout.contains("bad scenario: fmi2Error"), "{stdout}");
+    // The co-simulation rows against the library on the bundled scenario (seed 1).
+    let text = std::fs::read_to_string(repo_root().join("scenarios/downburst-sr1.toml")).expect("SR1 scenario");
+    let mut atm = Atmosphere::from_scenario_toml(&text, "sr1", Path::new("."), 1).expect("the scenario builds");
+    let h = 0.05;
+    let mut rows = 0;
+    let mut max_f = 0.0_f64;
+    for line in stdout.lines().filter_map(|l| l.strip_prefix("step,")) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().expect("a number")).collect();
+        assert_eq!(v.len(), 1 + 9 + 14, "{line}");
+        let first = rows == 0;
+        let point = TrajectoryPoint {
+            t_s: if first { 0.0 } else { (v[0] - h) + h },
+            position_ned_m: [v[1], v[2], v[3]],
+            velocity_ned_m_s: [v[4], v[5], v[6]],
+            euler_rad: [v[7], v[8], v[9]],
+        };
+        let expected = atm.step_point(&point, if first { 0.0 } else { h }).expect("library step").values();
+        for (j, (&f, &e)) in v[10..].iter().zip(&expected).enumerate() {
+            assert!((f - e).abs() <= 1e-9 * e.abs().max(1.0), "row {rows}, output {j}: FMU {f} vs library {e}");
+        }
+        max_f = max_f.max(expected[13]);
+        rows += 1;
+    }
+    assert_eq!(rows, 600, "{stdout}");
+    assert!(max_f > 0.05, "the approach flies through the cell: {max_f}");
+}
