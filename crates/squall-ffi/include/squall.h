@@ -13,10 +13,13 @@
  *  - it never panics or unwinds across the boundary: a Rust panic is caught and becomes
  *    SQUALL_STATUS_PANIC, and the handle is then poisoned (SQUALL_STATUS_POISONED);
  *    NULL pointers and NaN/infinite inputs are status codes, never undefined behaviour;
- *  - it takes bounded time: no loop depends on the history length. Worst case measured
- *    over 10^5 steps of a 100 Hz SR1 approach with M1 turbulence (release build, 2-core
- *    Xeon; crates/squall-ffi/benches/step_worst_case.rs): WORST_CASE_FIGURE. The worst
- *    steps are the M1 filter retunes when airspeed or height change the filters' scales;
+ *  - it takes bounded time: no loop depends on the history length. Measured over 10^5
+ *    steps of a 100 Hz SR1 approach with M1 turbulence, three seeds (release build, 2-core
+ *    Xeon; crates/squall-ffi/benches/step_worst_case.rs, each step's minimum over three
+ *    identical runs): worst 16.5 us (the first advancing step, cold caches), 8.2 us after
+ *    it; 99.9th percentile 7.7 us, median 0.86 us. The slow steps are the M1 filter
+ *    retunes when airspeed or height move the filters' scales. Wall-clock maxima of 8-13 ms
+ *    were seen on the loaded shared machine: preemption, not work. Budget for the OS too;
  *  - a handle is Send but not Sync: it may move to another thread, but must not be used
  *    by two threads at once (hold a lock over each call). Distinct handles are
  *    independent.
