@@ -58,11 +58,14 @@ enum Link {
     Static,
 }
 
-/// Compile `step_sr1.c` against the header and one of the libraries.
-fn build_c_program(link: Link) -> PathBuf {
+/// Compile `step_sr1.c` against the header and one of the libraries, to a file named for
+/// the link and `tag` (each test its own: tests run in parallel, and a binary being
+/// written cannot be executed by another test).
+fn build_c_program(link: Link, tag: &str) -> PathBuf {
     let crate_dir = Path::new(env!("CARGO_MANIFEST_DIR"));
     let libs = lib_dir();
-    let exe = work_dir().join(if link == Link::Shared { "step_sr1_shared" } else { "step_sr1_static" });
+    let kind = if link == Link::Shared { "shared" } else { "static" };
+    let exe = work_dir().join(format!("step_sr1_{kind}_{tag}"));
     let mut cc = Command::new("cc");
     cc.args(["-std=c11", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O1"])
         .arg("-I")
@@ -149,12 +152,12 @@ fn check_program(exe: &Path, steps: usize) {
 
 #[test]
 fn c_program_linked_to_the_shared_library_matches_the_library() {
-    check_program(&build_c_program(Link::Shared), STEPS);
+    check_program(&build_c_program(Link::Shared, "run"), STEPS);
 }
 
 #[test]
 fn c_program_linked_to_the_static_library_matches_the_library() {
-    check_program(&build_c_program(Link::Static), STEPS);
+    check_program(&build_c_program(Link::Static, "run"), STEPS);
 }
 
 fn valgrind() -> Option<PathBuf> {
@@ -169,7 +172,7 @@ fn c_program_is_clean_under_valgrind() {
         return;
     };
     for link in [Link::Shared, Link::Static] {
-        let exe = build_c_program(link);
+        let exe = build_c_program(link, "valgrind");
         for scenario in scenarios() {
             let stdout = run(Command::new(&valgrind)
                 .args(["--error-exitcode=1", "--leak-check=full", "--errors-for-leak-kinds=definite,indirect", "-q"])
