@@ -138,10 +138,15 @@ fn test(cargo_test_args: Vec<String>) -> ExitCode {
 }
 
 /// Stage: `cargo test --workspace --locked ARGS`, counts summed over every `test result:`
-/// line (unit, integration and doc tests).
+/// line (unit, integration and doc tests). The virtualenv is made first, so the FMU test
+/// (crates/squall-ffi/tests/fmu.rs) runs FMPy from it (`SQUALL_FMPY_PYTHON`).
 fn cargo_test(cx: &Context) -> Result<Outcome, String> {
+    let python = ensure_venv(&cx.target_dir.join("xtask-venv"), &cx.root.join("tools/requirements-test.txt"))?;
     let mut cmd = Command::new(&cx.cargo);
-    cmd.current_dir(&cx.root).args(["test", "--workspace", "--locked"]).args(&cx.cargo_test_args);
+    cmd.current_dir(&cx.root)
+        .args(["test", "--workspace", "--locked"])
+        .args(&cx.cargo_test_args)
+        .env("SQUALL_FMPY_PYTHON", &python);
     run_counting(cmd, parse_cargo_line)
 }
 
