@@ -29,6 +29,12 @@ impl TurbulenceBox {
         &self.data[c * n..(c + 1) * n]
     }
 
+    /// All three components, `[c][i1][i2][i3]` (the `(3, N1, N2, N3)` C-order layout of
+    /// [`TurbulenceBox::write_npy`]), m/s.
+    pub fn into_data(self) -> Vec<f32> {
+        self.data
+    }
+
     /// The **two-sided** 1-D spectra along x per cycle/m, averaged over every
     /// (y, z) line: `S_c(k1_m) = ⟨|Σ_i u_c(i) e^{−2πi m i/N1}|²⟩ Δ1/N1` for `m = 0..=N1/2`.
     /// Returns `(k1 in cycles/m, [S_u, S_v, S_w])`; compare with F11 and F22 of
