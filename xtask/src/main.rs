@@ -25,6 +25,7 @@ struct Stage {
 const STAGES: &[Stage] = &[
     Stage { name: "cargo test (workspace)", run: cargo_test },
     Stage { name: "python clients (tests/python)", run: python_clients },
+    Stage { name: "python package (crates/squall-py)", run: python_package },
 ];
 
 /// What every stage may use.
@@ -152,7 +153,50 @@ fn python_clients(cx: &Context) -> Result<Outcome, String> {
     let venv = cx.target_dir.join("xtask-venv");
     let requirements = cx.root.join("tools/requirements-test.txt");
     let python = ensure_venv(&venv, &requirements)?;
+    let squall = build_cli(cx)?;
+    let mut cmd = Command::new(&python);
+    cmd.current_dir(&cx.root)
+        .args(["-m", "pytest", "tests/python", "-ra", "-p", "no:cacheprovider"])
+        .env("SQUALL_BIN", &squall);
+    run_counting(cmd, parse_pytest_line)
+}
 
+/// Stage: the `squall` Python package. `pip install ./crates/squall-py` into the same
+/// virtualenv (maturin, pinned in `tools/requirements-test.txt`, as the PEP 517 backend;
+/// the dev profile, whose squall and squall-sim the first stage has built already), then
+/// `pytest crates/squall-py/tests` with `SQUALL_BIN` pointing at the debug CLI they are
+/// compared with.
+fn python_package(cx: &Context) -> Result<Outcome, String> {
+    let venv = cx.target_dir.join("xtask-venv");
+    let python = ensure_venv(&venv, &cx.root.join("tools/requirements-test.txt"))?;
+    let squall = build_cli(cx)?;
+    // maturin's PEP 517 hooks start the `maturin` of the virtualenv by name.
+    let bin = python.parent().expect("the interpreter sits in the virtualenv's bin/").to_path_buf();
+    let path = std::env::join_paths(
+        std::iter::once(bin).chain(std::env::var_os("PATH").iter().flat_map(std::env::split_paths)),
+    )
+    .map_err(|e| format!("cannot put the virtualenv on PATH: {e}"))?;
+    let ok = Command::new(&python)
+        .current_dir(&cx.root)
+        .args(["-m", "pip", "install", "--disable-pip-version-check", "--quiet", "--no-build-isolation"])
+        .args(["--no-deps", "--force-reinstall", "./crates/squall-py"])
+        .env("MATURIN_PEP517_ARGS", "--profile dev --locked")
+        .env("PATH", path)
+        .env("CARGO_TARGET_DIR", &cx.target_dir)
+        .status()
+        .map_err(|e| format!("cannot start {}: {e}", python.display()))?;
+    if !ok.success() {
+        return Err("pip install ./crates/squall-py failed".into());
+    }
+    let mut cmd = Command::new(&python);
+    cmd.current_dir(&cx.root)
+        .args(["-m", "pytest", "crates/squall-py/tests", "-ra", "-p", "no:cacheprovider"])
+        .env("SQUALL_BIN", &squall);
+    run_counting(cmd, parse_pytest_line)
+}
+
+/// `cargo build` of the debug `squall` CLI; its path.
+fn build_cli(cx: &Context) -> Result<PathBuf, String> {
     let status = Command::new(&cx.cargo)
         .current_dir(&cx.root)
         .args(["build", "--locked", "--package", "squall-cli", "--bin", "squall"])
@@ -165,11 +209,7 @@ fn python_clients(cx: &Context) -> Result<Outcome, String> {
     if !squall.is_file() {
         return Err(format!("the squall binary is not at {}", squall.display()));
     }
-    let mut cmd = Command::new(&python);
-    cmd.current_dir(&cx.root)
-        .args(["-m", "pytest", "tests/python", "-ra", "-p", "no:cacheprovider"])
-        .env("SQUALL_BIN", &squall);
-    run_counting(cmd, parse_pytest_line)
+    Ok(squall)
 }
 
 /// The virtualenv's interpreter, making the virtualenv and installing the requirements
