@@ -28,6 +28,10 @@ pub(crate) fn scenario_source(scenario: &Bound<'_, PyAny>) -> PyResult<(String, 
             Ok((t, p.display().to_string(), base))
         }
         _ => match text {
+            // one line naming a .toml file is a path that is not there, not TOML text
+            Some(t) if !t.contains('\n') && t.trim_end().ends_with(".toml") => {
+                Err(value_error(format!("cannot read scenario {t}: no such file")))
+            }
             Some(t) => Ok((t, "<scenario text>".into(), PathBuf::from("."))),
             None => Err(value_error(format!(
                 "scenario must be a path to a TOML file or TOML text, got {}",

@@ -130,5 +130,10 @@ def test_a_bad_scenario_is_a_value_error_naming_the_key(root):
         squall.Atmosphere(_scenario(root).replace("radius_m = 1181.76", "radius_m = -1.0"))
 
 
+def test_a_missing_scenario_file_is_a_value_error():
+    with pytest.raises(ValueError, match="cannot read scenario scenarios/no-such.toml"):
+        squall.Atmosphere("scenarios/no-such.toml")
+
+
 def test_version():
     assert squall.__version__.count(".") == 2
