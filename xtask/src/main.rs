@@ -161,8 +161,9 @@ fn python_clients(cx: &Context) -> Result<Outcome, String> {
     run_counting(cmd, parse_pytest_line)
 }
 
-/// Stage: the `squall` Python package. `pip install ./crates/squall-py` into the same
-/// virtualenv (maturin, pinned in `tools/requirements-test.txt`, as the PEP 517 backend;
+/// Stage: the `squall` Python package. `tools/requirements-examples.txt` (JSBSim) and
+/// `pip install ./crates/squall-py` into the same virtualenv (maturin, pinned in
+/// `tools/requirements-test.txt`, as the PEP 517 backend;
 /// the dev profile, whose squall and squall-sim the first stage has built already), then
 /// `pytest crates/squall-py/tests` with `SQUALL_BIN` pointing at the debug CLI they are
 /// compared with.
@@ -176,6 +177,16 @@ fn python_package(cx: &Context) -> Result<Outcome, String> {
         std::iter::once(bin).chain(std::env::var_os("PATH").iter().flat_map(std::env::split_paths)),
     )
     .map_err(|e| format!("cannot put the virtualenv on PATH: {e}"))?;
+    // the examples' packages (JSBSim), pinned apart from the test tools; quick when present
+    let examples = cx.root.join("tools/requirements-examples.txt");
+    let ok = Command::new(&python)
+        .args(["-m", "pip", "install", "--disable-pip-version-check", "--quiet", "--requirement"])
+        .arg(&examples)
+        .status()
+        .map_err(|e| format!("cannot start {}: {e}", python.display()))?;
+    if !ok.success() {
+        return Err(format!("pip install --requirement {} failed", examples.display()));
+    }
     let ok = Command::new(&python)
         .current_dir(&cx.root)
         .args(["-m", "pip", "install", "--disable-pip-version-check", "--quiet", "--no-build-isolation"])
