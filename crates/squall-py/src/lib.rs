@@ -12,6 +12,7 @@
 //! | `turbulence(model, duration_s, dt_s, …)` | `squall --seed S turbulence … --out F.csv` |
 //! | `run(scenario, seed)` | `squall [--seed S] run SCENARIO` (its `summary.json`) |
 //! | `campaign_shard(campaign, shard, of)` | `squall campaign run CAMPAIGN --shard I/N` |
+//! | `campaign_merge([shard_text, …])` | `squall campaign merge SHARD… --out F` |
 //!
 //! Errors are `ValueError` carrying the library's message. The computations run with the
 //! interpreter detached (other Python threads go on meanwhile).
@@ -35,7 +36,7 @@ pub(crate) fn choice(s: &str) -> String {
 }
 
 /// The module: `squall.__version__`, `Atmosphere`, `box`, `turbulence`, `run`,
-/// `campaign_shard`.
+/// `campaign_shard`, `campaign_merge`.
 #[pymodule]
 #[pyo3(name = "squall")]
 fn squall_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -47,5 +48,6 @@ fn squall_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(turbulence::turbulence, m)?)?;
     m.add_function(wrap_pyfunction!(sim::run, m)?)?;
     m.add_function(wrap_pyfunction!(sim::campaign_shard, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::campaign_merge, m)?)?;
     Ok(())
 }

@@ -4,7 +4,7 @@
 use crate::atmosphere::scenario_source;
 use crate::value_error;
 use pyo3::prelude::*;
-use squall_sim::campaign::{Campaign, Shard};
+use squall_sim::campaign::{Campaign, Shard, ShardResult, merge};
 use std::path::PathBuf;
 
 /// Fly one scenario (a path to a TOML file, or TOML text) and return its summary as a dict,
@@ -39,6 +39,25 @@ pub fn campaign_shard(py: Python<'_>, campaign: PathBuf, shard: u32, of: u32, th
         let camp = Campaign::load(&campaign).map_err(|e| e.to_string())?;
         let r = camp.run_shard(s, threads, &|| {}).map_err(|e| e.to_string())?;
         serde_json::to_string_pretty(&r).map_err(|e| e.to_string())
+    })
+    .map_err(value_error)
+}
+
+/// Merge shard files' JSON texts (as `campaign_shard` returns them) into the campaign's
+/// results file text, the same bytes as `squall campaign merge` and `squall campaign run`
+/// without `--shard` write. Refuses shards of different campaigns, duplicates and gaps.
+#[pyfunction]
+pub fn campaign_merge(py: Python<'_>, shards: Vec<String>) -> PyResult<String> {
+    py.detach(|| -> Result<String, String> {
+        let parsed = shards
+            .iter()
+            .enumerate()
+            .map(|(k, t)| {
+                serde_json::from_str::<ShardResult>(t).map_err(|e| format!("shard {k} is not a squall shard file: {e}"))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let m = merge(&parsed).map_err(|e| e.to_string())?;
+        serde_json::to_string_pretty(&m).map_err(|e| e.to_string())
     })
     .map_err(value_error)
 }

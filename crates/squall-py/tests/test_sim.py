@@ -32,6 +32,10 @@ def test_campaign_shards_merge_to_the_cli_campaign(tmp_path, root, squall_cli):
     squall_cli("campaign", "merge", tmp_path / "s1.json", tmp_path / "s2.json", "--out", tmp_path / "merged.json")
     squall_cli("campaign", "run", camp, "--threads", 1, "--out", tmp_path / "whole.json")
     assert (tmp_path / "merged.json").read_bytes() == (tmp_path / "whole.json").read_bytes()
+    texts = [(tmp_path / f"s{k}.json").read_text() for k in (2, 1)]
+    assert squall.campaign_merge(texts).encode() == (tmp_path / "whole.json").read_bytes()
+    with pytest.raises(ValueError, match="runs are missing"):
+        squall.campaign_merge(texts[:1])
     shard = json.loads((tmp_path / "s2.json").read_text())
     assert shard["shard"] == {"index": 2, "count": 2} and len(shard["runs"]) == 1
 
