@@ -51,9 +51,18 @@
 //!
 //! ## Reproducibility
 //! Every random process draws from its own named stream of a portable generator
-//! ([`rng`]), derived from one master seed with a documented mixing function. The same
-//! scenario and seed give bit-identical output on every platform and thread count for a
-//! given squall version.
+//! ([`rng`]), derived from one master seed with a documented mixing function: the
+//! generators' raw bits are the same on every platform. What is promised for the output:
+//! * **the same binary on the same platform** gives bit-identical output for the same
+//!   scenario and seed, **whatever the thread count** (work is split so that no result
+//!   depends on which thread computed it);
+//! * **across platforms** the output may differ in the last bits: the models call the
+//!   platform's libm (`exp`, `powf`, `sin`, …), whose results are not correctly rounded and
+//!   differ between libcs and operating systems, and the FFTs of the 3-D boxes pick their
+//!   SIMD kernels from the CPU at run time. Statistics are unaffected; the bits are not.
+//!
+//! The first samples of each model are pinned to the bit in `tests/value_stability.rs`:
+//! a change there changes users' results for the same seed and is called out as such.
 #![forbid(unsafe_code)]
 
 pub mod atmosphere;
