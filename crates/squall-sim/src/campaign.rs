@@ -3,8 +3,10 @@
 //!
 //! Run `i` of a campaign is scenario `i / n_seeds` flown with seed `seeds[i % n_seeds]`;
 //! shard `k` of `N` (1-based) takes the runs with `i % N == k − 1`. Each run depends only
-//! on its scenario and seed, so results are the same bits whatever the thread count or
-//! sharding. A shard file carries the campaign's fingerprint (FNV-1a over the name, the
+//! on its scenario and seed, so on one platform, with one binary, results are the same bits
+//! whatever the thread count or sharding, and merged shards equal the unsharded file byte
+//! for byte (shards flown on machines with a different libm or CPU may differ in the last
+//! bits: see squall's Reproducibility notes). A shard file carries the campaign's fingerprint (FNV-1a over the name, the
 //! canonical scenarios and the seeds) and [`merge`] refuses shards of different campaigns,
 //! duplicates and gaps.
 
@@ -112,8 +114,8 @@ fn fnv1a(bytes: &[u8], mut h: u64) -> u64 {
 impl Campaign {
     /// Load a campaign file and its scenarios.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::Invalid(format!("cannot read campaign {}: {e}", path.display())))?;
+        // Bounded: a device or binary file named as a campaign is an error, not an endless read.
+        let text = squall::limits::read_text(path).map_err(|e| Error::Invalid(format!("campaign: {e}")))?;
         let f: CampaignFile =
             toml::from_str(&text).map_err(|e| Error::Invalid(format!("{}: {}", path.display(), e.message())))?;
         if f.scenarios.is_empty() {

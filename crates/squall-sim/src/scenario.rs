@@ -172,8 +172,8 @@ pub fn parse(text: &str, origin: &str) -> Result<Scenario> {
 
 /// Read a scenario file.
 pub fn load(path: &Path) -> Result<Scenario> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::Invalid(format!("cannot read scenario {}: {e}", path.display())))?;
+    // Bounded: a device or binary file named as a scenario is an error, not an endless read.
+    let text = squall::limits::read_text(path).map_err(|e| Error::Invalid(format!("scenario: {e}")))?;
     parse(&text, &path.display().to_string())
 }
 
@@ -213,6 +213,17 @@ mod tests {
         let s = parse("name = \"x\"\n[sim]\napproach_speed_m_s = 50\n", "s.toml").unwrap();
         let e = s.build(1, Path::new(".")).err().unwrap().to_string();
         assert!(e.contains("impossible trim"), "{e}");
+    }
+
+    /// A device named as a scenario or a campaign is refused after a bounded read (it was
+    /// read to the end: forever, for /dev/zero).
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn device_files_are_refused_not_read_forever() {
+        let e = load(Path::new("/dev/zero")).unwrap_err().to_string();
+        assert!(e.contains("/dev/zero") && e.contains("longer than"), "{e}");
+        let e = crate::campaign::Campaign::load(Path::new("/dev/zero")).unwrap_err().to_string();
+        assert!(e.contains("campaign") && e.contains("/dev/zero"), "{e}");
     }
 
     #[test]

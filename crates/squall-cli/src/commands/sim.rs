@@ -170,8 +170,7 @@ pub fn campaign(c: &CampaignCommand) -> CliResult {
             let out = Output::reserve(&a.out)?;
             let mut shards = Vec::new();
             for p in &a.shards {
-                let text =
-                    std::fs::read_to_string(p).map_err(|e| CliError(format!("cannot read {}: {e}", p.display())))?;
+                let text = squall::limits::read_text(p)?;
                 let s: ShardResult = serde_json::from_str(&text)
                     .map_err(|e| CliError(format!("{} is not a squall shard file: {e}", p.display())))?;
                 shards.push(s);
