@@ -2,7 +2,8 @@
 //!
 //! `cargo xtask test [ARGS…]` runs every test stage in [`STAGES`] in order — each one
 //! installs what it needs — prints one summary line per stage and a closing total, and exits
-//! non-zero if any stage failed. `ARGS` go to `cargo test`.
+//! non-zero if any stage failed. A stage that cannot run on this machine (the fuzz stage
+//! without a toolchain that takes cargo-fuzz's flags) says why and counts as skipped. `ARGS` go to `cargo test`.
 //!
 //! Only the standard library: the stages are external programs started with
 //! [`std::process::Command`], their output passed through and their counts read from it.
@@ -12,6 +13,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode, Stdio};
 use std::time::Instant;
 
+mod fuzz;
+
 /// One test stage: a name for the summary and the function that runs it.
 struct Stage {
     /// Shown in the summary line.
@@ -20,11 +23,12 @@ struct Stage {
     run: fn(&Context) -> Result<Outcome, String>,
 }
 
-/// Every test stage, in the order they run. A new kind of test (C ABI, FMU, fuzz smoke
-/// runs) is one more entry here.
+/// Every test stage, in the order they run. A new kind of test (C ABI, FMU) is one more
+/// entry here.
 const STAGES: &[Stage] = &[
     Stage { name: "cargo test (workspace)", run: cargo_test },
     Stage { name: "python clients (tests/python)", run: python_clients },
+    Stage { name: "fuzz smoke (cargo fuzz, fuzz/)", run: fuzz::fuzz_smoke },
 ];
 
 /// What every stage may use.
@@ -60,6 +64,15 @@ struct Outcome {
     /// The runner's exit status was success.
     success: bool,
     counts: Counts,
+    /// The stage could not run here, and why (it counts as skipped, not as passed).
+    skipped: Option<String>,
+}
+
+impl Outcome {
+    /// A stage skipped for `reason`: one skipped, nothing passed.
+    fn skipped(reason: String) -> Self {
+        Self { success: true, counts: Counts { passed: 0, failed: 0, skipped: 1 }, skipped: Some(reason) }
+    }
 }
 
 fn main() -> ExitCode {
@@ -98,6 +111,10 @@ fn test(cargo_test_args: Vec<String>) -> ExitCode {
         println!("xtask: == stage {}", stage.name);
         let t0 = Instant::now();
         let line = match (stage.run)(&cx) {
+            Ok(Outcome { skipped: Some(reason), counts, .. }) => {
+                total += counts;
+                format!("skip {}: {reason} ({:.1} s)", stage.name, t0.elapsed().as_secs_f64())
+            }
             Ok(o) => {
                 total += o.counts;
                 let ok = o.success && o.counts.failed == 0 && o.counts.passed > 0;
@@ -223,7 +240,7 @@ fn run_counting(mut cmd: Command, parse: fn(&str) -> Option<Counts>) -> Result<O
         }
     }
     let status = child.wait().map_err(|e| format!("waiting for {program}: {e}"))?;
-    Ok(Outcome { success: status.success(), counts })
+    Ok(Outcome { success: status.success(), counts, skipped: None })
 }
 
 /// The number standing before each of the words, in a line such as
