@@ -178,3 +178,42 @@ fn a_vanishing_core_radius_is_refused() {
         assert!(s.wind_ned_m_s.iter().chain(s.gradient_ned_per_s.iter()).all(|v| v.is_finite()), "{p}");
     }
 }
+
+/// M2 at an astronomical per-step distance (a host passing airspeed 1e300 m/s, or the wind
+/// of a position 1e300 m up): the next gust arrival no longer moved when its gap was added
+/// (below f64's resolution of the distance) and the step spun forever. It now returns, the
+/// gusts it cannot place counted as dropped, and the model goes on stepping.
+#[test]
+fn sdg_step_at_an_astronomical_distance_returns() {
+    use squall::profile::TurbulenceScales;
+    use squall::turbulence::{StatisticalDiscreteGusts, TimeDomainSettings, TurbulenceModel};
+    let scales = TurbulenceScales::isotropic(1.5, 300.0).unwrap();
+    let settings = TimeDomainSettings { kurtosis: 5.0, ..TimeDomainSettings::default() };
+    let mut m = StatisticalDiscreteGusts::new(scales, settings, 300.0, 3).unwrap();
+    for v in [77.0, 1e300, 1e300, 77.0] {
+        m.step(v, 300.0, 0.05);
+    }
+    assert!(m.dropped_gusts() > 0, "the unplaceable gusts are reported");
+}
+
+/// A NetCDF-3 header whose dimension count is corrupted (2^30 in a 660-byte file) made the
+/// `netcdf3` parser reserve gigabytes before reading the list; the header is now walked
+/// first and the file refused. The uncorrupted file still reads.
+#[test]
+fn netcdf_header_counts_are_checked_against_the_file() {
+    let good: &[u8] = include_bytes!("../../../fuzz/corpus/netcdf/grid3d.nc");
+    let dir = std::env::temp_dir().join(format!("squall-nc-header-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let ok = dir.join("good.nc");
+    std::fs::write(&ok, good).unwrap();
+    Grid3d::read_netcdf(&ok).unwrap();
+    for (at, value) in [(12, 1u32 << 30), (12, u32::MAX)] {
+        let mut bad = good.to_vec();
+        bad[at..at + 4].copy_from_slice(&value.to_be_bytes());
+        let p = dir.join("bad.nc");
+        std::fs::write(&p, &bad).unwrap();
+        let e = Grid3d::read_netcdf(&p).unwrap_err().to_string();
+        assert!(e.contains("corrupted header") && e.contains("bad.nc"), "{e}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

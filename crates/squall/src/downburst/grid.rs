@@ -383,7 +383,104 @@ impl WindField for Grid3d {
 }
 
 fn open_netcdf(path: &Path) -> Result<netcdf3::FileReader> {
+    check_netcdf_header(path)?;
     netcdf3::FileReader::open(path).map_err(|e| Error::Invalid(format!("cannot read {}: {e:?}", path.display())))
+}
+
+/// Walk a NetCDF-3 (classic or 64-bit offset) header without allocating, and refuse it
+/// where a count or a length runs past the end of the file: the `netcdf3` parser reserves
+/// each list's capacity from the header's count before reading the list (a corrupted count
+/// asked for gigabytes).
+fn check_netcdf_header(path: &Path) -> Result<()> {
+    use std::io::Read;
+    let file = std::fs::File::open(path).map_err(|e| Error::Invalid(format!("cannot read {}: {e}", path.display())))?;
+    // The header comes first; squall reads no header longer than 64 MiB.
+    let mut bytes = Vec::new();
+    file.take(1 << 26)
+        .read_to_end(&mut bytes)
+        .map_err(|e| Error::Invalid(format!("cannot read {}: {e}", path.display())))?;
+    walk_netcdf_header(&mut Cursor { b: &bytes, at: 0 }).ok_or_else(|| {
+        Error::Invalid(format!(
+            "{}: not a NetCDF-3 file, or a corrupted header (a count or length runs past the file's {} bytes)",
+            path.display(),
+            bytes.len()
+        ))
+    })
+}
+
+struct Cursor<'a> {
+    b: &'a [u8],
+    at: usize,
+}
+
+impl Cursor<'_> {
+    fn take(&mut self, n: usize) -> Option<&[u8]> {
+        let end = self.at.checked_add(n).filter(|e| *e <= self.b.len())?;
+        let s = &self.b[self.at..end];
+        self.at = end;
+        Some(s)
+    }
+
+    fn u32(&mut self) -> Option<usize> {
+        self.take(4).map(|b| u32::from_be_bytes([b[0], b[1], b[2], b[3]]) as usize)
+    }
+
+    /// A 4-byte-padded block of `n` items of `size` bytes.
+    fn padded(&mut self, n: usize, size: usize) -> Option<()> {
+        let len = n.checked_mul(size)?.checked_add(3)? & !3;
+        self.take(len).map(|_| ())
+    }
+
+    /// A list (`tag`, count, elements), `ABSENT` being two zero words; every element is at
+    /// least 4 bytes, so a count beyond a quarter of the bytes left is refused up front.
+    fn list(&mut self, mut element: impl FnMut(&mut Self) -> Option<()>) -> Option<()> {
+        let (tag, n) = (self.u32()?, self.u32()?);
+        if tag == 0 && n == 0 {
+            return Some(());
+        }
+        if n > (self.b.len() - self.at) / 4 {
+            return None;
+        }
+        (0..n).try_for_each(|_| element(self))
+    }
+
+    fn name(&mut self) -> Option<()> {
+        let n = self.u32()?;
+        self.padded(n, 1)
+    }
+
+    fn attribute(&mut self) -> Option<()> {
+        self.name()?;
+        let size = match self.u32()? {
+            1 | 2 => 1,
+            3 => 2,
+            4 | 5 => 4,
+            6 => 8,
+            _ => return None,
+        };
+        let n = self.u32()?;
+        self.padded(n, size)
+    }
+}
+
+fn walk_netcdf_header(c: &mut Cursor) -> Option<()> {
+    let magic = c.take(4)?;
+    if &magic[..3] != b"CDF" || !(magic[3] == 1 || magic[3] == 2) {
+        return None;
+    }
+    let offset_bytes = if magic[3] == 2 { 8 } else { 4 };
+    c.u32()?; // number of records
+    c.list(|c| c.name().and_then(|_| c.u32()).map(|_| ()))?; // dimensions
+    c.list(Cursor::attribute)?; // global attributes
+    c.list(|c| {
+        c.name()?;
+        let dims = c.u32()?;
+        c.padded(dims, 4)?;
+        c.list(Cursor::attribute)?;
+        c.u32()?; // type
+        c.u32()?; // size
+        c.take(offset_bytes).map(|_| ())
+    }) // variables
 }
 
 fn netcdf_f64(r: &mut netcdf3::FileReader, path: &Path, name: &str) -> Result<Vec<f64>> {

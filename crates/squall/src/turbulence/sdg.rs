@@ -315,7 +315,16 @@ impl SdgTrain {
                 } else {
                     self.dropped += 1;
                 }
-                band.next_arrival += exp_draw(&mut self.rng) / rate;
+                let next = band.next_arrival + exp_draw(&mut self.rng) / rate;
+                if next <= band.next_arrival {
+                    // So far along that the gap between arrivals is below f64's resolution
+                    // of the distance: no further gust can be placed (counted as dropped);
+                    // the loop ends instead of spinning on an arrival that never moves.
+                    self.dropped += 1;
+                    band.next_arrival = s_new.next_up();
+                    break;
+                }
+                band.next_arrival = next;
             }
             // retire finished ramps into the washout (FIFO: starts are ordered)
             while band.count > 0 {
