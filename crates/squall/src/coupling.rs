@@ -78,6 +78,12 @@ impl FourPointGeometry {
         Ok(Self { wing_station_x_m, wing_point_offset_m, tail_arm_m })
     }
 
+    /// Check a geometry made some other way (a struct literal, a deserialised file) as
+    /// [`FourPointGeometry::new`] does.
+    pub fn validate(&self) -> Result<()> {
+        Self::new(self.wing_station_x_m, self.wing_point_offset_m, self.tail_arm_m).map(|_| ())
+    }
+
     /// Wing points at the elliptic-loading equivalent spacing `s_y = π b/8` for span
     /// `span_m` (an alternative to the wingtips; Etkin 1980).
     pub fn with_effective_span(span_m: f64, tail_arm_m: f64) -> Result<Self> {
@@ -208,8 +214,20 @@ pub struct FourPointModel {
 
 impl FourPointModel {
     /// A model with the given geometry and gust-rate method.
+    ///
+    /// The geometry is not checked here (see [`FourPointModel::try_new`]), but a degenerate
+    /// one cannot make the rates non-finite: where the wing points are not a finite, non-zero
+    /// distance apart (or not at a finite station), p_G and r1_G come from the analytic
+    /// gradient at the c.g. — the limit of the wing difference as the spacing goes to zero —
+    /// and likewise q_G and r2_G where the tail arm is zero or not finite.
     pub fn new(geometry: FourPointGeometry, method: GustRateMethod) -> Self {
         Self { geometry, method, points_body_m: geometry.points_body_m() }
+    }
+
+    /// [`FourPointModel::new`] for a geometry that passes [`FourPointGeometry::validate`].
+    pub fn try_new(geometry: FourPointGeometry, method: GustRateMethod) -> Result<Self> {
+        geometry.validate()?;
+        Ok(Self::new(geometry, method))
     }
 
     /// The geometry.
@@ -246,15 +264,21 @@ impl FourPointModel {
                     let p = kin.position_ned_m + c.transpose() * self.points_body_m[i];
                     c * field.sample(p, t_s).wind_ned_m_s
                 };
-                let (wl, wr, wt) = (at(1), at(2), at(3));
-                let wf = wind_body;
-                let (s2, lh) = (2.0 * self.geometry.wing_point_offset_m, self.geometry.tail_arm_m);
-                GustRates {
-                    p_g_rad_s: (wr.z - wl.z) / s2,
-                    q_g_rad_s: -(wf.z - wt.z) / lh,
-                    r1_g_rad_s: -(wr.x - wl.x) / s2,
-                    r2_g_rad_s: (wf.y - wt.y) / lh,
+                let g = &self.geometry;
+                let (s2, lh) = (2.0 * g.wing_point_offset_m, g.tail_arm_m);
+                let usable = |d: f64| d.is_finite() && d != 0.0;
+                let mut rates = from_gradient;
+                if usable(s2) && g.wing_station_x_m.is_finite() {
+                    let (wl, wr) = (at(1), at(2));
+                    rates.p_g_rad_s = (wr.z - wl.z) / s2;
+                    rates.r1_g_rad_s = -(wr.x - wl.x) / s2;
                 }
+                if usable(lh) {
+                    let (wf, wt) = (wind_body, at(3));
+                    rates.q_g_rad_s = -(wf.z - wt.z) / lh;
+                    rates.r2_g_rad_s = (wf.y - wt.y) / lh;
+                }
+                rates
             }
         };
         let airspeed = (kin.velocity_ned_m_s - cg.wind_ned_m_s).norm();

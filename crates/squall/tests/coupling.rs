@@ -226,3 +226,37 @@ fn geometry_validation() {
     k.dcm_ned_to_body[(0, 0)] = 2.0;
     assert!(validate_kinematics(&k).is_err());
 }
+
+/// A degenerate geometry (zero wing offset and tail arm, as a struct literal or a
+/// deserialised file can give) is refused by `try_new` and `validate`, and through `new`
+/// gives the analytic-gradient rates — the zero-spacing limit of the differences — instead
+/// of the 0/0 it divided before; a NaN arm likewise.
+#[test]
+fn degenerate_four_point_geometry_gives_finite_rates() {
+    let field = TestField;
+    let k = kin(
+        Vec3::new(120.0, -40.0, -250.0),
+        Vec3::new(70.0, 5.0, 3.0),
+        EulerAngles::new(0.3, 0.05, 0.1),
+        Vec3::zeros(),
+    );
+    let reference =
+        FourPointModel::new(FourPointGeometry::boeing_747(), GustRateMethod::Gradient).evaluate(&field, &k, 0.0);
+    for (offset, arm) in [(0.0, 0.0), (f64::NAN, 32.5), (29.82, f64::INFINITY)] {
+        let geometry = FourPointGeometry { wing_station_x_m: 0.0, wing_point_offset_m: offset, tail_arm_m: arm };
+        assert!(geometry.validate().is_err(), "{offset} {arm}");
+        assert!(FourPointModel::try_new(geometry, GustRateMethod::FourPoint).is_err());
+        let d = FourPointModel::new(geometry, GustRateMethod::FourPoint).evaluate(&field, &k, 0.0);
+        let r = d.gust_rates;
+        for x in [r.p_g_rad_s, r.q_g_rad_s, r.r1_g_rad_s, r.r2_g_rad_s] {
+            assert!(x.is_finite(), "{offset} {arm}: {r:?}");
+        }
+        if offset == 0.0 || offset.is_nan() {
+            assert_eq!((r.p_g_rad_s, r.r1_g_rad_s), (reference.gust_rates.p_g_rad_s, reference.gust_rates.r1_g_rad_s));
+        }
+        if arm == 0.0 || arm.is_infinite() {
+            assert_eq!((r.q_g_rad_s, r.r2_g_rad_s), (reference.gust_rates.q_g_rad_s, reference.gust_rates.r2_g_rad_s));
+        }
+    }
+    assert!(FourPointGeometry::boeing_747().validate().is_ok());
+}
