@@ -5,7 +5,7 @@
 //! A target's contract: any `Err` is a correct answer to bad input; only a panic, an
 //! abort, a timeout or running out of memory (`-rss_limit_mb`) is a failure.
 
-use squall::atmosphere::config::{AtmosphereConfig, TurbulenceKind};
+use squall::atmosphere::config::{AtmosphereConfig, RingModel, TurbulenceKind};
 use squall::{Vec3, WindField};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -16,6 +16,9 @@ pub const MAX_BOX_POINTS: usize = 1 << 15;
 
 /// Downburst cells an input may ask for (each builds a look-up table).
 pub const MAX_CELLS: usize = 3;
+
+/// Rings sampled through look-up tables an input may ask for.
+pub const MAX_TABLE_RINGS: usize = 1;
 
 /// A grid file the TOML targets' scenarios may name (`grid3d.csv`, `section.csv`).
 const GRID3D_CSV: &str = "x_m,y_m,height_m,wx_m_s,wy_m_s,wz_m_s\n\
@@ -54,7 +57,7 @@ pub fn scratch_file(name: &str, bytes: &[u8]) -> PathBuf {
 }
 
 /// True when an `[atmosphere]` would be slow to build but not wrong: a box larger than
-/// [`MAX_BOX_POINTS`], more than [`MAX_CELLS`] cells, or a grid file other than one of the
+/// [`MAX_BOX_POINTS`], more than [`MAX_CELLS`] cells or [`MAX_TABLE_RINGS`] tabulated rings, or a grid file other than one of the
 /// scratch directory's (an absolute path could name a device).
 pub fn too_costly(a: &AtmosphereConfig) -> bool {
     let big_box = a.turbulence.as_ref().is_some_and(|t| {
@@ -65,7 +68,14 @@ pub fn too_costly(a: &AtmosphereConfig) -> bool {
         let name = g.path.to_string_lossy();
         name != "grid3d.csv" && name != "section.csv"
     });
-    big_box || a.downburst.len() > MAX_CELLS || foreign_grid
+    // A look-up table is built per ring: a triple ring's takes seconds under ASan.
+    let table_rings: usize = a
+        .downburst
+        .iter()
+        .filter(|d| d.lookup_table)
+        .map(|d| if d.model == RingModel::TripleRing { 3 } else { 1 })
+        .sum();
+    big_box || a.downburst.len() > MAX_CELLS || table_rings > MAX_TABLE_RINGS || foreign_grid
 }
 
 /// Points the targets sample a field at: on the approach, far away, underground, at
