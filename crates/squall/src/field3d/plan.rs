@@ -7,21 +7,20 @@ use super::*;
 /// A synthesis plan: the grid, the spectrum and the FFT plans, built once.
 ///
 /// ## Low-wavenumber correction
-/// The plain synthesis gives each wavenumber cell the tensor at its centre times the cell
-/// volume, `Φ(k) Δk1 Δk2 Δk3`. Where a box is narrow across (N2Δ2 or N3Δ3 of the order
-/// of L), the cells near the origin are wide compared with |k| and Φ varies strongly over
-/// them, so this midpoint rule is badly off: at N3 = 16, Δ = 20 m, L = 300 m the plain w
-/// variance is 1.42 σ² (u: 0.88 σ²), where the continuum holds σ². With
-/// [`BoxSpec::low_wavenumber_correction`] every cell whose centre lies within 4 Δk_max of
-/// the origin (Δk_max the largest cell side) takes instead the tensor averaged over the
-/// cell, `Φ̄ = (1/Δk³) ∫_cell Φ d³k` (a midpoint rule with points 0.05/L apart along
-/// every axis, at most 32 per axis), factored by Cholesky (M4: Φ̄ has full rank, so those cells draw three complex
-/// normals and are divergence-free only on average) or by square roots of its diagonal
-/// (M3). The discrete variance then approaches the band-limited integral of Φ whatever the
-/// box's width, the k = 0 cell included (a narrow box's mean is itself random). Mann (1998,
-/// "Wind field simulation", Probabilistic Engineering Mechanics 13) discusses the same
-/// low-wavenumber deficit of FFT boxes. Off by default: with it the interior M4 modes draw
-/// three normals instead of two, and [`BoxPlan::expected_covariance`] uses Φ̄ too.
+/// The plain synthesis gives each wavenumber cell the tensor at its centre times the cell volume,
+/// `Φ(k) Δk1 Δk2 Δk3`. Where a box is narrow across (N2Δ2 or N3Δ3 of the order of L), the cells near the
+/// origin are wide compared with |k| and Φ varies strongly over them, so this midpoint rule is badly off:
+/// at N3 = 16, Δ = 20 m, L = 300 m the plain w variance is 1.42 σ² (u: 0.88 σ²), where the continuum holds
+/// σ². With [`BoxSpec::low_wavenumber_correction`] every cell whose centre lies within 4 Δk_max of the
+/// origin (Δk_max the largest cell side) takes instead the tensor averaged over the cell,
+/// `Φ̄ = (1/Δk³) ∫_cell Φ d³k` (a midpoint rule with points 0.05/L apart along every axis, at most 32 per
+/// axis), factored by Cholesky (M4: Φ̄ has full rank, so those cells draw three complex normals and are
+/// divergence-free only on average) or by square roots of its diagonal (M3). The discrete variance then
+/// approaches the band-limited integral of Φ whatever the box's width, the k = 0 cell included (a narrow
+/// box's mean is itself random). Mann (1998, "Wind field simulation", Probabilistic Engineering
+/// Mechanics 13) discusses the same low-wavenumber deficit of FFT boxes. The default, `Auto`, corrects a
+/// box where the correction moves a component's variance by more than 1 % of σ²; corrected, the interior
+/// M4 modes draw three normals instead of two, and [`BoxPlan::expected_covariance`] uses Φ̄ too.
 pub struct BoxPlan {
     pub(super) spec: BoxSpec,
     /// The closed-form factor's constants.
@@ -279,12 +278,11 @@ impl BoxPlan {
         &self.spec
     }
 
-    /// Planned peak memory of [`BoxPlan::realise`], bytes: the output (which holds the
-    /// spectrum in place), the three side planes for the special k3 planes (one per
-    /// component), the column batches, and — unless the correction is off — the plan's
-    /// cell-averaged factors of the low-wavenumber correction (72 bytes for each cell
-    /// within its reach, which for a very elongated box can be many). Saturates at
-    /// `u64::MAX` for a box too large to exist.
+    /// Planned peak memory of [`BoxPlan::realise`], bytes: the output (which holds the spectrum in place),
+    /// the three side planes for the special k3 planes (one per component), the column batches, and —
+    /// unless the correction is off — the plan's cell-averaged factors of the low-wavenumber correction
+    /// (72 bytes for each cell within its reach, which for a very elongated box can be many). Saturates
+    /// at `u64::MAX` for a box too large to exist.
     pub fn peak_bytes(spec: &BoxSpec) -> u64 {
         let [n1, n2, n3] = spec.n.map(|n| n as u64);
         let mul = |a: u64, b: u64| a.saturating_mul(b);
@@ -339,13 +337,12 @@ impl BoxPlan {
     /// σ² they are the fractions of the continuum's variance that the box holds
     /// ([`BoxPlan::captured_fractions`]).
     ///
-    /// `Φ_cc` is even in each of k1, k2, k3 (Eq. 9 holds the k_i in squares on the diagonal),
-    /// and so is its cell average (sub-points placed symmetrically in each cell), so the sum
-    /// runs over the indices `0 ≤ m ≤ N/2` of each axis only, each standing for its mirror
-    /// images: weight 2 for `0 < m < N/2`, 1 for `m = 0` and, for an even N, the Nyquist
-    /// index (one mode, taken at the −N/2 that `fftfreq` and the synthesis use) — an eighth
-    /// of the modes, equal to the full sum to rounding. Summed per x1 row in parallel and
-    /// added in index order.
+    /// `Φ_cc` is even in each of k1, k2, k3 (Eq. 9 holds the k_i in squares on the diagonal), and so is its
+    /// cell average (sub-points placed symmetrically in each cell), so the sum runs over the indices
+    /// `0 ≤ m ≤ N/2` of each axis only, each standing for its mirror images: weight 2 for `0 < m < N/2`,
+    /// 1 for `m = 0` and, for an even N, the Nyquist index (one mode, taken at the −N/2 that `fftfreq`
+    /// and the synthesis use) — an eighth of the modes, equal to the full sum to rounding. Summed per x1
+    /// row in parallel and added in index order.
     pub fn expected_variances(&self) -> [f64; 3] {
         let s = &self.spec;
         let dk3: f64 = self.dk.iter().product();
