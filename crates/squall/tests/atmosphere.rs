@@ -54,6 +54,20 @@ fn a_zero_step_samples_without_advancing() {
     assert_eq!(x, y);
     let z = atm.step_point(&p, 0.01).unwrap();
     assert_ne!(x, z);
+    // the box with σ(t) (kurtosis 5): zero steps interleaved change nothing that follows
+    let m4 = "[atmosphere.turbulence]\nmodel = \"m4\"\nbox_points = [256, 32, 32]\n";
+    let plain = fly(&mut atmosphere(m4, 2), 400);
+    let mut atm = atmosphere(m4, 2);
+    let mut interleaved = Vec::new();
+    for k in 0..400 {
+        let p = point(k as f64 * 0.01);
+        if k % 7 == 3 {
+            let held = atm.step_point(&p, 0.0).unwrap().values();
+            assert!(held.iter().all(|v| v.is_finite()));
+        }
+        interleaved.push(atm.step_point(&p, if k == 0 { 0.0 } else { 0.01 }).unwrap().values());
+    }
+    assert_eq!(plain, interleaved);
 }
 
 /// M1's yaw gust is r1_G (filtered from the u source), the MIL Dryden model's is MIL's

@@ -71,10 +71,15 @@ impl PatchModulator {
         ((1.0 - self.c) + self.c * s).max(0.0).sqrt()
     }
 
-    /// Advance by `dt_s` (retuning if the step changed) and return the new factor.
+    /// Advance by `dt_s` (retuning if the step changed) and return the new factor; a zero
+    /// step returns the current factor and changes nothing.
     pub fn step(&mut self, dt_s: f64) -> f64 {
         if self.c == 0.0 {
             return 1.0;
+        }
+        if dt_s == 0.0 {
+            // a zero step holds: no retune, no draw (a caller's first sample of a run)
+            return self.factor();
         }
         if dt_s != self.dt_s && self.error.is_none() {
             let retuned = Self::shaping(self.time_constant_s)
