@@ -45,5 +45,5 @@ def test_campaign_shard_errors_are_value_errors(tmp_path, root):
     camp.write_text(f'name = "x"\nscenarios = ["{root}/scenarios/downburst-sr1.toml"]\nseeds = {{ first = 1, count = 1 }}\n')
     with pytest.raises(ValueError, match="1 ≤ shard ≤ of"):
         squall.campaign_shard(str(camp), 3, 2)
-    with pytest.raises(ValueError, match="cannot read campaign"):
+    with pytest.raises(ValueError, match="cannot read .*none.toml"):
         squall.campaign_shard(str(tmp_path / "none.toml"), 1, 1)
