@@ -9,10 +9,8 @@ use squall::atmosphere::{DisturbanceRecord, TrajectoryPoint};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-/// The trajectory columns, in the order [`TrajectoryPoint`] takes them (the input columns of
-/// `squall atmosphere`).
-pub const TRAJECTORY_COLUMNS: [&str; 10] =
-    ["t_s", "x_m", "y_m", "z_m", "vn_m_s", "ve_m_s", "vd_m_s", "roll_rad", "pitch_rad", "yaw_rad"];
+/// The trajectory columns, in the order [`TrajectoryPoint`] takes them.
+pub const TRAJECTORY_COLUMNS: [&str; 10] = squall::atmosphere::TrajectoryPoint::COLUMNS;
 
 /// A scenario's text, the name its errors use and the directory its grid paths are
 /// resolved against: a path that names an existing file is read (grids beside it), any

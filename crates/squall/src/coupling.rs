@@ -239,11 +239,16 @@ impl FourPointModel {
     /// one field sample for [`GustRateMethod::Gradient`], four for
     /// [`GustRateMethod::FourPoint`].
     pub fn evaluate<F: WindField + ?Sized>(&self, field: &F, kin: &AircraftKinematics, t_s: f64) -> Disturbance {
-        self.evaluate_with_sample(field, kin, t_s).0
+        let (mut d, cg) = self.evaluate_with_sample(field, kin, t_s);
+        let airspeed = (kin.velocity_ned_m_s - cg.wind_ned_m_s).norm();
+        d.f_factor = crate::downburst::hazard::f_factor(&cg, &kin.velocity_ned_m_s, airspeed);
+        d
     }
 
-    /// [`FourPointModel::evaluate`], also returning the field's sample at the c.g.
-    pub fn evaluate_with_sample<F: WindField + ?Sized>(
+    /// [`FourPointModel::evaluate`] without the F-factor (left 0: the caller forms it at its
+    /// own airspeed, as the atmosphere does with its frame gusts), also returning the field's
+    /// sample at the c.g.
+    pub(crate) fn evaluate_with_sample<F: WindField + ?Sized>(
         &self,
         field: &F,
         kin: &AircraftKinematics,
@@ -281,7 +286,6 @@ impl FourPointModel {
                 rates
             }
         };
-        let airspeed = (kin.velocity_ned_m_s - cg.wind_ned_m_s).norm();
         let d = Disturbance {
             wind_ned_m_s: cg.wind_ned_m_s,
             wind_body_m_s: wind_body,
@@ -291,7 +295,7 @@ impl FourPointModel {
             gradient_body_per_s: grad_body,
             gust_rates,
             gust_rates_from_gradient: from_gradient,
-            f_factor: crate::downburst::hazard::f_factor(&cg, &kin.velocity_ned_m_s, airspeed),
+            f_factor: 0.0,
         };
         (d, cg)
     }

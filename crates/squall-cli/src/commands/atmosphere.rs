@@ -9,8 +9,7 @@ use squall::atmosphere::{Atmosphere, DisturbanceRecord, TrajectoryPoint};
 use std::io::Write;
 
 /// The trajectory columns, in the order [`TrajectoryPoint`] takes them.
-pub const TRAJECTORY_COLUMNS: [&str; 10] =
-    ["t_s", "x_m", "y_m", "z_m", "vn_m_s", "ve_m_s", "vd_m_s", "roll_rad", "pitch_rad", "yaw_rad"];
+pub const TRAJECTORY_COLUMNS: [&str; 10] = squall::atmosphere::TrajectoryPoint::COLUMNS;
 
 pub fn run(a: &AtmosphereArgs, seed: u64) -> CliResult {
     let text = std::fs::read_to_string(&a.scenario)

@@ -335,6 +335,11 @@ pub struct TrajectoryPoint {
 }
 
 impl TrajectoryPoint {
+    /// The column names of a trajectory (`squall atmosphere --trajectory`, Python's
+    /// `sample_trajectory`), in the order of the fields.
+    pub const COLUMNS: [&'static str; 10] =
+        ["t_s", "x_m", "y_m", "z_m", "vn_m_s", "ve_m_s", "vd_m_s", "roll_rad", "pitch_rad", "yaw_rad"];
+
     /// The kinematics of the point (body rates zero).
     pub fn kinematics(&self) -> AircraftKinematics {
         let [phi, theta, psi] = self.euler_rad;
