@@ -3,7 +3,7 @@
 //! `cargo xtask test [ARGS…]` runs every test stage in [`STAGES`] in order — each one
 //! installs what it needs — prints one summary line per stage and a closing total, and exits
 //! non-zero if any stage failed. A stage that cannot run on this machine (the fuzz stage
-//! without a toolchain that takes cargo-fuzz's flags) says why and counts as skipped. `ARGS` go to `cargo test`.
+//! without a C++ compiler for libFuzzer) says why and counts as skipped. `ARGS` go to `cargo test`.
 //!
 //! Only the standard library: the stages are external programs started with
 //! [`std::process::Command`], their output passed through and their counts read from it.
@@ -29,8 +29,11 @@ const STAGES: &[Stage] = &[
     Stage { name: "cargo test (workspace)", run: cargo_test },
     Stage { name: "python clients (tests/python)", run: python_clients },
     Stage { name: "python package (crates/squall-py)", run: python_package },
-    Stage { name: "fuzz smoke (cargo fuzz, fuzz/)", run: fuzz::fuzz_smoke },
+    FUZZ_STAGE,
 ];
+
+/// The fuzz smoke run, also on its own as `cargo xtask fuzz`.
+const FUZZ_STAGE: Stage = Stage { name: "fuzz smoke (libFuzzer, fuzz/)", run: fuzz::fuzz_smoke };
 
 /// What every stage may use.
 struct Context {
@@ -79,21 +82,23 @@ impl Outcome {
 fn main() -> ExitCode {
     let mut args = std::env::args().skip(1);
     match args.next().as_deref() {
-        Some("test") => test(args.collect()),
+        Some("test") => run_stages(STAGES, args.collect()),
+        Some("fuzz") => run_stages(&[FUZZ_STAGE], Vec::new()),
         Some("help" | "--help" | "-h") | None => {
-            println!("usage: cargo xtask test [ARGS for cargo test…]");
+            println!("usage: cargo xtask test [ARGS for cargo test…]   every stage");
+            println!("       cargo xtask fuzz                           the fuzz smoke stage alone");
             println!("stages: {}", STAGES.iter().map(|s| s.name).collect::<Vec<_>>().join(", "));
             ExitCode::SUCCESS
         }
         Some(other) => {
-            eprintln!("xtask: unknown task \"{other}\"; the tasks are: test");
+            eprintln!("xtask: unknown task \"{other}\"; the tasks are: test, fuzz");
             ExitCode::from(2)
         }
     }
 }
 
-/// `cargo xtask test`: every stage, then the total.
-fn test(cargo_test_args: Vec<String>) -> ExitCode {
+/// Run `stages` in order (`cargo xtask test`: every stage), then the total.
+fn run_stages(stages: &[Stage], cargo_test_args: Vec<String>) -> ExitCode {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask/ sits in the workspace root").to_path_buf();
     let target_dir = match std::env::var_os("CARGO_TARGET_DIR") {
         Some(d) if !d.is_empty() => {
@@ -108,7 +113,7 @@ fn test(cargo_test_args: Vec<String>) -> ExitCode {
     let mut total = Counts::default();
     let mut lines = Vec::new();
     let mut all_ok = true;
-    for stage in STAGES {
+    for stage in stages {
         println!("xtask: == stage {}", stage.name);
         let t0 = Instant::now();
         let line = match (stage.run)(&cx) {
@@ -145,7 +150,7 @@ fn test(cargo_test_args: Vec<String>) -> ExitCode {
         println!("xtask: {line}");
         lines.push(line);
     }
-    println!("xtask: ==== summary ({} stages, {:.1} s)", STAGES.len(), start.elapsed().as_secs_f64());
+    println!("xtask: ==== summary ({} stages, {:.1} s)", stages.len(), start.elapsed().as_secs_f64());
     for l in &lines {
         println!("xtask: {l}");
     }
