@@ -1,7 +1,8 @@
 //! The C ABI from C and C++: `tests/c/step_sr1.c` compiled with `cc` against
 //! `include/squall.h` and each library (`libsquall_ffi.so`, `libsquall_ffi.a`), run on the
 //! SR1 downburst scenario along a 3° approach, its rows held to
-//! `squall::atmosphere::Atmosphere::step_point` on the same points to 1e-12; the same under
+//! `squall::atmosphere::Atmosphere::step_point` on the same points to 1e-12 and to the
+//! `squall atmosphere` CLI on the same trajectory (written as its CSV) to 1e-12; the same under
 //! valgrind (no leaks, no invalid accesses) where it is installed; `examples/c/step.cpp`
 //! compiled with `g++ -std=c++17 -Wall -Wextra -Werror` and run.
 //!
@@ -10,12 +11,18 @@
 //! `target/<profile>/deps/`, the test executable's own directory (see `lib_dir`).
 
 use squall::Vec3;
-use squall::atmosphere::{Atmosphere, TrajectoryPoint};
+use squall::atmosphere::{Atmosphere, DisturbanceRecord, TrajectoryPoint};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 const STEPS: usize = 1000;
 const DT_S: f64 = 0.05;
+/// The step of the flight held to the CLI: a power of two, so every `t_s = i·dt` and every
+/// difference of two of them is exact and the CLI, which takes each step from the `t_s`
+/// column, steps by the C program's `dt` bit for bit. (With 0.05 the differences are off in
+/// the last bit at some rows; the turbulence filters retune on any change of step, and the
+/// realisation then differs by far more than 1e-12.)
+const CLI_DT_S: f64 = 0.0625;
 
 fn repo_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -89,14 +96,19 @@ fn build_c_program(link: Link, tag: &str) -> PathBuf {
 }
 
 /// The SR1 scenario file, and the same with M1 turbulence added (written under the target
-/// directory), so the frame sources are exercised too.
+/// directory once per test process, so no test reads it while another rewrites it), so the
+/// frame sources are exercised too.
 fn scenarios() -> Vec<PathBuf> {
+    static WITH_M1: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
     let sr1 = repo_root().join("scenarios/downburst-sr1.toml");
-    let text = std::fs::read_to_string(&sr1).expect("scenarios/downburst-sr1.toml");
-    let with_m1 = work_dir().join("sr1-m1.toml");
-    let turbulence = "\n[atmosphere.turbulence]\nmodel = \"m1\"\nintensity = \"esdu\"\nkurtosis = 5.0\n";
-    std::fs::write(&with_m1, text + turbulence).expect("write sr1-m1.toml");
-    vec![sr1, with_m1]
+    let with_m1 = WITH_M1.get_or_init(|| {
+        let text = std::fs::read_to_string(&sr1).expect("scenarios/downburst-sr1.toml");
+        let with_m1 = work_dir().join("sr1-m1.toml");
+        let turbulence = "\n[atmosphere.turbulence]\nmodel = \"m1\"\nintensity = \"esdu\"\nkurtosis = 5.0\n";
+        std::fs::write(&with_m1, text + turbulence).expect("write sr1-m1.toml");
+        with_m1
+    });
+    vec![sr1, with_m1.clone()]
 }
 
 fn parse_row(line: &str, tag: &str) -> Option<Vec<f64>> {
@@ -158,6 +170,87 @@ fn c_program_linked_to_the_shared_library_matches_the_library() {
 #[test]
 fn c_program_linked_to_the_static_library_matches_the_library() {
     check_program(&build_c_program(Link::Static, "run"), STEPS);
+}
+
+/// The debug `squall` CLI, built by `cargo build --package squall-cli` into this test's
+/// target directory and profile (a no-op after `cargo test --workspace`, which has built it
+/// for the CLI's own tests; the path is also checked to exist).
+fn squall_cli() -> PathBuf {
+    let deps = lib_dir();
+    let profile_dir = deps.parent().expect("target/<profile>/deps");
+    let target = profile_dir.parent().expect("target/<profile>");
+    let profile = match profile_dir.file_name().and_then(|n| n.to_str()) {
+        Some("debug") | None => "dev".to_string(),
+        Some(p) => p.to_string(),
+    };
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    run(Command::new(cargo)
+        .current_dir(repo_root())
+        .args(["build", "--quiet", "--locked", "--package", "squall-cli", "--bin", "squall", "--profile", &profile])
+        .arg("--target-dir")
+        .arg(target));
+    let exe = profile_dir.join(format!("squall{}", std::env::consts::EXE_SUFFIX));
+    assert!(exe.is_file(), "cargo build left no CLI at {}", exe.display());
+    exe
+}
+
+/// Hold the C program's rows to `squall atmosphere SCENARIO --trajectory T --out O` on the
+/// trajectory the C program flew (its input columns, written as the CLI's trajectory CSV in
+/// the digits the C program printed, which parse back to the same doubles): every one of
+/// the 14 output columns to 1e-12. The CLI takes each step's `dt` from the `t_s` column, the
+/// C program its fixed `CLI_DT_S`, equal (see there).
+fn compare_with_cli(stdout: &str, scenario: &Path, squall: &Path, tag: &str) {
+    let rows: Vec<&str> = stdout.lines().filter_map(|l| l.strip_prefix("step,")).collect();
+    assert_eq!(rows.len(), STEPS, "one row per step");
+    let mut csv = TrajectoryPoint::COLUMNS.join(",") + "\n";
+    for row in &rows {
+        csv.push_str(&row.split(',').take(10).collect::<Vec<_>>().join(","));
+        csv.push('\n');
+    }
+    let trajectory = work_dir().join(format!("trajectory_{tag}.csv"));
+    let out = work_dir().join(format!("atmosphere_{tag}.csv"));
+    std::fs::write(&trajectory, csv).expect("write the trajectory CSV");
+    run(Command::new(squall)
+        .args(["--seed", "1", "atmosphere"])
+        .arg(scenario)
+        .arg("--trajectory")
+        .arg(&trajectory)
+        .arg("--out")
+        .arg(&out));
+    let text = std::fs::read_to_string(&out).expect("the CLI's output CSV");
+    let mut lines = text.lines();
+    let expected_header = [&TrajectoryPoint::COLUMNS[..], &DisturbanceRecord::COLUMNS[..]].concat().join(",");
+    assert_eq!(lines.next(), Some(expected_header.as_str()));
+    let mut n = 0;
+    let mut max_f = 0.0_f64;
+    for (i, (cli, c)) in lines.zip(&rows).enumerate() {
+        let cli: Vec<f64> = cli.split(',').map(|v| v.parse().expect("a number")).collect();
+        let c: Vec<f64> = c.split(',').map(|v| v.parse().expect("a number")).collect();
+        assert_eq!((cli.len(), c.len()), (24, 24));
+        assert_eq!(cli[..10], c[..10], "row {i}: the trajectory read back");
+        for (k, (&a, &b)) in c[10..].iter().zip(&cli[10..]).enumerate() {
+            assert!(
+                close(a, b),
+                "{}: step {i}, {}: C {a:e} vs squall atmosphere {b:e}",
+                scenario.display(),
+                DisturbanceRecord::COLUMNS[k]
+            );
+        }
+        max_f = max_f.max(cli[23].abs());
+        n += 1;
+    }
+    assert_eq!(n, STEPS, "the CLI wrote one row per trajectory row");
+    assert!(max_f > 0.05, "the approach flies through the SR1 cell (max |F| = {max_f})");
+}
+
+#[test]
+fn c_program_matches_the_squall_atmosphere_cli() {
+    let squall = squall_cli();
+    let exe = build_c_program(Link::Shared, "cli");
+    for (k, scenario) in scenarios().iter().enumerate() {
+        let stdout = run(Command::new(&exe).arg(scenario).arg(STEPS.to_string()).arg(CLI_DT_S.to_string()));
+        compare_with_cli(&stdout, scenario, &squall, &k.to_string());
+    }
 }
 
 fn valgrind() -> Option<PathBuf> {
