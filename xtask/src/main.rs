@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode, Stdio};
 use std::time::Instant;
 
+mod fmu;
 mod fuzz;
 
 /// One test stage: a name for the summary and the function that runs it.
@@ -80,13 +81,15 @@ fn main() -> ExitCode {
     let mut args = std::env::args().skip(1);
     match args.next().as_deref() {
         Some("test") => test(args.collect()),
+        Some("fmu") => fmu::fmu(args.collect()),
         Some("help" | "--help" | "-h") | None => {
             println!("usage: cargo xtask test [ARGS for cargo test…]");
+            println!("       cargo xtask fmu [--profile P]   (builds TARGET/fmu/squall.fmu; see xtask/src/fmu.rs)");
             println!("stages: {}", STAGES.iter().map(|s| s.name).collect::<Vec<_>>().join(", "));
             ExitCode::SUCCESS
         }
         Some(other) => {
-            eprintln!("xtask: unknown task \"{other}\"; the tasks are: test");
+            eprintln!("xtask: unknown task \"{other}\"; the tasks are: test, fmu");
             ExitCode::from(2)
         }
     }

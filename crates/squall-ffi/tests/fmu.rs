@@ -1,12 +1,14 @@
 //! Packages the FMI 2.0 co-simulation FMU, `target/fmu/squall.fmu` (`modelDescription.xml`,
 //! `binaries/linux64/squall.so` = this crate's cdylib, `resources/default.toml` = the SR1
-//! scenario), checks its contents, and, where FMPy is installed (the Python of
-//! `SQUALL_FMPY_PYTHON`, or `target/fmpy-venv/bin/python`), runs FMPy's `validate_fmu` and
-//! a simulation on it. `cargo test -p squall-ffi --test fmu` is the command that builds it.
+//! scenario) with `squall_ffi::fmi2::package::write_fmu`, the function `cargo xtask fmu`
+//! packages it with; reads it back with the `zip` crate and checks its contents, and, where
+//! FMPy is installed (the Python of `SQUALL_FMPY_PYTHON`, or `target/fmpy-venv/bin/python`),
+//! runs FMPy's `validate_fmu` and a simulation on it.
 
 use squall::atmosphere::{Atmosphere, TrajectoryPoint};
-use squall_ffi::fmi2::description::{MODEL_IDENTIFIER, model_description_xml};
-use std::io::{Read, Write};
+use squall_ffi::fmi2::description::model_description_xml;
+use squall_ffi::fmi2::package::{entry_names, write_fmu};
+use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
@@ -27,33 +29,16 @@ fn repo_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// Write the FMU to `out` from the shared library `lib` and the default scenario text.
-fn package_fmu(lib: &Path, default_scenario: &str, out: &Path) -> zip::result::ZipResult<()> {
-    let file = std::fs::File::create(out)?;
-    let mut zip = zip::ZipWriter::new(file);
-    let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
-    zip.start_file("modelDescription.xml", options)?;
-    zip.write_all(model_description_xml().as_bytes())?;
-    zip.start_file(format!("binaries/linux64/{MODEL_IDENTIFIER}.so"), options.unix_permissions(0o755))?;
-    zip.write_all(&std::fs::read(lib)?)?;
-    zip.start_file("resources/default.toml", options)?;
-    zip.write_all(default_scenario.as_bytes())?;
-    zip.finish()?;
-    Ok(())
-}
-
 /// The FMU under `target/fmu/`, written afresh once per test run.
 fn build_fmu() -> PathBuf {
     static FMU: OnceLock<PathBuf> = OnceLock::new();
-    FMU.get_or_init(write_fmu).clone()
+    FMU.get_or_init(package_into_target).clone()
 }
 
-fn write_fmu() -> PathBuf {
-    let dir = target_dir().join("fmu");
-    std::fs::create_dir_all(&dir).expect("create target/fmu");
-    let fmu = dir.join("squall.fmu");
+fn package_into_target() -> PathBuf {
+    let fmu = target_dir().join("fmu/squall.fmu");
     let scenario = std::fs::read_to_string(repo_root().join("scenarios/downburst-sr1.toml")).expect("SR1 scenario");
-    package_fmu(&deps_dir().join("libsquall_ffi.so"), &scenario, &fmu).expect("write the FMU");
+    write_fmu(&deps_dir().join("libsquall_ffi.so"), &scenario, &fmu).expect("write the FMU");
     fmu
 }
 
@@ -61,9 +46,10 @@ fn write_fmu() -> PathBuf {
 fn the_fmu_holds_the_description_the_library_and_the_default_scenario() {
     let fmu = build_fmu();
     let mut zip = zip::ZipArchive::new(std::fs::File::open(&fmu).expect("open the FMU")).expect("a zip");
-    let mut names: Vec<String> = zip.file_names().map(|n| n.expect("a UTF-8 entry name").into_owned()).collect();
-    names.sort();
-    assert_eq!(names, ["binaries/linux64/squall.so", "modelDescription.xml", "resources/default.toml"]);
+    let names: Vec<String> =
+        (0..zip.len()).map(|i| zip.by_index(i).expect("an entry").name().expect("a UTF-8 name").into_owned()).collect();
+    assert_eq!(names, ["modelDescription.xml", "binaries/linux64/squall.so", "resources/default.toml"]);
+    assert_eq!(names, entry_names());
     let mut xml = String::new();
     zip.by_name("modelDescription.xml").expect("entry").read_to_string(&mut xml).expect("UTF-8");
     assert_eq!(xml, model_description_xml());
@@ -71,6 +57,11 @@ fn the_fmu_holds_the_description_the_library_and_the_default_scenario() {
     let mut packed = Vec::new();
     zip.by_name("binaries/linux64/squall.so").expect("entry").read_to_end(&mut packed).expect("read");
     assert!(packed == lib, "the packed library is the built one");
+    let mut scenario = String::new();
+    zip.by_name("resources/default.toml").expect("entry").read_to_string(&mut scenario).expect("UTF-8");
+    assert_eq!(scenario, std::fs::read_to_string(repo_root().join("scenarios/downburst-sr1.toml")).unwrap());
+    let mode = zip.by_name("binaries/linux64/squall.so").expect("entry").unix_mode();
+    assert_eq!(mode, Some(0o100_755), "the library is executable once extracted");
 }
 
 fn fmpy_python() -> Option<PathBuf> {

@@ -10,6 +10,7 @@
 //! asynchronous steps) return `fmi2Error`. Errors go to the environment's logger.
 
 pub mod description;
+pub mod package;
 
 use crate::{SquallAtmosphere, SquallKinematics};
 use description::{GUID, INPUTS, VR_FIRST_INPUT, VR_FIRST_OUTPUT, VR_SCENARIO, VR_SEED};
