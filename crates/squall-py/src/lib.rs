@@ -11,6 +11,7 @@
 //! | `box(n, spacing_m, sigma_m_s, length_scale_m, …)` | `squall --seed S box … --out x.npy` |
 //! | `turbulence(model, duration_s, dt_s, …)` | `squall --seed S turbulence … --out F.csv` |
 //! | `run(scenario, seed)` | `squall [--seed S] run SCENARIO` (its `summary.json`) |
+//! | `run_history(scenario, seed)` | `squall [--seed S] run SCENARIO` (its `history.csv`) |
 //! | `campaign_shard(campaign, shard, of)` | `squall campaign run CAMPAIGN --shard I/N` |
 //! | `campaign_merge([shard_text, …])` | `squall campaign merge SHARD… --out F` |
 //!
@@ -36,7 +37,7 @@ pub(crate) fn choice(s: &str) -> String {
 }
 
 /// The module: `squall.__version__`, `Atmosphere`, `box`, `turbulence`, `run`,
-/// `campaign_shard`, `campaign_merge`.
+/// `run_history`, `campaign_shard`, `campaign_merge`.
 #[pymodule]
 #[pyo3(name = "squall")]
 fn squall_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -47,6 +48,7 @@ fn squall_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(boxgen::box_, m)?)?;
     m.add_function(wrap_pyfunction!(turbulence::turbulence, m)?)?;
     m.add_function(wrap_pyfunction!(sim::run, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::run_history, m)?)?;
     m.add_function(wrap_pyfunction!(sim::campaign_shard, m)?)?;
     m.add_function(wrap_pyfunction!(sim::campaign_merge, m)?)?;
     Ok(())

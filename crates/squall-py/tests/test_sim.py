@@ -16,10 +16,27 @@ def test_run_returns_the_cli_summary(tmp_path, root, squall_cli):
     assert got == want
 
 
+def test_run_history_is_the_cli_history_csv(tmp_path, root, squall_cli):
+    scenario = root / "scenarios" / "downburst-sr1.toml"
+    got = squall.run_history(str(scenario), seed=2)
+    squall_cli("--seed", 2, "run", scenario, "--out", tmp_path / "run")
+    lines = (tmp_path / "run" / "history.csv").read_text().splitlines()
+    header = lines[0].split(",")
+    assert list(got) == header
+    assert "along_m" in header and "airspeed_m_s" in header and "wind_north_m_s" in header
+    rows = [[float(x) for x in line.split(",")] for line in lines[1:]]
+    assert len(rows) > 100
+    for k, name in enumerate(header):
+        assert got[name].dtype.name == "float64" and got[name].shape == (len(rows),), name
+        assert got[name].tolist() == [r[k] for r in rows], name
+
+
 def test_run_bad_scenario_is_a_value_error(root):
     text = (root / "scenarios" / "downburst-sr1.toml").read_text().replace("radius_m", "radius_metres")
     with pytest.raises(ValueError, match="radius_metres"):
         squall.run(text)
+    with pytest.raises(ValueError, match="radius_metres"):
+        squall.run_history(text)
 
 
 def test_campaign_shards_merge_to_the_cli_campaign(tmp_path, root, squall_cli):
