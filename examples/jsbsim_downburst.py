@@ -6,7 +6,12 @@ Each JSBSim frame: read the aircraft's position, ground velocity and attitude, s
 JSBSim's `atmosphere/gust-{north,east,down}-fps` (JSBSim's own turbulence off, its steady
 wind zero), so JSBSim's total wind is squall's. A simple ILS hold (elevator on glide-path
 error, throttle on airspeed, both about the trim) flies it. Writes `OUT/jsbsim_sr1.csv` with
-squall's wind, the total wind JSBSim reports back, airspeed and height.
+squall's wind, the total wind JSBSim reports back, airspeed and height, and
+`OUT/jsbsim_sr1.svg`: height, airspeed and wind against the distance along the runway
+axis, JSBSim's 747 beside squall-sim's own 747 flown through the same cell
+(`squall.run_history`, the `history.csv` of `squall run`; its pilot model, not this ILS
+hold). The plot is SVG written with the standard library, so the example needs no plotting
+package.
 
 JSBSim's rotational turbulence rates are read-only outputs of its own turbulence model, so
 squall's gust gradients (p_g, q_g, r_g) do not reach its aerodynamics: only the linear wind.
@@ -20,6 +25,7 @@ import csv
 import math
 import pathlib
 import sys
+from xml.sax.saxutils import escape
 
 import jsbsim
 
@@ -80,8 +86,10 @@ def kinematics(fdm):
     return [north, east, down], v, e
 
 
-def fly(scenario, out_dir, duration_s=120.0, seed=1, start_north_m=-9000.0, airspeed_kt=145.0):
-    """Fly the approach; returns the rows written to `out_dir/jsbsim_sr1.csv`."""
+def fly(scenario, out_dir, duration_s=120.0, seed=1, start_north_m=-9000.0, airspeed_kt=145.0, plot=True):
+    """Fly the approach; returns the rows written to `out_dir/jsbsim_sr1.csv`. With `plot`,
+    also flies squall-sim's 747 through the scenario (same seed) and writes
+    `out_dir/jsbsim_sr1.svg` comparing the two."""
     atm = squall.Atmosphere(str(scenario), seed=seed)
     fdm = start(start_north_m, airspeed_kt)
     dt = fdm["simulation/dt"]
@@ -89,7 +97,7 @@ def fly(scenario, out_dir, duration_s=120.0, seed=1, start_north_m=-9000.0, airs
     trim_pitch = fdm["fcs/pitch-trim-cmd-norm"]
     trim_throttle = fdm["fcs/throttle-cmd-norm[0]"]
     v_ref = airspeed_kt * KT
-    rows, t, first = [], 0.0, True
+    rows, norths, t, first = [], [], 0.0, True
     speed_integral = 0.0
     while t < duration_s and fdm["position/h-agl-ft"] * FT > 5.0:
         p, v, e = kinematics(fdm)
@@ -122,13 +130,105 @@ def fly(scenario, out_dir, duration_s=120.0, seed=1, start_north_m=-9000.0, airs
             fdm["atmosphere/total-wind-down-fps"] * FT,
         )
         rows.append([t, *wind, *back, fdm["velocities/vt-fps"] * FT, fdm["position/h-agl-ft"] * FT])
+        norths.append(math.radians(fdm["position/lat-geod-deg"]) * EARTH_RADIUS_M)
     out_dir = pathlib.Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     with open(out_dir / "jsbsim_sr1.csv", "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(COLUMNS)
         w.writerows([[repr(x) for x in r] for r in rows])
+    if plot:
+        h = squall.run_history(str(scenario), seed=seed)
+        plot_comparison(out_dir / "jsbsim_sr1.svg", rows, norths, h, end_along_m=norths[-1] if norths else 0.0)
     return rows
+
+
+def plot_comparison(path, rows, norths, history, end_along_m):
+    """The SVG of JSBSim's flight (`rows`, at along-track positions `norths`) beside
+    squall-sim's (`history`, the dict `squall.run_history` returns), squall-sim's cut where
+    JSBSim's flight ended."""
+    keep = [k for k, a in enumerate(history["along_m"]) if a <= end_along_m]
+    sim = {name: [history[name][k] for k in keep] for name in ("along_m", "height_m", "airspeed_m_s",
+                                                                 "wind_north_m_s", "wind_down_m_s",
+                                                                 "glide_slope_height_m")}
+    x = "along-track position from the threshold (m)"
+    panels = [
+        ("height", x, "m", [
+            ("JSBSim 747", norths, [r[8] for r in rows], "#1f77b4", ""),
+            ("squall-sim 747", sim["along_m"], sim["height_m"], "#d62728", ""),
+            ("glide path", sim["along_m"], sim["glide_slope_height_m"], "#555555", "6,4"),
+        ]),
+        ("true airspeed", x, "m/s", [
+            ("JSBSim 747", norths, [r[7] for r in rows], "#1f77b4", ""),
+            ("squall-sim 747", sim["along_m"], sim["airspeed_m_s"], "#d62728", ""),
+        ]),
+        ("squall's wind at the c.g. (north; down)", x, "m/s", [
+            ("north, JSBSim's path", norths, [r[1] for r in rows], "#1f77b4", ""),
+            ("north, squall-sim's path", sim["along_m"], sim["wind_north_m_s"], "#d62728", ""),
+            ("down, JSBSim's path", norths, [r[3] for r in rows], "#1f77b4", "6,4"),
+            ("down, squall-sim's path", sim["along_m"], sim["wind_down_m_s"], "#d62728", "6,4"),
+        ]),
+    ]
+    write_svg(path, "SR1 downburst: JSBSim's 747 and squall-sim's 747 through squall's wind", panels)
+
+
+def _ticks(lo, hi, n=5):
+    """About `n` round tick values covering [lo, hi]."""
+    if not hi > lo:
+        lo, hi = lo - 1.0, hi + 1.0
+    raw = (hi - lo) / n
+    mag = 10.0 ** math.floor(math.log10(raw))
+    step = next(m * mag for m in (1, 2, 2.5, 5, 10) if m * mag >= raw)
+    first = math.ceil(lo / step) * step
+    return [first + k * step for k in range(int((hi - first) / step + 1e-9) + 1)]
+
+
+def write_svg(path, title, panels, width=900, panel_height=250, max_points=1500):
+    """A plain SVG of stacked line panels: `panels` is a list of (title, x label, y label,
+    series), each series (label, xs, ys, colour, dash pattern or "")."""
+    left, right, top, gap = 70, 230, 40, 70
+    plot_w = width - left - right
+    plot_h = panel_height - gap
+    height = top + len(panels) * panel_height
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
+           f'font-family="sans-serif" font-size="12">',
+           f'<rect width="{width}" height="{height}" fill="white"/>',
+           f'<text x="{width / 2}" y="22" text-anchor="middle" font-size="15">{escape(title)}</text>']
+    for i, (ptitle, xlabel, ylabel, series) in enumerate(panels):
+        y0 = top + i * panel_height + 20
+        xs = [v for s in series for v in s[1] if math.isfinite(v)]
+        ys = [v for s in series for v in s[2] if math.isfinite(v)]
+        xt, yt = _ticks(min(xs), max(xs)), _ticks(min(ys), max(ys))
+        xlo, xhi, ylo, yhi = min(xt[0], min(xs)), max(xt[-1], max(xs)), min(yt[0], min(ys)), max(yt[-1], max(ys))
+
+        def px(v, xlo=xlo, xhi=xhi):
+            return left + (v - xlo) / (xhi - xlo) * plot_w
+
+        def py(v, y0=y0, ylo=ylo, yhi=yhi):
+            return y0 + plot_h - (v - ylo) / (yhi - ylo) * plot_h
+
+        out.append(f'<text x="{left}" y="{y0 - 6}" font-size="13">{escape(ptitle)} ({escape(ylabel)})</text>')
+        out.append(f'<rect x="{left}" y="{y0}" width="{plot_w}" height="{plot_h}" fill="none" stroke="black"/>')
+        for v in xt:
+            out.append(f'<line x1="{px(v):.1f}" y1="{y0 + plot_h}" x2="{px(v):.1f}" y2="{y0 + plot_h + 4}" stroke="black"/>'
+                       f'<text x="{px(v):.1f}" y="{y0 + plot_h + 16}" text-anchor="middle">{v:g}</text>')
+        for v in yt:
+            out.append(f'<line x1="{left - 4}" y1="{py(v):.1f}" x2="{left}" y2="{py(v):.1f}" stroke="black"/>'
+                       f'<text x="{left - 7}" y="{py(v) + 4:.1f}" text-anchor="end">{v:g}</text>')
+        out.append(f'<text x="{left + plot_w / 2}" y="{y0 + plot_h + 32}" text-anchor="middle">{escape(xlabel)}</text>')
+        for k, (label, sx, sy, colour, dash) in enumerate(series):
+            step = max(1, len(sx) // max_points)
+            pts = " ".join(f"{px(a):.1f},{py(b):.1f}" for a, b in list(zip(sx, sy))[::step]
+                           if math.isfinite(a) and math.isfinite(b))
+            style = f' stroke-dasharray="{dash}"' if dash else ""
+            out.append(f'<polyline fill="none" stroke="{colour}" stroke-width="1.5"{style} points="{pts}">'
+                       f'<title>{escape(label)}</title></polyline>')
+            ly = y0 + 14 + 18 * k
+            out.append(f'<line x1="{left + plot_w + 12}" y1="{ly - 4}" x2="{left + plot_w + 40}" y2="{ly - 4}" '
+                       f'stroke="{colour}" stroke-width="1.5"{style}/>'
+                       f'<text x="{left + plot_w + 46}" y="{ly}">{escape(label)}</text>')
+    out.append("</svg>")
+    pathlib.Path(path).write_text("\n".join(out) + "\n")
 
 
 def main(argv=None):
@@ -142,7 +242,7 @@ def main(argv=None):
     rows = fly(a.scenario, a.out, a.duration_s, a.seed)
     low = min(r[7] for r in rows)
     print(f"{len(rows)} frames, {rows[-1][0]:.1f} s, min airspeed {low:.1f} m/s, end height {rows[-1][8]:.1f} m;"
-          f" wrote {pathlib.Path(a.out) / 'jsbsim_sr1.csv'}")
+          f" wrote {pathlib.Path(a.out) / 'jsbsim_sr1.csv'} and jsbsim_sr1.svg")
     return 0
 
 
