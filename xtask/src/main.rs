@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode, Stdio};
 use std::time::Instant;
 
+mod fmu;
 mod fuzz;
 
 /// One test stage: a name for the summary and the function that runs it.
@@ -84,14 +85,16 @@ fn main() -> ExitCode {
     match args.next().as_deref() {
         Some("test") => run_stages(STAGES, args.collect()),
         Some("fuzz") => run_stages(&[FUZZ_STAGE], Vec::new()),
+        Some("fmu") => fmu::fmu(args.collect()),
         Some("help" | "--help" | "-h") | None => {
             println!("usage: cargo xtask test [ARGS for cargo test…]   every stage");
             println!("       cargo xtask fuzz                           the fuzz smoke stage alone");
+            println!("       cargo xtask fmu [--profile P]              the FMU, TARGET/fmu/squall.fmu");
             println!("stages: {}", STAGES.iter().map(|s| s.name).collect::<Vec<_>>().join(", "));
             ExitCode::SUCCESS
         }
         Some(other) => {
-            eprintln!("xtask: unknown task \"{other}\"; the tasks are: test, fuzz");
+            eprintln!("xtask: unknown task \"{other}\"; the tasks are: test, fuzz, fmu");
             ExitCode::from(2)
         }
     }
