@@ -7,8 +7,11 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 #[derive(Debug, Parser)]
 #[command(name = "squall", version, propagate_version = true)]
 pub struct Cli {
-    /// Master seed; every noise source derives its own named stream from it [default: 1].
-    #[arg(long, global = true, value_name = "N")]
+    /// Master seed for the commands that draw at random (turbulence, box, atmosphere, run,
+    /// campaign run, demo, verify, stats latin-square); the same as giving --seed after the
+    /// command, where its --help says what it seeds and its default. Given on the command
+    /// line it wins over a scenario or campaign file's seed. Other commands refuse it.
+    #[arg(long, value_name = "N")]
     pub seed: Option<u64>,
     /// What to do.
     #[command(subcommand)]
@@ -62,6 +65,10 @@ pub struct AtmosphereArgs {
     /// temporary file and renamed on success).
     #[arg(long)]
     pub out: std::path::PathBuf,
+    /// Master seed; wins over the scenario file's top-level `seed` (absent: the file's
+    /// seed, which defaults to 1).
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
 }
 
 /// `squall run`.
@@ -72,6 +79,10 @@ pub struct RunArgs {
     /// Output directory (created): history.csv, summary.json, approach.png, wind.png.
     #[arg(long)]
     pub out: std::path::PathBuf,
+    /// Master seed; wins over the scenario file's `seed` (absent: the file's seed, which
+    /// defaults to 1).
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
 }
 
 /// `squall campaign …`.
@@ -98,6 +109,11 @@ pub struct CampaignRunArgs {
     /// Worker threads (0 = all cores).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
+    /// First seed: the runs fly seeds N … N + seeds.count − 1, winning over the campaign
+    /// file's seeds.first (absent: the file's seeds; the scenario files' own `seed` keys
+    /// are never used by a campaign).
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
 }
 
 /// `squall campaign merge`.
@@ -117,6 +133,10 @@ pub struct VerifyArgs {
     /// Output directory (created).
     #[arg(long, default_value = "squall-verify")]
     pub out: std::path::PathBuf,
+    /// First seed of the statistical checks: they draw from seeds N, N + 1, … where the
+    /// default report draws from 1, 2, … [default: 1].
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
 }
 
 /// `squall demo`.
@@ -126,11 +146,15 @@ pub struct DemoArgs {
     #[arg(long, default_value = "squall-demo")]
     pub out: std::path::PathBuf,
     /// Pilots (seeds) per scenario, 1–50.
-    #[arg(long, default_value_t = 6)]
+    #[arg(long, default_value_t = 6, allow_negative_numbers = true, value_parser = at_least_one_u64)]
     pub pilots: u64,
     /// Worker threads (0 = all cores).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
+    /// First pilot's seed: the pilots are seeds N … N + pilots − 1 (the built-in scenarios'
+    /// own `seed` keys are not used) [default: 1].
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
 }
 
 /// `squall stats …`.
@@ -162,7 +186,7 @@ pub struct StatsFileArgs {
 #[derive(Debug, Args)]
 pub struct LatinSquareArgs {
     /// Number of models (within [2, 64]).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = at_least_one_usize)]
     pub n: usize,
     /// Model names, comma-separated (default M1, M2, …).
     #[arg(long, value_delimiter = ',')]
@@ -171,6 +195,11 @@ pub struct LatinSquareArgs {
     /// first-order carry-over instead of a single square.
     #[arg(long)]
     pub balanced: bool,
+    /// Randomise the presentation: the square's rows, columns and model labels permuted
+    /// with this seed. Without it the standard (unrandomised) square is printed, so there
+    /// is no default seed.
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
 }
 
 /// Time-domain model.
@@ -182,7 +211,8 @@ pub enum TurbulenceModelArg {
     VonKarman,
     /// Robinson & Reid's modulated model M1.
     M1,
-    /// Statistical discrete gusts (M2).
+    /// Statistical discrete gusts (M2; also accepted as m2, the scenario files' name).
+    #[value(alias = "m2")]
     Sdg,
 }
 
@@ -237,9 +267,10 @@ pub struct TurbulenceArgs {
     /// Height model used with --height-m.
     #[arg(long, value_enum, default_value_t = ProfileModel::MilF8785c)]
     pub height_model: ProfileModel,
-    /// MIL-F-8785C severity used with --height-m.
-    #[arg(long, value_enum, default_value_t = SeverityArg::Moderate)]
-    pub severity: SeverityArg,
+    /// MIL-F-8785C severity used with --height-m and --height-model mil-f-8785c [default:
+    /// moderate]; ESDU 85020 and a fixed σ have no severity.
+    #[arg(long, value_enum, conflicts_with = "sigma_m_s")]
+    pub severity: Option<SeverityArg>,
     /// The same σ for u, v and w, m/s (finite, > 0); needs --length-scale-m.
     #[arg(long, allow_negative_numbers = true, requires = "length_scale_m")]
     pub sigma_m_s: Option<f64>,
@@ -281,6 +312,9 @@ pub struct TurbulenceArgs {
     /// (.png or .svg).
     #[arg(long)]
     pub plot: Option<std::path::PathBuf>,
+    /// Master seed; every noise source draws its own named stream of it [default: 1].
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
 }
 
 /// `squall downburst …`.
@@ -331,24 +365,26 @@ pub struct DownburstModelArgs {
     /// or peak-outflow radius r_p (Vicroy), m.
     #[arg(long, default_value_t = 1000.0, allow_negative_numbers = true)]
     pub radius_m: f64,
-    /// Ring height above ground, m (ring models).
-    #[arg(long, default_value_t = 500.0, allow_negative_numbers = true)]
-    pub height_m: f64,
-    /// Circulation, m²/s; positive is a downburst (ring models; Γ_ref for the triple ring).
-    #[arg(long, default_value_t = 28_000.0, allow_negative_numbers = true)]
-    pub circulation_m2_s: f64,
-    /// Core radius, m (ring models; of r0 for the triple ring, scaled with each ring).
-    #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
-    pub core_radius_m: f64,
-    /// Core model (ring models).
-    #[arg(long, value_enum, default_value_t = CoreArg::Rankine)]
-    pub core: CoreArg,
-    /// Height of the maximum outflow z_m, m (Oseguera–Bowles, Vicroy).
-    #[arg(long, default_value_t = 75.0, allow_negative_numbers = true)]
-    pub outflow_height_m: f64,
-    /// Maximum outflow, m/s (Oseguera–Bowles, Vicroy).
-    #[arg(long, default_value_t = 11.0, allow_negative_numbers = true)]
-    pub max_outflow_m_s: f64,
+    /// Ring height above ground, m (ring models only) [default: 500].
+    #[arg(long, allow_negative_numbers = true)]
+    pub height_m: Option<f64>,
+    /// Circulation, m²/s; positive is a downburst (ring models only; Γ_ref for the triple
+    /// ring) [default: 28000].
+    #[arg(long, allow_negative_numbers = true)]
+    pub circulation_m2_s: Option<f64>,
+    /// Core radius, m (ring models only; of r0 for the triple ring, scaled with each ring)
+    /// [default: 100].
+    #[arg(long, allow_negative_numbers = true)]
+    pub core_radius_m: Option<f64>,
+    /// Core model (ring models only) [default: rankine].
+    #[arg(long, value_enum)]
+    pub core: Option<CoreArg>,
+    /// Height of the maximum outflow z_m, m (Oseguera–Bowles and Vicroy only) [default: 75].
+    #[arg(long, allow_negative_numbers = true)]
+    pub outflow_height_m: Option<f64>,
+    /// Maximum outflow, m/s (Oseguera–Bowles and Vicroy only) [default: 11].
+    #[arg(long, allow_negative_numbers = true)]
+    pub max_outflow_m_s: Option<f64>,
     /// Cell centre, north, m.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub x_m: f64,
@@ -488,12 +524,13 @@ pub enum BoxFormatArg {
 #[derive(Debug, Args)]
 pub struct BoxArgs {
     /// Points N1 N2 N3 (x north, y east, z down).
-    #[arg(long, num_args = 3, value_names = ["N1", "N2", "N3"], required = true)]
+    #[arg(long, num_args = 3, value_names = ["N1", "N2", "N3"], allow_negative_numbers = true, required = true)]
     pub n: Vec<i64>,
     /// Spacings D1 D2 D3, m.
     #[arg(long, num_args = 3, value_names = ["D1", "D2", "D3"], allow_negative_numbers = true, required = true)]
     pub spacing_m: Vec<f64>,
-    /// σ of the spectrum (of the continuum; the box captures a fraction), m/s.
+    /// σ of the spectrum (of the continuum; the box captures a fraction, reported after
+    /// the run, with a warning below 50 % of σ²), m/s.
     #[arg(long, allow_negative_numbers = true)]
     pub sigma_m_s: f64,
     /// Length scale L, m.
@@ -528,6 +565,9 @@ pub struct BoxArgs {
     /// Also draw the 1-D spectra along x over F11 and F22 (.png or .svg).
     #[arg(long)]
     pub plot: Option<std::path::PathBuf>,
+    /// Seed of the box's random Fourier coefficients [default: 1].
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
 }
 
 /// Which intensity/scale model.
@@ -582,9 +622,10 @@ pub struct ProfileArgs {
     /// Intensity and scale model.
     #[arg(long, value_enum, default_value_t = ProfileModel::MilF8785c)]
     pub model: ProfileModel,
-    /// MIL-F-8785C severity (sets W20 and the exceedance curve).
-    #[arg(long, value_enum, default_value_t = SeverityArg::Moderate)]
-    pub severity: SeverityArg,
+    /// MIL-F-8785C severity (sets W20 and the exceedance curve) [default: moderate]; not
+    /// with --model esdu-85020.
+    #[arg(long, value_enum)]
+    pub severity: Option<SeverityArg>,
     /// MIL-F-8785C: W20, wind speed at 20 ft that sets the low-altitude intensity, m/s
     /// (overrides the severity's value; within [0, 100]).
     #[arg(long, value_name = "W", allow_negative_numbers = true)]
@@ -608,10 +649,30 @@ pub struct ProfileArgs {
     /// --model esdu-85020].
     #[arg(long, value_enum)]
     pub mean_wind: Option<MeanWindArg>,
-    /// Power-law exponent α (default: Counihan's relation for z0).
+    /// Power-law exponent α (default: Counihan's relation for z0); with --mean-wind
+    /// power-law only.
     #[arg(long, allow_negative_numbers = true)]
     pub exponent: Option<f64>,
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+}
+
+/// A count that must be at least 1 (negative and zero values named in the message).
+fn at_least_one_i128(s: &str) -> Result<i128, String> {
+    let v: i128 = s.trim().parse().map_err(|_| format!("must be a whole number ≥ 1, got {s:?}"))?;
+    if v < 1 {
+        return Err(format!("must be ≥ 1, got {v}"));
+    }
+    Ok(v)
+}
+
+fn at_least_one_u64(s: &str) -> Result<u64, String> {
+    let v = at_least_one_i128(s)?;
+    u64::try_from(v).map_err(|_| format!("must be at most {}, got {v}", u64::MAX))
+}
+
+fn at_least_one_usize(s: &str) -> Result<usize, String> {
+    let v = at_least_one_i128(s)?;
+    usize::try_from(v).map_err(|_| format!("must be at most {}, got {v}", usize::MAX))
 }

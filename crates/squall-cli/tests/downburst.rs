@@ -34,18 +34,11 @@ fn sample_writes_wind_and_gradient() {
     std::fs::write(&pts, "x_m,y_m,z_m,t_s\n0,0,-300,0\n961.5,0,0,0\n961.5,0,-30,0\n0,-961.5,-30,5\n").unwrap();
     for model in ["ring", "triple-ring", "oseguera-bowles", "vicroy"] {
         let out = tmp(&format!("{model}.csv"));
-        ok(&squall(&[
-            "downburst",
-            "sample",
-            "--model",
-            model,
-            "--core",
-            "none",
-            "--points",
-            pts.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]));
+        // the core is a ring option: the other models refuse it
+        let core: &[&str] = if model.contains("ring") { &["--core", "none"] } else { &[] };
+        let args =
+            [&["downburst", "sample", "--model", model][..], core, &["--points", pts.to_str().unwrap()][..]].concat();
+        ok(&squall(&[&args[..], &["--out", out.to_str().unwrap()]].concat()));
         let text = std::fs::read_to_string(&out).unwrap();
         let mut lines = text.lines();
         let header: Vec<&str> = lines.next().unwrap().split(',').collect();

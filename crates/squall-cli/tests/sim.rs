@@ -152,3 +152,31 @@ fn verify_writes_a_passing_report_and_its_plots() {
         assert!(std::fs::metadata(d.join(f)).unwrap().len() > 10_000, "{f}");
     }
 }
+
+/// `verify --seed N` draws its statistical checks from seeds N, N + 1, …: the report says
+/// so and passes, and its pilot-population row lists V− of SR1 flown with seeds N … N + 5
+/// (each equal to `squall run downburst-sr1.toml --seed k`).
+#[test]
+fn verify_honours_seed() {
+    let d = scratch("verify-seed");
+    let o = squall(&["verify", "--seed", "2", "--out", d.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let md = std::fs::read_to_string(d.join("verification.md")).unwrap();
+    let head = md.lines().find(|l| l.contains(" checks, ")).unwrap_or_default();
+    assert!(head.contains(" checks, 0 failed") && head.contains("Seeds from 2"), "{head}");
+    assert!(head.contains("squall verify --out") && head.contains(" --seed 2`"), "{head}");
+    let row = md.lines().find(|l| l.contains("pilot population")).expect("the pilot-population row");
+    let listed = row.rsplit("; V− ").next().and_then(|r| r.split(" |").next()).unwrap_or_default().trim().to_string();
+    let sr1 = scenarios().join("downburst-sr1.toml");
+    let flown: Vec<String> = (2..=7)
+        .map(|k| {
+            let out = scratch(&format!("verify-seed-run{k}"));
+            let o = squall(&["run", sr1.to_str().unwrap(), "--seed", &k.to_string(), "--out", out.to_str().unwrap()]);
+            assert!(o.status.success(), "{}", stderr(&o));
+            let v: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+            format!("{:.2}", v["v_minus_m_s"].as_f64().unwrap_or(f64::NAN))
+        })
+        .collect();
+    assert_eq!(listed, flown.join(", "), "{row}");
+}

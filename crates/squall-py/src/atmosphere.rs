@@ -43,7 +43,8 @@ pub(crate) fn scenario_source(scenario: &Bound<'_, PyAny>) -> PyResult<(String, 
 /// `[aircraft]`), stepped in time order.
 ///
 /// `scenario` is a path to a TOML file (grid files resolved beside it) or TOML text; `seed`
-/// is the master seed (`squall --seed`).
+/// is the master seed (`squall atmosphere --seed`); `None` takes the scenario's own `seed`
+/// (1 when it has none), as the CLI without `--seed`.
 #[pyclass(module = "squall")]
 pub struct Atmosphere {
     inner: Mutex<squall::atmosphere::Atmosphere>,
@@ -60,11 +61,17 @@ fn record_dict<'py>(py: Python<'py>, d: &DisturbanceRecord) -> PyResult<Bound<'p
 #[pymethods]
 impl Atmosphere {
     #[new]
-    #[pyo3(signature = (scenario, seed = 1))]
-    fn new(py: Python<'_>, scenario: &Bound<'_, PyAny>, seed: u64) -> PyResult<Self> {
+    #[pyo3(signature = (scenario, seed = None))]
+    fn new(py: Python<'_>, scenario: &Bound<'_, PyAny>, seed: Option<u64>) -> PyResult<Self> {
         let (text, origin, base) = scenario_source(scenario)?;
         let atm = py
-            .detach(|| squall::atmosphere::Atmosphere::from_scenario_toml(&text, &origin, &base, seed))
+            .detach(|| {
+                let seed = match seed {
+                    Some(s) => s,
+                    None => squall::atmosphere::Atmosphere::scenario_seed(&text, &origin)?,
+                };
+                squall::atmosphere::Atmosphere::from_scenario_toml(&text, &origin, &base, seed)
+            })
             .map_err(value_error)?;
         Ok(Self { inner: Mutex::new(atm) })
     }

@@ -89,6 +89,18 @@ def test_a_different_seed_differs(sr1):
     assert np.max(np.abs(got["wind_u_m_s"] - cli["wind_u_m_s"])) > 1e-3
 
 
+def test_without_a_seed_the_scenarios_own_seed_is_used(sr1):
+    """`seed=None` (the default) takes the file's `seed`, as `squall atmosphere` without `--seed`."""
+    scenario, traj, cli = sr1
+    text = scenario.read_text()
+    assert "\nseed = 1\n" in text
+    own = squall.Atmosphere(text.replace("\nseed = 1\n", "\nseed = 5\n")).sample_trajectory(traj[:200])
+    five = squall.Atmosphere(text, seed=5).sample_trajectory(traj[:200])
+    one = squall.Atmosphere(text).sample_trajectory(traj[:200])
+    assert np.array_equal(own["wind_u_m_s"], five["wind_u_m_s"])
+    assert not np.array_equal(own["wind_u_m_s"], one["wind_u_m_s"])
+
+
 def test_toml_text_equals_the_file(sr1):
     scenario, traj, _ = sr1
     a = squall.Atmosphere(scenario.read_text(), seed=5).sample_trajectory(traj[:200])

@@ -75,10 +75,12 @@ impl Shard {
     }
 }
 
-/// One run's record.
+/// One run's record. In JSON: `index`, `scenario`, `seed`, `status` (`"ok"` or
+/// `"failed"`), then `summary` (ok) or `error` (failed).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(into = "RunRecordJson", try_from = "RunRecordJson")]
 pub struct RunRecord {
-    /// Index in the campaign.
+    /// Index in the campaign (from 0; messages count runs from 1).
     pub index: usize,
     /// Scenario name.
     pub scenario: String,
@@ -86,6 +88,60 @@ pub struct RunRecord {
     pub seed: u64,
     /// The summary, or the error that stopped the run.
     pub result: std::result::Result<Summary, String>,
+}
+
+/// A run's outcome in the results file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RunStatus {
+    /// Flown to its end; `summary` holds the metrics.
+    Ok,
+    /// Stopped by an error; `error` says why.
+    Failed,
+}
+
+/// [`RunRecord`] as the results file spells it.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RunRecordJson {
+    index: usize,
+    scenario: String,
+    seed: u64,
+    status: RunStatus,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    summary: Option<Summary>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    error: Option<String>,
+}
+
+impl From<RunRecord> for RunRecordJson {
+    fn from(r: RunRecord) -> Self {
+        let (status, summary, error) = match r.result {
+            Ok(s) => (RunStatus::Ok, Some(s), None),
+            Err(e) => (RunStatus::Failed, None, Some(e)),
+        };
+        Self { index: r.index, scenario: r.scenario, seed: r.seed, status, summary, error }
+    }
+}
+
+impl TryFrom<RunRecordJson> for RunRecord {
+    type Error = String;
+    fn try_from(j: RunRecordJson) -> std::result::Result<Self, String> {
+        let result = match (j.status, j.summary, j.error) {
+            (RunStatus::Ok, Some(s), None) => Ok(s),
+            (RunStatus::Failed, None, Some(e)) => Err(e),
+            (st, _, _) => {
+                return Err(format!(
+                    "run {} (index {}): status {} needs {} alone",
+                    j.index + 1,
+                    j.index,
+                    if st == RunStatus::Ok { "\"ok\"" } else { "\"failed\"" },
+                    if st == RunStatus::Ok { "a summary" } else { "an error" }
+                ));
+            }
+        };
+        Ok(Self { index: j.index, scenario: j.scenario, seed: j.seed, result })
+    }
 }
 
 /// A shard's results (the shard file, JSON).
@@ -116,8 +172,8 @@ impl Campaign {
     pub fn load(path: &Path) -> Result<Self> {
         // Bounded: a device or binary file named as a campaign is an error, not an endless read.
         let text = squall::limits::read_text(path).map_err(|e| Error::Invalid(format!("campaign: {e}")))?;
-        let f: CampaignFile =
-            toml::from_str(&text).map_err(|e| Error::Invalid(format!("{}: {}", path.display(), e.message())))?;
+        let f: CampaignFile = toml::from_str(&text)
+            .map_err(|e| squall::atmosphere::config::toml_error(&text, &path.display().to_string(), &e))?;
         if f.scenarios.is_empty() {
             return Err(Error::Invalid(format!("{}: scenarios must list at least one file", path.display())));
         }
@@ -142,6 +198,15 @@ impl Campaign {
         for s in &f.scenarios {
             let p = dir.join(s);
             let sc = load(&p)?;
+            // results are keyed by scenario name: two scenarios of one name could not be told apart
+            if scenarios.iter().any(|(o, _): &(Scenario, PathBuf)| o.name == sc.name) {
+                return Err(Error::Invalid(format!(
+                    "{}: scenarios: {} has the name {:?} of an earlier scenario; names must be unique (the results are keyed by them)",
+                    path.display(),
+                    p.display(),
+                    sc.name
+                )));
+            }
             scenarios.push((sc, p.parent().unwrap_or(Path::new(".")).to_path_buf()));
         }
         Ok(Self { name: f.name, scenarios, seeds: (f.seeds.first..=f.seeds.first + (f.seeds.count - 1)).collect() })
@@ -245,25 +310,40 @@ pub fn merge(shards: &[ShardResult]) -> Result<ShardResult> {
         have.dedup();
         let missing = have.iter().enumerate().find(|(k, i)| *k != **i).map_or(have.len(), |(k, _)| k);
         return Err(Error::Invalid(format!(
-            "{} runs are missing (the first is run {missing}): a shard is absent",
-            first.total_runs - have.iter().filter(|i| **i < first.total_runs).count()
+            "{} runs are missing (the first is run {} of {}, counting from 1): a shard is absent",
+            first.total_runs - have.iter().filter(|i| **i < first.total_runs).count(),
+            missing + 1,
+            first.total_runs
         )));
     }
     let mut slots: Vec<Option<RunRecord>> = vec![None; first.total_runs];
     for s in shards {
         for r in &s.runs {
             if r.index >= slots.len() {
-                return Err(Error::Invalid(format!("run index {} outside the campaign", r.index)));
+                return Err(Error::Invalid(format!(
+                    "run {} (index {}) is outside the campaign's {} runs",
+                    r.index + 1,
+                    r.index,
+                    slots.len()
+                )));
             }
             if slots[r.index].is_some() {
-                return Err(Error::Invalid(format!("run {} appears in more than one shard", r.index)));
+                return Err(Error::Invalid(format!(
+                    "run {} of {} (counting from 1) appears in more than one shard",
+                    r.index + 1,
+                    slots.len()
+                )));
             }
             slots[r.index] = Some(r.clone());
         }
     }
     if let Some(missing) = slots.iter().position(|s| s.is_none()) {
         let n = slots.iter().filter(|s| s.is_none()).count();
-        return Err(Error::Invalid(format!("{n} runs are missing (the first is run {missing}): a shard is absent")));
+        return Err(Error::Invalid(format!(
+            "{n} runs are missing (the first is run {} of {}, counting from 1): a shard is absent",
+            missing + 1,
+            slots.len()
+        )));
     }
     Ok(ShardResult {
         campaign: first.campaign.clone(),

@@ -167,7 +167,42 @@ pub use squall::atmosphere::config::{
 
 /// Parse a scenario from TOML text; `origin` names the file in errors.
 pub fn parse(text: &str, origin: &str) -> Result<Scenario> {
-    toml::from_str::<Scenario>(text).map_err(|e| squall::atmosphere::config::toml_error(text, origin, &e))
+    let sc = toml::from_str::<Scenario>(text).map_err(|e| squall::atmosphere::config::toml_error(text, origin, &e))?;
+    sc.atmosphere.check_keys_apply(text, origin)?;
+    check_recovery_keys(&sc, text, origin)?;
+    Ok(sc)
+}
+
+/// Refuse `[pilot.recovery]` keys its trigger ignores: the rule's thresholds with
+/// `trigger = "never"` or `"at-time"`, `at_time_s` without `"at-time"`, and every key but
+/// `trigger` with `"never"`.
+fn check_recovery_keys(sc: &Scenario, text: &str, origin: &str) -> Result<()> {
+    use crate::pilot::Trigger;
+    let table: toml::Table = text.parse().map_err(|e| squall::atmosphere::config::toml_error(text, origin, &e))?;
+    let Some(rec) = table.get("pilot").and_then(|p| p.get("recovery")).and_then(|r| r.as_table()) else {
+        return Ok(());
+    };
+    const RULE: [&str; 5] =
+        ["f_factor_threshold", "f_factor_time_constant_s", "speed_loss_m_s", "below_glide_slope_m", "min_height_m"];
+    let (trigger, ignored): (&str, Vec<&str>) = match sc.pilot.recovery.trigger {
+        Trigger::Never => ("never", rec.keys().map(String::as_str).filter(|k| *k != "trigger").collect()),
+        Trigger::AtTime => ("at-time", RULE.iter().copied().filter(|k| rec.contains_key(*k)).collect()),
+        Trigger::Rule => ("rule", ["at_time_s"].iter().copied().filter(|k| rec.contains_key(*k)).collect()),
+    };
+    match ignored.first() {
+        None => Ok(()),
+        Some(key) => Err(Error::Invalid(format!(
+            "{origin}{}: [pilot.recovery] {key} has no effect with trigger = {trigger:?} ({}); remove it or change the trigger",
+            squall::atmosphere::config::key_line(text, "pilot.recovery", key)
+                .map(|l| format!(" at line {l}"))
+                .unwrap_or_default(),
+            match sc.pilot.recovery.trigger {
+                Trigger::Never => "the go-around never happens",
+                Trigger::AtTime => "the go-around starts at at_time_s, not by the rule",
+                Trigger::Rule => "at_time_s is for trigger = \"at-time\"",
+            }
+        ))),
+    }
 }
 
 /// Read a scenario file.

@@ -87,5 +87,5 @@ fn merge_is_bounded_by_the_shards_runs() {
     assert_eq!(merge(std::slice::from_ref(&r)).unwrap(), r);
     r.total_runs = usize::MAX / 2;
     let e = merge(&[r]).unwrap_err().to_string();
-    assert!(e.contains("runs are missing (the first is run 1)"), "{e}");
+    assert!(e.contains("runs are missing (the first is run 2 of "), "{e}");
 }

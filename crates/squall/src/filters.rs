@@ -296,7 +296,7 @@ impl StateSpace {
         let sol = k
             .lu()
             .solve(&rhs)
-            .ok_or_else(|| Error::Invalid("shaping filter is not stable (singular Lyapunov equation)".into()))?;
+            .ok_or_else(|| Error::Invalid("shaping filter is not stable (singular Lyapunov equation) (its time constant L/V is extreme against the time step: check the length scale, the airspeed and the time step)".into()))?;
         let p = DMatrix::from_column_slice(n, n, sol.as_slice());
         Ok((&p + p.transpose()) * 0.5)
     }
@@ -391,13 +391,13 @@ fn discrete_lyapunov<const N: usize>(phi: SMatrix<f64, N, N>, q: SMatrix<f64, N,
 /// `|S|² ε` — the frozen states of 40–150 σ (and more) at zero airspeed.
 fn cholesky_lower<const N: usize>(p: SMatrix<f64, N, N>) -> Result<SMatrix<f64, N, N>> {
     if p.iter().any(|v| !v.is_finite()) {
-        return Err(Error::Invalid("shaping filter has a non-finite stationary covariance".into()));
+        return Err(Error::Invalid("shaping filter has a non-finite stationary covariance (its time constant L/V is extreme against the time step: check the length scale, the airspeed and the time step)".into()));
     }
     let mut l = SMatrix::<f64, N, N>::zeros();
     for j in 0..N {
         let d = p[(j, j)] - (0..j).map(|k| l[(j, k)] * l[(j, k)]).sum::<f64>();
         if p[(j, j)] < 0.0 || d < -1e-8 * p[(j, j)].abs().max(f64::MIN_POSITIVE) {
-            return Err(Error::Invalid("shaping filter has an indefinite stationary covariance".into()));
+            return Err(Error::Invalid("shaping filter has an indefinite stationary covariance (its time constant L/V is extreme against the time step: check the length scale, the airspeed and the time step)".into()));
         }
         if d <= 1e-10 * p[(j, j)] {
             continue;

@@ -49,6 +49,44 @@
 //! # Ok::<(), squall::Error>(())
 //! ```
 //!
+//! ## Example: a scenario's atmosphere along a flight
+//! The library behind `squall atmosphere`: a scenario file's `[atmosphere]` (here inline
+//! TOML: the paper's mean wind, M1 turbulence and a ring-vortex downburst) for one seed,
+//! stepped along a trajectory in time order.
+//! ```
+//! use squall::atmosphere::{Atmosphere, TrajectoryPoint};
+//!
+//! let scenario = r#"
+//! [atmosphere.mean_wind]
+//! speed_m_s = 8.0
+//! [atmosphere.turbulence]
+//! model = "m1"
+//! [[atmosphere.downburst]]
+//! model = "single-ring"
+//! radius_m = 1000.0
+//! height_m = 500.0
+//! circulation_m2_s = 28000.0
+//! centre_along_m = -3000.0
+//! "#;
+//! let seed = 7;
+//! let mut atm = Atmosphere::from_scenario_toml(scenario, "inline", std::path::Path::new("."), seed)?;
+//! let dt_s = 0.1;
+//! for k in 0..50 {
+//!     let t_s = k as f64 * dt_s;
+//!     let p = TrajectoryPoint {
+//!         t_s,
+//!         // a 3° approach at 77 m/s, heading north toward the runway threshold at x = 0
+//!         position_ned_m: [-6000.0 + 77.0 * t_s, 0.0, -330.0 + 4.0 * t_s],
+//!         velocity_ned_m_s: [77.0, 0.0, 4.0],
+//!         euler_rad: [0.0, 0.0, 0.0],
+//!     };
+//!     let d = atm.step_point(&p, if k == 0 { 0.0 } else { dt_s })?;
+//!     assert!(d.wind_ned_m_s.iter().all(|w| w.is_finite()) && d.f_factor.is_finite());
+//! }
+//! # Ok::<(), squall::Error>(())
+//! ```
+//! README.md's Examples use the same call from the command line (`squall atmosphere`).
+//!
 //! ## Reproducibility
 //! Every random process draws from its own named stream of a portable generator
 //! ([`rng`]), derived from one master seed with a documented mixing function: the
@@ -64,6 +102,11 @@
 //! The first samples of each model are pinned to the bit in `tests/value_stability.rs`:
 //! a change there changes users' results for the same seed and is called out as such.
 #![forbid(unsafe_code)]
+
+/// README.md's Rust example, compiled and run with the doctests (`cargo test --doc`).
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;
 
 pub mod atmosphere;
 pub mod autodiff;

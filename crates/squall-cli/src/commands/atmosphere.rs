@@ -11,9 +11,15 @@ use std::io::Write;
 /// The trajectory columns, in the order [`TrajectoryPoint`] takes them.
 pub const TRAJECTORY_COLUMNS: [&str; 10] = squall::atmosphere::TrajectoryPoint::COLUMNS;
 
-pub fn run(a: &AtmosphereArgs, seed: u64) -> CliResult {
+/// `seed` is `--seed`; `None` takes the scenario file's `seed` (1 when it has none).
+pub fn run(a: &AtmosphereArgs, seed: Option<u64>) -> CliResult {
     let text = std::fs::read_to_string(&a.scenario)
         .map_err(|e| CliError(format!("cannot read scenario {}: {e}", a.scenario.display())))?;
+    let shown_scenario = a.scenario.display().to_string();
+    let seed = match seed {
+        Some(s) => s,
+        None => Atmosphere::scenario_seed(&text, &shown_scenario)?,
+    };
     let base = a.scenario.parent().unwrap_or(std::path::Path::new("."));
     // reserved before the work: written beside the target, renamed on success
     let out = Output::reserve(&a.out)?;

@@ -10,6 +10,11 @@ use squall::field3d::{
 };
 use std::io::Write;
 
+/// Below this fraction of σ² held (expected, weakest component) `squall box` warns: the
+/// box is written (a small box is a legitimate test input) but most of the variance the
+/// spectrum asks for is missing. Half: the study's boxes hold ≥ 0.85 (squall verify).
+pub const MIN_CAPTURED_FRACTION: f64 = 0.5;
+
 pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
     let mut n = [0usize; 3];
     for (j, v) in a.n.iter().enumerate() {
@@ -157,6 +162,21 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
         2.0 * d.iter().cloned().fold(0.0, f64::max),
         n.iter().zip(&d).map(|(n, d)| *n as f64 * d).fold(0.0, f64::max)
     );
+    let least = frac.iter().cloned().fold(f64::INFINITY, f64::min);
+    if least < MIN_CAPTURED_FRACTION {
+        eprintln!(
+            "warning: this box holds only {:.0} % of σ² in its weakest component (u, v, w: {:.3}, {:.3}, {:.3}), below \
+             {:.0} %: its variance is mostly missing, so it is not turbulence of σ = {} m/s. Make each side N·D several \
+             L = {} m long and the spacing D well below L",
+            100.0 * least,
+            frac[0],
+            frac[1],
+            frac[2],
+            100.0 * MIN_CAPTURED_FRACTION,
+            a.sigma_m_s,
+            a.length_scale_m
+        );
+    }
     eprintln!(
         "time: plan {plan_s:.2} s, generation {generation_s:.2} s, writing {writing_s:.2} s (the statistics \
          alongside: {statistics_s:.2} s)"
@@ -164,14 +184,20 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
     if let Some(p) = &plot_out {
         let (k, s) = b.spectra_along_x();
         let title = format!(
-            "squall box {}×{}×{}, Δ = {} m, L = {} m, {:?}, {:?}{}: spectra along x",
+            "squall box {}×{}×{}, Δ = {} m, L = {} m, {}, {} spectrum{}: spectra along x",
             n[0],
             n[1],
             n[2],
             d[0],
             a.length_scale_m,
-            a.components,
-            a.spectrum,
+            match a.components {
+                BoxComponentsArg::Correlated => "correlated (M4)",
+                BoxComponentsArg::Uncorrelated => "uncorrelated (M3)",
+            },
+            match a.spectrum {
+                BoxSpectrumArg::VonKarman => "von Kármán",
+                BoxSpectrumArg::Dryden => "Dryden",
+            },
             if plan.low_wavenumber_corrected() { ", low-k corrected" } else { "" }
         );
         spectra_plot(p.path(), &title, &k, &s, &spec, "box").map_err(|e| p.named(e))?;

@@ -59,8 +59,57 @@ fn named(e: squall::Error) -> CliError {
     CliError(m)
 }
 
+/// Refuse the options of the other family of models (ring options on Oseguera–Bowles or
+/// Vicroy, outflow options on a ring), naming them.
+fn check_applicable(a: &DownburstModelArgs) -> CliResult {
+    let ring = matches!(a.model, DownburstModelArg::Ring | DownburstModelArg::TripleRing);
+    let (model, family) = match a.model {
+        DownburstModelArg::Ring => ("ring", "Oseguera–Bowles and Vicroy"),
+        DownburstModelArg::TripleRing => ("triple-ring", "Oseguera–Bowles and Vicroy"),
+        DownburstModelArg::OsegueraBowles => ("oseguera-bowles", "the ring models"),
+        DownburstModelArg::Vicroy => ("vicroy", "the ring models"),
+    };
+    let given: Vec<&str> = if ring {
+        [(a.outflow_height_m.is_some(), "--outflow-height-m"), (a.max_outflow_m_s.is_some(), "--max-outflow-m-s")]
+            .iter()
+            .filter_map(|(g, n)| g.then_some(*n))
+            .collect()
+    } else {
+        [
+            (a.height_m.is_some(), "--height-m"),
+            (a.circulation_m2_s.is_some(), "--circulation-m2-s"),
+            (a.core_radius_m.is_some(), "--core-radius-m"),
+            (a.core.is_some(), "--core"),
+            (a.table, "--table"),
+        ]
+        .iter()
+        .filter_map(|(g, n)| g.then_some(*n))
+        .collect()
+    };
+    if given.is_empty() {
+        return Ok(());
+    }
+    fail(format!(
+        "{} {} to {family} only, not --model {model}",
+        given.join(", "),
+        if given.len() == 1 { "applies" } else { "apply" }
+    ))
+}
+
 fn build(a: &DownburstModelArgs) -> CliResult<Box<dyn WindField>> {
+    check_applicable(a)?;
     let centre = [a.x_m, a.y_m];
+    let height_m = a.height_m.unwrap_or(500.0);
+    let circulation_m2_s = a.circulation_m2_s.unwrap_or(28_000.0);
+    let core_radius_m = a.core_radius_m.unwrap_or(100.0);
+    let core_arg = a.core.unwrap_or(CoreArg::Rankine);
+    let outflow_height_m = a.outflow_height_m.unwrap_or(75.0);
+    let max_outflow_m_s = a.max_outflow_m_s.unwrap_or(11.0);
+    if a.table && core_arg == CoreArg::None {
+        return fail(
+            "--table needs a core model: --core none is a bare filament, singular on the ring (use --core rankine, lamb-oseen or scully, or drop --table)",
+        );
+    }
     let ring_cell = |rings: Vec<VortexRing>| -> CliResult<Box<dyn WindField>> {
         let cell = DownburstCell::new(rings, centre).map_err(named)?;
         if a.table {
@@ -78,24 +127,47 @@ fn build(a: &DownburstModelArgs) -> CliResult<Box<dyn WindField>> {
     };
     match a.model {
         DownburstModelArg::Ring => {
-            let r = VortexRing::new(a.radius_m, a.height_m, a.circulation_m2_s, core(a.core), a.core_radius_m)
+            let r = VortexRing::new(a.radius_m, height_m, circulation_m2_s, core(core_arg), core_radius_m)
                 .map_err(named)?;
             ring_cell(vec![r])
         }
-        DownburstModelArg::TripleRing => ring_cell(
-            triple_ring(a.radius_m, a.height_m, a.circulation_m2_s, core(a.core), a.core_radius_m).map_err(named)?,
-        ),
-        DownburstModelArg::OsegueraBowles => {
-            if a.table {
-                return fail("--table applies to the ring models only");
+        DownburstModelArg::TripleRing => {
+            // each ring is checked in the user's terms: its radius and core are fractions f of
+            // --radius-m and --core-radius-m, so f·c < min(f·R, h) for every f is c < min(R, h/f_max)
+            let f_max = squall::downburst::triple_ring_strengths()[0].0;
+            let limit = a.radius_m.min(height_m / f_max);
+            if core_arg != CoreArg::None && core_radius_m.is_finite() && limit.is_finite() && core_radius_m >= limit {
+                return fail(format!(
+                    "--core-radius-m must be smaller than {} m for this triple ring (--radius-m {} and --height-m {}: \
+                     each ring's core, f × --core-radius-m for f = 0.75, 0.5, 0.25, must be smaller than its radius \
+                     f × --radius-m and its height), got {core_radius_m}",
+                    squall::error::compact(limit),
+                    a.radius_m,
+                    height_m
+                ));
             }
-            Ok(Box::new(OsegueraBowles::new(a.radius_m, a.outflow_height_m, a.max_outflow_m_s, centre).map_err(named)?))
+            for (f, g) in squall::downburst::triple_ring_strengths() {
+                VortexRing::new(f * a.radius_m, height_m, g * circulation_m2_s, core(core_arg), f * core_radius_m)
+                    .map_err(|e| {
+                        CliError(format!(
+                            "the triple ring's {f}·r0 ring (radius {} m and core radius {} m: {f} × --radius-m {} and {f} × --core-radius-m {}) is invalid: {}",
+                            f * a.radius_m,
+                            f * core_radius_m,
+                            a.radius_m,
+                            core_radius_m,
+                            e.to_string().replace("core_radius_m", "core radius").replace("radius_m", "radius")
+                        ))
+                    })?;
+            }
+            ring_cell(
+                triple_ring(a.radius_m, height_m, circulation_m2_s, core(core_arg), core_radius_m).map_err(named)?,
+            )
+        }
+        DownburstModelArg::OsegueraBowles => {
+            Ok(Box::new(OsegueraBowles::new(a.radius_m, outflow_height_m, max_outflow_m_s, centre).map_err(named)?))
         }
         DownburstModelArg::Vicroy => {
-            if a.table {
-                return fail("--table applies to the ring models only");
-            }
-            Ok(Box::new(Vicroy::new(a.radius_m, a.outflow_height_m, a.max_outflow_m_s, centre).map_err(named)?))
+            Ok(Box::new(Vicroy::new(a.radius_m, outflow_height_m, max_outflow_m_s, centre).map_err(named)?))
         }
     }
 }
@@ -120,6 +192,13 @@ fn sample(a: &DownburstSampleArgs) -> CliResult {
     let werr = |e: std::io::Error| CliError(format!("cannot write {}: {e}", a.out.display()));
     writeln!(w, "x_m,y_m,z_m,t_s,wx_m_s,wy_m_s,wz_m_s,{}", GRAD.join(",")).map_err(werr)?;
     let n = rows.len();
+    if let Some((line, v)) = rows.iter().find(|(_, v)| v[2] > 0.0) {
+        return fail(format!(
+            "{} row {line}: z_m = {} is below ground (NED: z is down, negative above ground, 0 on it); nothing was written",
+            a.points.display(),
+            v[2]
+        ));
+    }
     for (line, v) in &rows {
         let s = field.sample(Vec3::new(v[0], v[1], v[2]), v[3]);
         let g = &s.gradient_ned_per_s;
@@ -295,6 +374,11 @@ fn fit(a: &DownburstFitArgs) -> CliResult {
         }
         data.push(ProfilePoint { x_m: v[0], z_m: v[1], wx_m_s: v[2], w_up_m_s: v[3] });
     }
+    if data.iter().all(|p| p.wx_m_s == 0.0 && p.w_up_m_s == 0.0) {
+        return fail(format!(
+            "{shown}: every wind in the profile is zero (wx_m_s and wz_up_m_s): there is no downburst to fit"
+        ));
+    }
     let options = if a.glide_path_only {
         FitOptions::glide_path_only()
     } else {
@@ -321,7 +405,11 @@ fn fit(a: &DownburstFitArgs) -> CliResult {
     if a.json {
         println!("{}", serde_json::to_string_pretty(&f).expect("serialisable"));
     } else {
-        println!("fitted {:?} ring model ({} profile points, {} evaluations)", f.model, data.len(), f.evaluations);
+        let name = match f.model {
+            RingFitModel::Single => "single-ring model (--model ring)",
+            RingFitModel::Triple => "triple-ring model (--model triple-ring, Eq. 18)",
+        };
+        println!("fitted {name} ({} profile points, {} evaluations)", data.len(), f.evaluations);
         println!("  circulation_m2_s  {:.1}", f.circulation_m2_s);
         println!("  radius_m          {:.2}", f.radius_m);
         println!("  height_m          {:.2}", f.height_m);

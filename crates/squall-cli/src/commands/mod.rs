@@ -2,6 +2,7 @@
 
 mod atmosphere;
 mod boxcmd;
+mod campaign;
 mod downburst;
 mod profile;
 mod sim;
@@ -9,21 +10,59 @@ mod stats;
 mod turbulence;
 mod verify;
 
-use crate::args::{Cli, Command};
-use crate::error::CliResult;
+use crate::args::{CampaignCommand, Cli, Command, StatsCommand};
+use crate::error::{CliResult, fail};
+
+/// The seed of a command that takes one: `--seed` after the command or before it (the
+/// same option; given in both places it must agree). `None` when neither gives one, so
+/// each command applies its documented default (a scenario or campaign file's seed, or 1).
+fn seed(cli: &Cli, own: Option<u64>) -> CliResult<Option<u64>> {
+    match (cli.seed, own) {
+        (Some(a), Some(b)) if a != b => {
+            fail(format!("--seed is given twice with different values ({a} before the command, {b} after it)"))
+        }
+        (a, b) => Ok(b.or(a)),
+    }
+}
+
+/// Refuse `--seed` (before the command) for a command that draws nothing at random.
+fn no_seed(cli: &Cli, command: &str) -> CliResult {
+    match cli.seed {
+        Some(s) => fail(format!("--seed {s} does not apply to `squall {command}`: it draws nothing at random")),
+        None => Ok(()),
+    }
+}
 
 /// Dispatch a parsed command line.
 pub fn run(cli: &Cli) -> CliResult {
     match &cli.command {
-        Command::Profile(a) => profile::run(a),
-        Command::Turbulence(a) => turbulence::run(a, cli.seed.unwrap_or(1)),
-        Command::Box_(a) => boxcmd::run(a, cli.seed.unwrap_or(1)),
-        Command::Downburst(c) => downburst::run(c),
-        Command::Run(a) => sim::run(a, cli.seed),
-        Command::Campaign(c) => sim::campaign(c),
-        Command::Demo(a) => sim::demo(a),
-        Command::Stats(c) => stats::run(c, cli),
-        Command::Verify(a) => verify::run(a),
-        Command::Atmosphere(a) => atmosphere::run(a, cli.seed.unwrap_or(1)),
+        Command::Profile(a) => no_seed(cli, "profile").and_then(|()| profile::run(a)),
+        Command::Turbulence(a) => turbulence::run(a, seed(cli, a.seed)?.unwrap_or(1)),
+        Command::Box_(a) => boxcmd::run(a, seed(cli, a.seed)?.unwrap_or(1)),
+        Command::Downburst(c) => no_seed(cli, "downburst").and_then(|()| downburst::run(c)),
+        Command::Run(a) => sim::run(a, seed(cli, a.seed)?),
+        Command::Campaign(c) => {
+            let s = match c {
+                CampaignCommand::Run(a) => seed(cli, a.seed)?,
+                CampaignCommand::Merge(_) => {
+                    no_seed(cli, "campaign merge")?;
+                    None
+                }
+            };
+            campaign::run(c, s)
+        }
+        Command::Demo(a) => sim::demo(a, seed(cli, a.seed)?.unwrap_or(1)),
+        Command::Stats(c) => {
+            let s = match c {
+                StatsCommand::LatinSquare(a) => seed(cli, a.seed)?,
+                StatsCommand::Anova(_) | StatsCommand::Paired(_) => {
+                    no_seed(cli, "stats")?;
+                    None
+                }
+            };
+            stats::run(c, s)
+        }
+        Command::Verify(a) => verify::run(a, seed(cli, a.seed)?.unwrap_or(1)),
+        Command::Atmosphere(a) => atmosphere::run(a, seed(cli, a.seed)?),
     }
 }

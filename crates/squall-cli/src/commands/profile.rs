@@ -19,7 +19,7 @@ pub fn run(a: &ProfileArgs) -> CliResult {
                     MilF8785c::TABLE_TOP_M
                 ));
             }
-            let severity = match a.severity {
+            let severity = match a.severity.unwrap_or(SeverityArg::Moderate) {
                 SeverityArg::Light => Severity::Light,
                 SeverityArg::Moderate => Severity::Moderate,
                 SeverityArg::Severe => Severity::Severe,
@@ -37,7 +37,7 @@ pub fn run(a: &ProfileArgs) -> CliResult {
                 m.at_height(h),
                 format!(
                     "MIL-F-8785C, {} turbulence, {} form, W20 = {:.3} m/s",
-                    format!("{:?}", a.severity).to_lowercase(),
+                    format!("{:?}", a.severity.unwrap_or(SeverityArg::Moderate)).to_lowercase(),
                     match a.form {
                         FormArg::Dryden => "Dryden",
                         FormArg::VonKarman => "von Kármán",
@@ -47,6 +47,13 @@ pub fn run(a: &ProfileArgs) -> CliResult {
             )
         }
         ProfileModel::Esdu85020 => {
+            for (given, opt) in [(a.severity.is_some(), "--severity"), (a.w20_m_s.is_some(), "--w20-m-s")] {
+                if given {
+                    return fail(format!(
+                        "{opt} applies to --model mil-f-8785c only: ESDU 85020 sets σ from --reference-wind-m-s and --roughness-length-m"
+                    ));
+                }
+            }
             let e = esdu(a)?;
             let (lo, hi) = e.valid_heights_m();
             if h < lo || h > hi {
@@ -70,6 +77,21 @@ pub fn run(a: &ProfileArgs) -> CliResult {
         ProfileModel::MilF8785c => MeanWindArg::PowerLaw,
         ProfileModel::Esdu85020 => MeanWindArg::Esdu85020,
     });
+    if a.exponent.is_some() && mean_wind != MeanWindArg::PowerLaw {
+        return fail(format!(
+            "--exponent applies to --mean-wind power-law only, not {} (which has no exponent)",
+            if mean_wind == MeanWindArg::LogLaw { "log-law" } else { "esdu-85020" }
+        ));
+    }
+    if mean_wind == MeanWindArg::LogLaw {
+        check_z0(a.roughness_length_m)?;
+        if h < a.roughness_length_m {
+            return fail(format!(
+                "--height-m {h} m is below the roughness length z0 = {} m (--roughness-length-m), where the log law is undefined (it would give a reversed wind)",
+                a.roughness_length_m
+            ));
+        }
+    }
     let law = match mean_wind {
         MeanWindArg::PowerLaw => {
             let exponent = match a.exponent {
@@ -83,8 +105,12 @@ pub fn run(a: &ProfileArgs) -> CliResult {
         }
         MeanWindArg::LogLaw => MeanWindLaw::LogLaw { roughness_length_m: a.roughness_length_m },
         MeanWindArg::Esdu85020 => MeanWindLaw::Esdu85020 {
+            // checked here too: --mean-wind esdu-85020 may come with --model mil-f-8785c
+            latitude_rad: {
+                check_latitude(a.latitude_deg)?;
+                a.latitude_deg.to_radians()
+            },
             roughness_length_m: a.roughness_length_m,
-            latitude_rad: a.latitude_deg.to_radians(),
         },
     };
     let wind = MeanWindProfile::new(a.reference_wind_m_s, a.reference_height_m, law, 0.0).map_err(cli_names)?;
@@ -122,8 +148,19 @@ pub fn run(a: &ProfileArgs) -> CliResult {
 }
 
 fn esdu(a: &ProfileArgs) -> CliResult<Esdu85020> {
+    check_latitude(a.latitude_deg)?;
     Esdu85020::new(a.roughness_length_m, a.reference_wind_m_s, a.reference_height_m, a.latitude_deg.to_radians())
         .map_err(cli_names)
+}
+
+/// ESDU 85020's Coriolis parameter needs |φ| within [5°, 90°]; said in the degrees given.
+fn check_latitude(deg: f64) -> CliResult {
+    if !(deg.is_finite() && (5.0..=90.0).contains(&deg.abs())) {
+        return fail(format!(
+            "--latitude-deg must be within [5, 90] degrees north or south (|φ| ≥ 5°: ESDU 85020's Coriolis parameter vanishes at the equator), got {deg}"
+        ));
+    }
+    Ok(())
 }
 
 fn check_z0(z0: f64) -> CliResult {

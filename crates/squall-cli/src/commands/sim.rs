@@ -1,18 +1,19 @@
 //! `squall run`, `squall campaign run|merge` and `squall demo`: the flight simulation of
 //! squall-sim driven from scenario files.
 
-use crate::args::{CampaignCommand, DemoArgs, RunArgs};
+use super::campaign::{progress_bar, seed_range, write_json};
+use crate::args::{DemoArgs, RunArgs};
 use crate::error::{CliError, CliResult, fail};
-use crate::output::{Output, StagedDir};
+use crate::output::StagedDir;
 use crate::plot::{Panel, Series, Style, draw};
 use squall::field::Vec3;
-use squall_sim::campaign::{Campaign, Shard, ShardResult, merge};
+use squall_sim::campaign::{Campaign, Shard, ShardResult};
 use squall_sim::scenario::{Scenario, load, parse};
 use squall_sim::sim::{Row, RunResult, Summary};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-fn werr(p: &Path, e: impl std::fmt::Display) -> CliError {
+pub(super) fn werr(p: &Path, e: impl std::fmt::Display) -> CliError {
     CliError(format!("cannot write {}: {e}", p.display()))
 }
 
@@ -103,14 +104,22 @@ fn opt(v: Option<f64>, digits: usize) -> String {
     v.map(|x| format!("{x:.digits$}")).unwrap_or_else(|| "–".into())
 }
 
+/// The outcome as summary.json spells it (e.g. `go-around`).
+fn outcome_name(s: &Summary) -> String {
+    match serde_json::to_value(s.outcome) {
+        Ok(serde_json::Value::String(v)) => v,
+        _ => format!("{:?}", s.outcome),
+    }
+}
+
 fn one_line(name: &str, seed: u64, s: &Summary) -> String {
     let td = s
         .touchdown
         .map(|t| format!(", touchdown {:.0} m past the threshold at {:.2} m/s", t.along_m, t.sink_rate_m_s))
         .unwrap_or_default();
     format!(
-        "{name} (seed {seed}): {:?} after {:.1} s{td}; GS+ {} GS− {} V+ {} V− {} m/s; min airspeed {:.1} m/s, max α {:.1}°, max 1-km F {:.3}",
-        s.outcome,
+        "{name} (seed {seed}): {} after {:.1} s{td}; GS+ {} GS− {} V+ {} V− {} m/s; min airspeed {:.1} m/s, max α {:.1}°, max 1-km F {:.3}",
+        outcome_name(s),
         s.duration_s,
         opt(s.gs_plus, 3),
         opt(s.gs_minus, 3),
@@ -120,74 +129,6 @@ fn one_line(name: &str, seed: u64, s: &Summary) -> String {
         s.max_alpha_deg,
         s.max_f_factor_1km
     )
-}
-
-fn progress_bar(n: u64, msg: &str) -> indicatif::ProgressBar {
-    let bar = indicatif::ProgressBar::new(n);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} runs ({elapsed})")
-            .expect("valid template"),
-    );
-    bar.set_message(msg.to_string());
-    bar
-}
-
-fn write_json(path: &Path, r: &ShardResult) -> CliResult {
-    let json = serde_json::to_string_pretty(r).map_err(|e| werr(path, e))?;
-    std::fs::write(path, json).map_err(|e| werr(path, e))
-}
-
-/// `squall campaign …`.
-pub fn campaign(c: &CampaignCommand) -> CliResult {
-    match c {
-        CampaignCommand::Run(a) => {
-            let camp = Campaign::load(&a.campaign)?;
-            let shard = match &a.shard {
-                Some(s) => Shard::parse(s)?,
-                None => Shard::ALL,
-            };
-            squall_sim::campaign::worker_threads(a.threads)?;
-            let out = Output::reserve(&a.out)?;
-            let n = (0..camp.len()).filter(|i| i % shard.count as usize == (shard.index - 1) as usize).count();
-            let bar = progress_bar(n as u64, &camp.name);
-            let r = camp.run_shard(shard, a.threads, &|| bar.inc(1))?;
-            bar.finish_and_clear();
-            write_json(out.path(), &r).map_err(|e| out.named(e))?;
-            out.commit()?;
-            let failed = r.runs.iter().filter(|x| x.result.is_err()).count();
-            println!(
-                "{}: shard {}/{} — {} runs, {} failed; wrote {}",
-                camp.name,
-                shard.index,
-                shard.count,
-                r.runs.len(),
-                failed,
-                a.out.display()
-            );
-            Ok(())
-        }
-        CampaignCommand::Merge(a) => {
-            let out = Output::reserve(&a.out)?;
-            let mut shards = Vec::new();
-            for p in &a.shards {
-                let text = squall::limits::read_text(p)?;
-                let s: ShardResult = serde_json::from_str(&text)
-                    .map_err(|e| CliError(format!("{} is not a squall shard file: {e}", p.display())))?;
-                shards.push(s);
-            }
-            let m = merge(&shards)?;
-            write_json(out.path(), &m).map_err(|e| out.named(e))?;
-            out.commit()?;
-            println!(
-                "merged {} shards, {} runs of {}; wrote {}",
-                shards.len(),
-                m.runs.len(),
-                m.campaign,
-                a.out.display()
-            );
-            Ok(())
-        }
-    }
 }
 
 /// The built-in scenarios (the files in scenarios/, compiled in).
@@ -222,15 +163,16 @@ fn cell(v: &[f64], digits: usize) -> String {
     format!("{m:.digits$} ± {s:.digits$}")
 }
 
-/// `squall demo`.
-pub fn demo(a: &DemoArgs) -> CliResult {
+/// `squall demo`; the pilots are seeds `first` … `first + pilots − 1`.
+pub fn demo(a: &DemoArgs, first: u64) -> CliResult {
     if !(1..=50).contains(&a.pilots) {
         return fail(format!("--pilots must be within [1, 50], got {}", a.pilots));
     }
+    let seeds = seed_range(first, a.pilots, "--seed", "--pilots")?;
     squall_sim::campaign::worker_threads(a.threads)?;
     let start = std::time::Instant::now();
     let stage = StagedDir::create(&a.out)?;
-    demo_into(a, &stage, start).map_err(|e| stage.named(e))?;
+    demo_into(a, &seeds, &stage, start).map_err(|e| stage.named(e))?;
     stage.commit()?;
     println!(
         "squall demo: {} runs in {:.1} s; wrote {}",
@@ -242,18 +184,18 @@ pub fn demo(a: &DemoArgs) -> CliResult {
 }
 
 /// The demo's work, its outputs written into `stage`.
-fn demo_into(a: &DemoArgs, stage: &StagedDir, start: std::time::Instant) -> CliResult {
+fn demo_into(a: &DemoArgs, seeds: &[u64], stage: &StagedDir, start: std::time::Instant) -> CliResult {
+    let first = seeds[0];
     let mut parsed: Vec<Scenario> = Vec::new();
     for (name, text) in BUILT_IN {
         let p = stage.path(&format!("scenarios/{name}"))?;
         std::fs::write(&p, text).map_err(|e| werr(&p, e))?;
         parsed.push(parse(text, &format!("built-in {name}"))?);
     }
-    let seeds: Vec<u64> = (1..=a.pilots).collect();
     let make = |name: &str, range: std::ops::Range<usize>| Campaign {
         name: name.to_string(),
         scenarios: parsed[range].iter().map(|s| (s.clone(), PathBuf::from("."))).collect(),
-        seeds: seeds.clone(),
+        seeds: seeds.to_vec(),
     };
     let turb = make("robinson-reid-1990-turbulence", 0..5);
     let down = make("robinson-reid-1990-downburst", 5..10);
@@ -264,15 +206,17 @@ fn demo_into(a: &DemoArgs, stage: &StagedDir, start: std::time::Instant) -> CliR
     bar.finish_and_clear();
     write_json(&stage.path("turbulence-results.json")?, &rt)?;
     write_json(&stage.path("downburst-results.json")?, &rd)?;
-    // one representative history per downburst scenario (pilot 1) for the plots
+    // one representative history per downburst scenario (the first pilot) for the plots
     let mut hist: Vec<(String, RunResult)> = Vec::new();
     for s in &parsed[5..10] {
-        let r = s.build(1, Path::new(".")).and_then(|x| x.run()).map_err(|e| CliError(format!("{}: {e}", s.name)))?;
+        let r =
+            s.build(first, Path::new(".")).and_then(|x| x.run()).map_err(|e| CliError(format!("{}: {e}", s.name)))?;
         hist.push((s.name.clone(), r));
     }
-    let nt = parsed[0].build(1, Path::new(".")).and_then(|x| x.run()).map_err(|e| CliError(format!("NT: {e}")))?;
-    let m1 = parsed[1].build(1, Path::new(".")).and_then(|x| x.run()).map_err(|e| CliError(format!("M1: {e}")))?;
-    for (tag, title, r) in [("nt", "NT full task, pilot 1", &nt), ("m1", "M1 full task, pilot 1", &m1)] {
+    let nt = parsed[0].build(first, Path::new(".")).and_then(|x| x.run()).map_err(|e| CliError(format!("NT: {e}")))?;
+    let m1 = parsed[1].build(first, Path::new(".")).and_then(|x| x.run()).map_err(|e| CliError(format!("M1: {e}")))?;
+    let (nt_title, m1_title) = (format!("NT full task, pilot {first}"), format!("M1 full task, pilot {first}"));
+    for (tag, title, r) in [("nt", nt_title.as_str(), &nt), ("m1", m1_title.as_str(), &m1)] {
         let (ap, wp) =
             (stage.path(&format!("full-task-{tag}-approach.png"))?, stage.path(&format!("full-task-{tag}-wind.png"))?);
         plot_run(&ap, &wp, title, r)?;
@@ -280,7 +224,7 @@ fn demo_into(a: &DemoArgs, stage: &StagedDir, start: std::time::Instant) -> CliR
     let dev = |rows: &[Row]| -> Vec<Row> { rows.iter().filter(|r| r.recovery == 0).copied().collect() };
     let panels = vec![
         panel(
-            "height above the glide slope (pilot 1, up to a go-around)",
+            &format!("height above the glide slope (pilot {first}, up to a go-around)"),
             "distance from threshold (m)",
             "m",
             hist.iter()
@@ -289,7 +233,7 @@ fn demo_into(a: &DemoArgs, stage: &StagedDir, start: std::time::Instant) -> CliR
                 .collect(),
         ),
         panel(
-            "airspeed (pilot 1)",
+            &format!("airspeed (pilot {first})"),
             "distance from threshold (m)",
             "m/s",
             hist.iter()
@@ -298,7 +242,7 @@ fn demo_into(a: &DemoArgs, stage: &StagedDir, start: std::time::Instant) -> CliR
                 .collect(),
         ),
         panel(
-            "along-track wind (pilot 1; negative = headwind)",
+            &format!("along-track wind (pilot {first}; negative = headwind)"),
             "distance from threshold (m)",
             "m/s",
             hist.iter()
@@ -307,7 +251,7 @@ fn demo_into(a: &DemoArgs, stage: &StagedDir, start: std::time::Instant) -> CliR
                 .collect(),
         ),
         panel(
-            "vertical wind (pilot 1; positive = down)",
+            &format!("vertical wind (pilot {first}; positive = down)"),
             "distance from threshold (m)",
             "m/s",
             hist.iter()
@@ -318,7 +262,8 @@ fn demo_into(a: &DemoArgs, stage: &StagedDir, start: std::time::Instant) -> CliR
     ];
     draw(&stage.path("downburst-approaches.png")?, "zone 7 through the shears", &panels, 2)?;
     let coverage = box_coverage(&parsed[3], &nt.rows);
-    let report = report(a, &rt, &rd, start.elapsed().as_secs_f64(), &coverage, &stage.path("downburst-fpdp.png")?);
+    let report =
+        report(a, seeds, &rt, &rd, start.elapsed().as_secs_f64(), &coverage, &stage.path("downburst-fpdp.png")?);
     let rp = stage.path("report.md")?;
     std::fs::write(&rp, report).map_err(|e| werr(&rp, e))
 }
@@ -386,19 +331,35 @@ fn ok_runs<'a>(r: &'a ShardResult, name: &str) -> Vec<&'a Summary> {
     r.runs.iter().filter(|x| x.scenario == name).filter_map(|x| x.result.as_ref().ok()).collect()
 }
 
-fn report(a: &DemoArgs, rt: &ShardResult, rd: &ShardResult, secs: f64, coverage: &str, fpdp_png: &Path) -> String {
+fn report(
+    a: &DemoArgs,
+    seeds: &[u64],
+    rt: &ShardResult,
+    rd: &ShardResult,
+    secs: f64,
+    coverage: &str,
+    fpdp_png: &Path,
+) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# squall demo: the study of Robinson & Reid (1990)\n");
     let _ = writeln!(
         s,
-        "{} pilots (seeds 1–{}: each an individual drawn from published human-pilot ranges of delay, neuromuscular \
+        "{} pilots (seeds {}–{}: each an individual drawn from published human-pilot ranges of delay, neuromuscular \
          lag, loop gains, remnant and go-around thresholds, `squall_sim::population`) flew every built-in scenario \
          ({} runs, {secs:.0} s on this machine). Scenario files are in `scenarios/`, raw results in \
-         `downburst-results.json` and `turbulence-results.json`. Reproduce with `squall demo --out {}`.\n",
+         `downburst-results.json` and `turbulence-results.json`. Reproduce with `squall demo --out {}{}`.\n",
         a.pilots,
-        a.pilots,
+        seeds[0],
+        seeds[seeds.len() - 1],
         rt.runs.len() + rd.runs.len(),
-        a.out.display()
+        a.out.display(),
+        [
+            (a.pilots != 6).then(|| format!(" --pilots {}", a.pilots)),
+            (seeds[0] != 1).then(|| format!(" --seed {}", seeds[0]))
+        ]
+        .into_iter()
+        .flatten()
+        .collect::<String>()
     );
     let failed: Vec<&str> =
         rt.runs.iter().chain(&rd.runs).filter_map(|r| r.result.as_ref().err().map(|e| e.as_str())).collect();

@@ -1,17 +1,18 @@
 //! `squall stats anova|paired|latin-square`.
 
-use crate::args::{Cli, LatinSquareArgs, StatsCommand, StatsFileArgs};
+use crate::args::{LatinSquareArgs, StatsCommand, StatsFileArgs};
 use crate::error::{CliError, CliResult, fail};
 use squall::stats::anova::{AnovaRow, Observation, Significance, TwoWayAnova, anova_by_scale};
 use squall::stats::design::{latin_square, williams_design};
 use squall::stats::paired::{Comparison, PairedComparisons};
 use std::path::Path;
 
-pub fn run(c: &StatsCommand, cli: &Cli) -> CliResult {
+/// `seed` is latin-square's `--seed` (`None`: the standard, unrandomised square).
+pub fn run(c: &StatsCommand, seed: Option<u64>) -> CliResult {
     match c {
         StatsCommand::Anova(a) => anova(a),
         StatsCommand::Paired(a) => paired(a),
-        StatsCommand::LatinSquare(a) => latin(a, cli),
+        StatsCommand::LatinSquare(a) => latin(a, seed),
     }
 }
 
@@ -193,17 +194,34 @@ fn paired(a: &StatsFileArgs) -> CliResult {
     Ok(())
 }
 
-fn latin(a: &LatinSquareArgs, cli: &Cli) -> CliResult {
+fn latin(a: &LatinSquareArgs, seed: Option<u64>) -> CliResult {
     let names: Vec<String> = match &a.models {
         Some(m) => {
             if m.len() != a.n {
                 return fail(format!("--models must name exactly --n = {} models, got {}", a.n, m.len()));
             }
-            m.clone()
+            let m: Vec<String> = m.iter().map(|s| s.trim().to_string()).collect();
+            if let Some(k) = m.iter().position(String::is_empty) {
+                return fail(format!(
+                    "--models: name {} of {} is empty (two commas or a trailing comma?)",
+                    k + 1,
+                    m.len()
+                ));
+            }
+            for (k, name) in m.iter().enumerate() {
+                if let Some(j) = m[..k].iter().position(|o| o == name) {
+                    return fail(format!(
+                        "--models: {name:?} is given twice (names {} and {}); every model needs its own name",
+                        j + 1,
+                        k + 1
+                    ));
+                }
+            }
+            m
         }
         None => (1..=a.n).map(|i| format!("M{i}")).collect(),
     };
-    let rows = if a.balanced { williams_design(a.n, cli.seed) } else { latin_square(a.n, cli.seed) }
+    let rows = if a.balanced { williams_design(a.n, seed) } else { latin_square(a.n, seed) }
         .map_err(|e| CliError(e.to_string().replace("the number of models", "--n")))?;
     for (i, r) in rows.iter().enumerate() {
         let order: Vec<&str> = r.iter().map(|&k| names[k].as_str()).collect();

@@ -6,6 +6,7 @@ use crate::args::{
 use crate::error::{CliError, CliResult, fail};
 use crate::output::Output;
 use crate::plot::{self, Panel, Series, Style};
+use clap::ValueEnum;
 use squall::filters::Discretisation;
 use squall::profile::{Esdu85020, MilF8785c, Severity, TurbulenceProfile, TurbulenceScales};
 use squall::spectra::Component;
@@ -184,7 +185,7 @@ fn intensity(a: &TurbulenceArgs) -> CliResult<(Intensity, f64)> {
                             MilF8785c::TABLE_TOP_M
                         ));
                     }
-                    let sev = match a.severity {
+                    let sev = match a.severity.unwrap_or(SeverityArg::Moderate) {
                         SeverityArg::Light => Severity::Light,
                         SeverityArg::Moderate => Severity::Moderate,
                         SeverityArg::Severe => Severity::Severe,
@@ -193,6 +194,12 @@ fn intensity(a: &TurbulenceArgs) -> CliResult<(Intensity, f64)> {
                     Intensity::Mil(MilF8785c::new(sev, kind_of(a.model).spectrum_form()))
                 }
                 ProfileModel::Esdu85020 => {
+                    if let Some(s) = a.severity {
+                        return fail(format!(
+                            "--severity {} applies to --height-model mil-f-8785c only: ESDU 85020 sets σ from the surface wind and roughness, not a severity",
+                            s.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default()
+                        ));
+                    }
                     let e = Esdu85020::new(0.03, 8.0, 10.0, 43.7f64.to_radians())?;
                     let (lo, hi) = e.valid_heights_m();
                     if h < lo || h > hi {

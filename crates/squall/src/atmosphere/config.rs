@@ -53,7 +53,8 @@ impl Default for MeanWindConfig {
 pub enum TurbulenceKind {
     /// M1, the modulated time-domain model.
     M1,
-    /// M2, statistical discrete gusts.
+    /// M2, statistical discrete gusts (also spelled `sdg`, the CLI's name).
+    #[serde(alias = "sdg")]
     M2,
     /// M3, 3-D spectral von Kármán, uncorrelated components.
     M3,
@@ -250,8 +251,54 @@ impl AtmosphereConfig {
     /// absent section is still air). Unknown keys inside it are errors naming the key and
     /// line of `origin`.
     pub fn from_scenario_toml(text: &str, origin: &str) -> crate::error::Result<Self> {
-        toml::from_str::<AtmosphereDoc>(text).map(|d| d.atmosphere).map_err(|e| toml_error(text, origin, &e))
+        let c =
+            toml::from_str::<AtmosphereDoc>(text).map(|d| d.atmosphere).map_err(|e| toml_error(text, origin, &e))?;
+        c.check_keys_apply(text, origin)?;
+        Ok(c)
     }
+
+    /// Refuse keys that the chosen model ignores (given, they would be silently unused):
+    /// the `box_*` keys of `[atmosphere.turbulence]` apply to the M3/M4 boxes only. `text`
+    /// is the scenario the config was parsed from, for the key's line.
+    pub fn check_keys_apply(&self, text: &str, origin: &str) -> crate::error::Result<()> {
+        let Some(t) = &self.turbulence else { return Ok(()) };
+        if matches!(t.model, TurbulenceKind::M3 | TurbulenceKind::M4) {
+            return Ok(());
+        }
+        let table: toml::Table = text.parse().map_err(|e| toml_error(text, origin, &e))?;
+        let turb = table.get("atmosphere").and_then(|a| a.get("turbulence")).and_then(|t| t.as_table());
+        for key in ["box_points", "box_spacing_m", "box_spectrum", "box_low_wavenumber_correction", "box_interpolation"]
+        {
+            if turb.is_some_and(|t| t.contains_key(key)) {
+                return Err(crate::error::Error::Invalid(format!(
+                    "{origin}{}: [atmosphere.turbulence] {key} applies to model = \"m3\" or \"m4\" (the 3-D boxes) only, not {:?}; remove it",
+                    key_line(text, "atmosphere.turbulence", key).map(|l| format!(" at line {l}")).unwrap_or_default(),
+                    t.model
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The 1-based line of `key = …` in the `[section]` table of the TOML `text`, when it is
+/// written there in the usual form (a header line, then the key at the start of a line).
+pub fn key_line(text: &str, section: &str, key: &str) -> Option<usize> {
+    let mut current = String::new();
+    for (i, line) in text.lines().enumerate() {
+        let l = line.trim();
+        if let Some(h) = l.strip_prefix('[') {
+            current = h.trim_start_matches('[').split(']').next().unwrap_or("").trim().to_string();
+            continue;
+        }
+        if current == section
+            && let Some(rest) = l.strip_prefix(key)
+            && rest.trim_start().starts_with('=')
+        {
+            return Some(i + 1);
+        }
+    }
+    None
 }
 
 /// A TOML error as squall reports it: the file, the line, the message, and a hint when a

@@ -217,6 +217,16 @@ impl Atmosphere {
         PreparedAtmosphere::new(&config, context, base_dir)?.instance(seed)
     }
 
+    /// The seed a scenario file states (its top-level `seed` key; 1 when it has none), the
+    /// seed `squall run` and `squall atmosphere` fly without `--seed`.
+    pub fn scenario_seed(text: &str, origin: &str) -> Result<u64> {
+        #[derive(serde::Deserialize)]
+        struct SeedDoc {
+            seed: Option<u64>,
+        }
+        toml::from_str::<SeedDoc>(text).map(|d| d.seed.unwrap_or(1)).map_err(|e| config::toml_error(text, origin, &e))
+    }
+
     /// The continuous field.
     pub fn field(&self) -> &dyn WindField {
         self.field.as_ref()

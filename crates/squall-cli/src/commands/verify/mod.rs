@@ -50,7 +50,7 @@ impl Check {
     }
 }
 
-fn time_domain(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
+fn time_domain(dir: &std::path::Path, seeds: Seeds, checks: &mut Vec<Check>) -> CliResult {
     let scales = TurbulenceScales::isotropic(1.0, 300.0)?;
     let (v, dt, n, n_long) = (77.0, 0.02, 1usize << 18, 1usize << 22);
     for (arg, kind, kurt, label) in [
@@ -60,7 +60,7 @@ fn time_domain(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
         (TurbulenceModelArg::Sdg, TimeDomainKind::Sdg, 5.0, "M2 (SDG)"),
     ] {
         let settings = TimeDomainSettings { kurtosis: kurt, ..Default::default() };
-        let mut m = kind.build(Intensity::Fixed(scales), settings, v, 300.0, dt, 1)?;
+        let mut m = kind.build(Intensity::Fixed(scales), settings, v, 300.0, dt, seeds.nth(1))?;
         // the first 2^18 samples are kept for the PSD plot; the moments use the whole
         // 2^22-sample record (23 h of flight, ≈ 1400 patch time constants), accumulated in
         // 32 batches for the batch-means standard errors
@@ -165,7 +165,7 @@ fn mean_square(x: &[f32]) -> f64 {
     x.iter().map(|v| (*v as f64).powi(2)).sum::<f64>() / x.len() as f64
 }
 
-fn boxes(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
+fn boxes(dir: &std::path::Path, seeds_from: Seeds, checks: &mut Vec<Check>) -> CliResult {
     let spec = BoxSpec {
         n: [512, 32, 32],
         spacing_m: [10.0; 3],
@@ -177,7 +177,7 @@ fn boxes(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
     };
     let plan = BoxPlan::new(spec)?;
     let seeds = 8u64;
-    let boxes: Vec<_> = (1..=seeds).map(|s| plan.realise(s)).collect();
+    let boxes: Vec<_> = (1..=seeds).map(|s| plan.realise(seeds_from.nth(s))).collect();
     for (c, name) in ["u", "v", "w"].iter().enumerate() {
         let want = plan.expected_covariance(c, c, [0.0; 3]);
         let vars: Vec<f64> = boxes.iter().map(|b| mean_square(b.component(c))).collect();
@@ -240,7 +240,7 @@ fn boxes(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
     let dryden = BoxSpec { spectrum: squall::field3d::BoxSpectrum::Dryden, ..spec };
     let dplan = BoxPlan::new(dryden)?;
     let want = dplan.expected_covariance(0, 0, [0.0; 3]);
-    let vars: Vec<f64> = (1..=seeds).map(|sd| mean_square(dplan.realise(sd).component(0))).collect();
+    let vars: Vec<f64> = (1..=seeds).map(|sd| mean_square(dplan.realise(seeds_from.nth(sd)).component(0))).collect();
     checks.push(Check::over_seeds(
         "3-D box (M4)",
         "Dryden tensor: variance of u vs the box's exact expectation".into(),
@@ -306,7 +306,7 @@ fn boxes(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
     });
     let realised: Vec<[f64; 3]> = (1..=4)
         .map(|sd| {
-            let b = splan.realise(sd);
+            let b = splan.realise(seeds_from.nth(sd));
             [0, 1, 2].map(|c| mean_square(b.component(c)))
         })
         .collect();
@@ -326,7 +326,7 @@ fn boxes(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
             ),
         });
     }
-    let (k, sp) = nplan.realise(1).spectra_along_x();
+    let (k, sp) = nplan.realise(seeds_from.nth(1)).spectra_along_x();
     crate::commands::boxcmd::spectra_plot(
         &dir.join("box-narrow-spectra.png"),
         "narrow M4 box 256×16×8 (320 m × 160 m across), Δ = 20 m, L = 300 m, low-wavenumber correction: spectra along x",
@@ -337,7 +337,7 @@ fn boxes(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
     )
 }
 
-fn downbursts(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
+fn downbursts(dir: &std::path::Path, seeds: Seeds, checks: &mut Vec<Check>) -> CliResult {
     let st = triple_ring_strengths();
     for ((f, g), want) in st.iter().zip([0.0761205, 0.2928932, 0.6173166]) {
         checks.push(Check {
@@ -405,7 +405,7 @@ fn downbursts(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
             &sc.ils,
             &sc.aircraft,
             &sc.sim,
-            1,
+            seeds.nth(1),
             Vec3::new(-9000.0, 0.0, -470.0),
             77.0,
             std::path::Path::new("."),
@@ -447,7 +447,7 @@ fn downbursts(dir: &std::path::Path, checks: &mut Vec<Check>) -> CliResult {
     plot::draw(&dir.join("downburst-profiles.png"), &format!("built-in shears {}", wx.join(", ")), &panels, 2)
 }
 
-fn aircraft(checks: &mut Vec<Check>) -> CliResult {
+fn aircraft(seeds: Seeds, checks: &mut Vec<Check>) -> CliResult {
     use squall_sim::aircraft::{Aircraft, AircraftData};
     let ac = Aircraft::new(AircraftData { ground_effect: false, ..Default::default() })?;
     let t = squall_sim::trim::trim(&ac, 77.0, -3f64.to_radians(), 0.0)?;
@@ -467,13 +467,13 @@ fn aircraft(checks: &mut Vec<Check>) -> CliResult {
             basis: "docs/aircraft-747.md §2.1 (derived from the same tables)".into(),
         });
     }
-    // the study's pilots are individuals: V− through SR1 spreads over seeds 1–6
+    // the study's pilots are individuals: V− through SR1 spreads over six seeds
     let sr1 = crate::commands::sim::BUILT_IN.iter().find(|(n, _)| *n == "downburst-sr1.toml").map(|(_, t)| *t);
     let sc = squall_sim::scenario::parse(sr1.unwrap_or_default(), "built-in downburst-sr1.toml")?;
     let mut v_minus = Vec::new();
-    for seed in 1..=6 {
+    for k in 1..=6 {
         let r = sc
-            .build(seed, std::path::Path::new("."))
+            .build(seeds.nth(k), std::path::Path::new("."))
             .and_then(|s| s.run())
             .map_err(|e| CliError(format!("SR1: {e}")))?;
         v_minus.push(r.summary.v_minus_m_s.unwrap_or(f64::NAN));
@@ -582,10 +582,22 @@ fn aircraft(checks: &mut Vec<Check>) -> CliResult {
 }
 
 /// `squall verify`.
-pub fn run(a: &VerifyArgs) -> CliResult {
+/// The seeds of the statistical checks: the `k`-th (from 1) is `first + k − 1` (wrapping past
+/// the largest seed), so `--seed 1` is the default report.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Seeds(u64);
+
+impl Seeds {
+    pub(super) fn nth(self, k: u64) -> u64 {
+        self.0.wrapping_add(k - 1)
+    }
+}
+
+/// `squall verify`; `seed` is the first seed of the statistical checks.
+pub fn run(a: &VerifyArgs, seed: u64) -> CliResult {
     let start = std::time::Instant::now();
     let stage = crate::output::StagedDir::create(&a.out)?;
-    let (checks, failed) = report_into(a, stage.staging(), start).map_err(|e| stage.named(e))?;
+    let (checks, failed) = report_into(a, Seeds(seed), stage.staging(), start).map_err(|e| stage.named(e))?;
     stage.commit()?;
     let p = a.out.join("verification.md");
     println!("squall verify: {checks} checks, {failed} failed; wrote {}", p.display());
@@ -596,25 +608,30 @@ pub fn run(a: &VerifyArgs) -> CliResult {
 }
 
 /// The checks and their report, written into `dir`: (checks, failed).
-fn report_into(a: &VerifyArgs, dir: &std::path::Path, start: std::time::Instant) -> CliResult<(usize, usize)> {
+fn report_into(
+    a: &VerifyArgs,
+    seeds: Seeds,
+    dir: &std::path::Path,
+    start: std::time::Instant,
+) -> CliResult<(usize, usize)> {
     let mut checks = Vec::new();
     let bar = indicatif::ProgressBar::new(4);
     bar.set_style(
         indicatif::ProgressStyle::with_template("verify [{bar:30}] {pos}/{len} {msg}").expect("valid template"),
     );
     bar.set_message("time-domain models");
-    time_domain(dir, &mut checks)?;
-    spectra::spectra_per_component(&mut checks)?;
-    spectra::m1_kurtosis(&mut checks)?;
+    time_domain(dir, seeds, &mut checks)?;
+    spectra::spectra_per_component(seeds, &mut checks)?;
+    spectra::m1_kurtosis(seeds, &mut checks)?;
     bar.inc(1);
     bar.set_message("3-D boxes");
-    boxes(dir, &mut checks)?;
+    boxes(dir, seeds, &mut checks)?;
     bar.inc(1);
     bar.set_message("downbursts");
-    downbursts(dir, &mut checks)?;
+    downbursts(dir, seeds, &mut checks)?;
     bar.inc(1);
     bar.set_message("aircraft and metrics");
-    aircraft(&mut checks)?;
+    aircraft(seeds, &mut checks)?;
     bar.finish_and_clear();
     let failed = checks.iter().filter(|c| !c.pass()).count();
     let mut s = String::new();
@@ -623,11 +640,13 @@ fn report_into(a: &VerifyArgs, dir: &std::path::Path, start: std::time::Instant)
         s,
         "{} checks, {} failed ({:.0} s). Statistical checks pass within 4 standard errors (batch means or across seeds, \
          stated per row); closed forms against the reference values cited. Plots: `psd-*.png` (time-domain models' PSDs \
-         against their sampled theory), `box-spectra.png`, `box-narrow-spectra.png`, `downburst-profiles.png`. Reproduce with `squall verify --out {}`.\n",
+         against their sampled theory), `box-spectra.png`, `box-narrow-spectra.png`, `downburst-profiles.png`. Seeds from {}. Reproduce with `squall verify --out {}{}`.\n",
         checks.len(),
         failed,
         start.elapsed().as_secs_f64(),
-        a.out.display()
+        seeds.nth(1),
+        a.out.display(),
+        if seeds.nth(1) == 1 { String::new() } else { format!(" --seed {}", seeds.nth(1)) }
     );
     let _ = writeln!(s, "| area | check | measured | expected | tolerance | basis | |\n|---|---|---|---|---|---|---|");
     for c in &checks {

@@ -1,7 +1,7 @@
 //! Verification of the time-domain models' spectra per component and of M1's kurtosis for
 //! every gust series.
 
-use super::Check;
+use super::{Check, Seeds};
 use crate::error::CliResult;
 use squall::profile::TurbulenceScales;
 use squall::turbulence::{Intensity, TimeDomainKind, TimeDomainSettings};
@@ -15,7 +15,7 @@ use squall::turbulence::{Intensity, TimeDomainKind, TimeDomainSettings};
 /// accurate filters' own PSD, 0 for Dryden) plus 4 standard errors of the batch mean. The
 /// bands start at the first octave with ≥ 16 Welch bins (below, the filters' exact PSD is
 /// checked against the spectrum in the library's tests down to 1e-3 Hz).
-pub(super) fn spectra_per_component(checks: &mut Vec<Check>) -> CliResult {
+pub(super) fn spectra_per_component(seeds: Seeds, checks: &mut Vec<Check>) -> CliResult {
     use squall::spectra::Component as C;
     use squall::stats::{Window, welch_psd};
     let scales = TurbulenceScales::isotropic(1.5, 533.0)?;
@@ -27,7 +27,7 @@ pub(super) fn spectra_per_component(checks: &mut Vec<Check>) -> CliResult {
         (TimeDomainKind::Dryden, "Dryden", true, 0.0),
     ] {
         let settings = TimeDomainSettings::default();
-        let mut m = kind.build(Intensity::Fixed(scales), settings, v, 300.0, dt, 7)?;
+        let mut m = kind.build(Intensity::Fixed(scales), settings, v, 300.0, dt, seeds.nth(7))?;
         let mut rec: Vec<Vec<f64>> = (0..6).map(|_| Vec::with_capacity(n)).collect();
         for _ in 0..n {
             let g = m.step(v, 300.0, dt);
@@ -90,11 +90,11 @@ pub(super) fn spectra_per_component(checks: &mut Vec<Check>) -> CliResult {
 
 /// M1's kurtosis for every component: σ(t) multiplies all six outputs, so each has the
 /// kurtosis of the modulation, 5 (Eqs. 15–16).
-pub(super) fn m1_kurtosis(checks: &mut Vec<Check>) -> CliResult {
+pub(super) fn m1_kurtosis(seeds: Seeds, checks: &mut Vec<Check>) -> CliResult {
     let scales = TurbulenceScales::isotropic(1.0, 300.0)?;
     let (v, dt, n) = (77.0, 0.02, 1usize << 22);
     let settings = TimeDomainSettings { kurtosis: 5.0, ..Default::default() };
-    let mut m = TimeDomainKind::M1.build(Intensity::Fixed(scales), settings, v, 300.0, dt, 11)?;
+    let mut m = TimeDomainKind::M1.build(Intensity::Fixed(scales), settings, v, 300.0, dt, seeds.nth(11))?;
     let batches = 32usize;
     let per = n / batches;
     // per batch and component: Σx², Σx⁴
