@@ -1,0 +1,107 @@
+//! README.md's Examples run as written: every `squall …` (or `cargo run --release -p
+//! squall-cli -- …`) command in the section's `sh` blocks is run, in order, from a
+//! temporary directory holding copies of `scenarios/` and `examples/data/`, and must exit 0.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Commands not run here, by prefix, and why. Each is the same code path as a command that
+/// is run, at a size that takes minutes in a debug build.
+const SKIPPED: [(&str, &str); 2] = [
+    (
+        "squall box --n 1024 64 64",
+        "a 4-million-point box (about a minute unoptimised); `squall box --n 2048 16 8` of the same section runs",
+    ),
+    (
+        "squall box --n 4096 32 32",
+        "a 4-million-point TurbSim box; the TurbSim writer is tested in tests/boxcmd.rs and tests/python",
+    ),
+];
+
+/// The `sh` blocks of the `## Examples` section (to the next `## ` heading), as command
+/// lines: continuation lines joined, `# …` comments dropped.
+fn example_commands(readme: &str) -> Vec<String> {
+    let start = readme.find("\n## Examples\n").expect("README.md has an Examples section");
+    let section = &readme[start + 1..];
+    let end = section[3..].find("\n## ").map_or(section.len(), |i| i + 3);
+    let section = &section[..end];
+    let mut commands = Vec::new();
+    let mut in_sh = false;
+    let mut pending = String::new();
+    for line in section.lines() {
+        if line.starts_with("```") {
+            in_sh = !in_sh && line.trim() == "```sh";
+            continue;
+        }
+        if !in_sh {
+            continue;
+        }
+        // a comment starts at " #" (none of the commands quote a '#')
+        let code = line.find(" #").map_or(line, |i| &line[..i]).trim_end();
+        if line.trim_start().starts_with('#') || code.trim().is_empty() {
+            continue;
+        }
+        match code.strip_suffix('\\') {
+            Some(head) => pending.push_str(head),
+            None => {
+                pending.push_str(code);
+                commands.push(pending.split_whitespace().collect::<Vec<_>>().join(" "));
+                pending.clear();
+            }
+        }
+    }
+    assert!(pending.is_empty(), "a continued line ends the block: {pending}");
+    commands
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let p = e.path();
+        if p.is_dir() {
+            copy_dir(&p, &to.join(e.file_name()));
+        } else {
+            std::fs::copy(&p, to.join(e.file_name())).unwrap();
+        }
+    }
+}
+
+#[test]
+fn readme_examples_run_as_written() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let commands = example_commands(&readme);
+    assert!(commands.len() >= 15, "the Examples section has its commands: {commands:?}");
+    let dir = std::env::temp_dir().join(format!("squall-cli-readme-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    copy_dir(&root().join("scenarios"), &dir.join("scenarios"));
+    copy_dir(&root().join("examples/data"), &dir.join("examples/data"));
+    let mut ran = 0;
+    for c in &commands {
+        let c = c.replacen("cargo run --release -p squall-cli --", "squall", 1);
+        let args: Vec<&str> = c.split(' ').collect();
+        assert_eq!(args[0], "squall", "a command in README's Examples that is not squall: {c}");
+        if let Some((_, why)) = SKIPPED.iter().find(|(p, _)| c.starts_with(p)) {
+            eprintln!("skipped: {c} ({why})");
+            continue;
+        }
+        let t = std::time::Instant::now();
+        let o = Command::new(env!("CARGO_BIN_EXE_squall")).args(&args[1..]).current_dir(&dir).output().unwrap();
+        assert!(o.status.success(), "README example failed: {c}\n{}", String::from_utf8_lossy(&o.stderr));
+        eprintln!("ok ({:.1} s): {c}", t.elapsed().as_secs_f64());
+        ran += 1;
+    }
+    assert!(ran + SKIPPED.len() == commands.len(), "every skip matches a command");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_section_parser_joins_continuations_and_drops_comments() {
+    let text = "x\n## Examples\n```sh\nsquall a \\\n  --b 1   # note\n# a comment line\nsquall c\n```\n\
+                ```python\nsquall not-sh\n```\n## Next\n```sh\nsquall after\n```\n";
+    assert_eq!(example_commands(text), ["squall a --b 1", "squall c"]);
+}
