@@ -195,9 +195,9 @@ pub struct LatinSquareArgs {
     /// first-order carry-over instead of a single square.
     #[arg(long)]
     pub balanced: bool,
-    /// Randomise the presentation: the square's rows, columns and model labels permuted
-    /// with this seed. Without it the standard (unrandomised) square is printed, so there
-    /// is no default seed.
+    /// Randomise the presentation: the square's rows and the models' labels permuted with
+    /// this seed (the column order kept, so a Williams square stays balanced). Without it
+    /// the standard (unrandomised) square is printed, so there is no default seed.
     #[arg(long, value_name = "N")]
     pub seed: Option<u64>,
 }

@@ -1,6 +1,8 @@
 //! README.md's Examples run as written: every `squall …` (or `cargo run --release -p
 //! squall-cli -- …`) command in the section's `sh` blocks is run, in order, from a
 //! temporary directory holding copies of `scenarios/` and `examples/data/`, and must exit 0.
+//! None is skipped: the largest, two 4-million-point boxes, take a few seconds even in a
+//! debug build (2.1 s and 4.0 s measured here).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -8,19 +10,6 @@ use std::process::Command;
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
-
-/// Commands not run here, by prefix, and why. Each is the same code path as a command that
-/// is run, at a size that takes minutes in a debug build.
-const SKIPPED: [(&str, &str); 2] = [
-    (
-        "squall box --n 1024 64 64",
-        "a 4-million-point box (about a minute unoptimised); `squall box --n 2048 16 8` of the same section runs",
-    ),
-    (
-        "squall box --n 4096 32 32",
-        "a 4-million-point TurbSim box; the TurbSim writer is tested in tests/boxcmd.rs and tests/python",
-    ),
-];
 
 /// The `sh` blocks of the `## Examples` section (to the next `## ` heading), as command
 /// lines: continuation lines joined, `# …` comments dropped.
@@ -80,22 +69,15 @@ fn readme_examples_run_as_written() {
     let _ = std::fs::remove_dir_all(&dir);
     copy_dir(&root().join("scenarios"), &dir.join("scenarios"));
     copy_dir(&root().join("examples/data"), &dir.join("examples/data"));
-    let mut ran = 0;
     for c in &commands {
         let c = c.replacen("cargo run --release -p squall-cli --", "squall", 1);
         let args: Vec<&str> = c.split(' ').collect();
         assert_eq!(args[0], "squall", "a command in README's Examples that is not squall: {c}");
-        if let Some((_, why)) = SKIPPED.iter().find(|(p, _)| c.starts_with(p)) {
-            eprintln!("skipped: {c} ({why})");
-            continue;
-        }
         let t = std::time::Instant::now();
         let o = Command::new(env!("CARGO_BIN_EXE_squall")).args(&args[1..]).current_dir(&dir).output().unwrap();
         assert!(o.status.success(), "README example failed: {c}\n{}", String::from_utf8_lossy(&o.stderr));
         eprintln!("ok ({:.1} s): {c}", t.elapsed().as_secs_f64());
-        ran += 1;
     }
-    assert!(ran + SKIPPED.len() == commands.len(), "every skip matches a command");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
