@@ -1,7 +1,8 @@
 //! `squall`, the command-line tool: atmospheric disturbances for flight simulators.
 //!
 //! Every error is one plain sentence naming the argument (or file and field) and its allowed
-//! range, on standard error, with exit code 2.
+//! range, on standard error, with exit code 2; `campaign run` with failed runs also exits 2,
+//! after one `failed: …` line per failed run.
 
 mod args;
 mod commands;
