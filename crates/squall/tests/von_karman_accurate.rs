@@ -166,14 +166,12 @@ fn variance_is_right_for_every_step_and_scale() {
     sweep(&[None, Some(VonKarmanFilter::Accurate)]);
 }
 
-/// The same sweep for the MIL-HDBK-1797 von Kármán filters. Known failure, not yet fixed:
-/// at V = 1e4 m/s, L = 1 m, Δt = 1e-4 s (VΔt/L = 1) the ensemble ⟨w²⟩ is 0.69 σ² (4.4 SE
-/// low), and the discretised w–q cascade's stationary covariance there gives a w variance
-/// of 1.6e3 σ² from `autocovariance` — the discretisation of that group at a q time
-/// constant 76 Δt and L/V = Δt is wrong somewhere (Van Loan doubling or Smith doubling);
-/// ignored until found.
+/// The same sweep for the MIL-HDBK-1797 von Kármán filters. At V = 1e4 m/s, L = 1 m,
+/// Δt = 1e-4 s the w–q and v–r cascades have states whose variances span 1e20 (parent
+/// states of order 1e-11 σ next to the rate filter's state of order σ); factoring their
+/// noise covariance with the plain eigen-decomposition gave ⟨w²⟩ = 0.69 σ² and ⟨v²⟩ =
+/// 0.72–0.79 σ² here (crates/squall/src/filters/discrete.rs, `noise_factor`).
 #[test]
-#[ignore = "known failure at V = 1e4 m/s, L = 1 m, Δt = 1e-4 s (see doc comment)"]
 fn variance_is_right_for_every_step_and_scale_mil_hdbk() {
     sweep(&[Some(VonKarmanFilter::MilHdbk1797)]);
 }

@@ -65,6 +65,71 @@ fn discrete_lyapunov<const N: usize>(phi: SMatrix<f64, N, N>, q: SMatrix<f64, N,
     (p + p.transpose()) * 0.5
 }
 
+/// Eigenvalues and eigenvectors (columns) of a symmetric N × N matrix.
+type Eigen<const N: usize> = (SVector<f64, N>, SMatrix<f64, N, N>);
+
+/// G with G Gᵀ = Q (N × r, r ≥ 1 the number of directions of positive variance) from the
+/// symmetric eigen-decomposition, keeping every direction of positive variance (dropping
+/// those below 1e-15 of the largest lost up to 6 % of q's variance at V = 0.1 m/s,
+/// Δt = 1 s: a small but slowly decaying direction accumulates).
+///
+/// The eigen-decomposition is accurate to round-off of the **largest** eigenvalue, so a
+/// state whose variance is many orders below another's gets garbage: a rate filter's
+/// cascade state of order σ next to parent states of order 1e-11 σ (the von Kármán w–q
+/// group at V = 1e4 m/s, L = 1 m, Δt = 1e-4 s, whose states' variances span 1e20) had its
+/// parent block of Q, 1e-23, replaced by round-off of 1e-20, and w came out at 0.76 σ².
+/// So the factor is checked entry by entry against Q relative to its diagonal,
+/// `|(G Gᵀ − Q)_ij| ≤ 1e-6 √(Q_ii Q_jj)` (far below any statistical resolution: a variance
+/// to 1e-6 takes 1e12 samples), and if it fails, Q is factored equilibrated:
+/// `Q = D Q̃ D` with `D = diag(√Q_ii)`, `G = D G̃` (the relative accuracy then no longer
+/// depends on how the states are scaled; that case had a residual of 0.41). A Q that
+/// passes keeps its plain factor bit for bit (the filters at ordinary scales, whose
+/// residuals are 1e-16 to 1e-9: always equilibrating would move their samples by 1e-6
+/// relative, by choosing another square root of the same Q, without making them better). `eig` is the symmetric eigen-decomposition (eigenvalues,
+/// eigenvectors as columns) at the concrete size.
+fn noise_factor<const N: usize>(
+    q: SMatrix<f64, N, N>,
+    eig: impl Fn(&SMatrix<f64, N, N>) -> Eigen<N>,
+) -> (SMatrix<f64, N, N>, usize) {
+    let plain = eigen_factor(&q, &eig);
+    let scale = SVector::<f64, N>::from_fn(|i, _| q[(i, i)].max(0.0).sqrt());
+    let residual = |g: &SMatrix<f64, N, N>| {
+        let gg = g * g.transpose();
+        (0..N)
+            .flat_map(|i| (0..N).map(move |j| (i, j)))
+            .map(|(i, j)| (gg[(i, j)] - q[(i, j)]).abs() / (scale[i] * scale[j]).max(f64::MIN_POSITIVE))
+            .fold(0.0, f64::max)
+    };
+    if residual(&plain.0) <= 1e-6 {
+        return plain;
+    }
+    let d = scale.map(|s| if s > 0.0 { s } else { 1.0 });
+    let qs = SMatrix::<f64, N, N>::from_fn(|i, j| q[(i, j)] / (d[i] * d[j]));
+    let (gs, r) = eigen_factor(&qs, &eig);
+    (SMatrix::<f64, N, N>::from_fn(|i, j| d[i] * gs[(i, j)]), r)
+}
+
+/// `G` from the eigen-decomposition `Q = V Λ Vᵀ`: the columns `v_i √λ_i` of the positive
+/// eigenvalues, packed to the left; the number of columns (at least 1).
+fn eigen_factor<const N: usize>(
+    q: &SMatrix<f64, N, N>,
+    eig: &impl Fn(&SMatrix<f64, N, N>) -> Eigen<N>,
+) -> (SMatrix<f64, N, N>, usize) {
+    let (values, vectors) = eig(q);
+    let mut g = SMatrix::<f64, N, N>::zeros();
+    let mut k = 0;
+    for i in 0..N {
+        if values[i] > 0.0 {
+            let s = values[i].sqrt();
+            for row in 0..N {
+                g[(row, k)] = vectors[(row, i)] * s;
+            }
+            k += 1;
+        }
+    }
+    (g, k.max(1))
+}
+
 /// Lower Cholesky factor of a positive **semi**-definite covariance: a pivot whose
 /// remaining variance is below 1e-10 of its diagonal entry (a state that is, to 1e-5 in
 /// standard deviation, a combination of the earlier ones — as in a group whose q filter
@@ -149,22 +214,12 @@ macro_rules! discretise_sized {
                             )));
                         }
                         let q = (q + q.transpose()) * 0.5;
-                        // G with G Gᵀ = Q from the symmetric eigen-decomposition, keeping every
-                        // direction of positive variance (dropping those below 1e-15 of the
-                        // largest lost up to 6 % of q's variance at V = 0.1 m/s, Δt = 1 s: a
-                        // small but slowly decaying direction accumulates)
-                        let eig = q.symmetric_eigen();
-                        let mut k = 0;
-                        for i in 0..N {
-                            if eig.eigenvalues[i] > 0.0 {
-                                let s = eig.eigenvalues[i].sqrt();
-                                for row in 0..N {
-                                    g[(row, k)] = eig.eigenvectors[(row, i)] * s;
-                                }
-                                k += 1;
-                            }
-                        }
-                        (phi, k.max(1))
+                        let r;
+                        (g, r) = noise_factor(q, |m| {
+                            let e = m.symmetric_eigen();
+                            (e.eigenvalues, e.eigenvectors)
+                        });
+                        (phi, r)
                     }
                     Discretisation::Tustin => {
                         let i = SMatrix::<f64, N, N>::identity();

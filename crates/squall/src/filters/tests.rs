@@ -165,6 +165,30 @@ fn retuning_keeps_the_variance() {
     assert!((naive - 1.0).abs() > 0.2, "unmapped copy should jump: {naive}");
 }
 
+/// A rate filter's cascade at V = 1e4 m/s, L = 1 m, Δt = 1e-4 s (the MIL-HDBK-1797 von
+/// Kármán w with MIL q): its states' variances span 1e20, and the discretised recursion's
+/// stationary w and q variances equal the continuous ones (w: σ² after the variance
+/// normalisation) to 1e-5 relative — the plain eigen-factor of Q gave w 0.756 σ² here.
+#[test]
+fn badly_scaled_cascade_keeps_its_variance() {
+    let (v, l, dt, b) = (1e4, 1.0, 1e-4, 59.64);
+    let t = l / v;
+    let raw = FixedStateSpace::from_transfer_function(&tf::von_karman_vw(t)).unwrap();
+    let k = 1.0 / raw.to_dynamic().output_covariance().unwrap()[(0, 0)].sqrt();
+    let parent = FixedStateSpace::from_transfer_function(&tf::von_karman_vw(t).scaled(k)).unwrap();
+    let sys = FixedStateSpace::with_rate_output(&parent, -1.0, v, 4.0 * b / (PI * v)).unwrap();
+    let cont = sys.to_dynamic().output_covariance().unwrap();
+    let p = sys.to_dynamic().stationary_covariance().unwrap();
+    let (lo, hi) = (0..4).map(|i| p[(i, i)]).fold((f64::MAX, 0.0f64), |(a, b), x| (a.min(x), b.max(x)));
+    assert!(hi / lo > 1e19, "the case must stay badly scaled: {}", hi / lo);
+    assert!((cont[(0, 0)] - 1.0).abs() < 1e-9);
+    let d = DiscreteShaping::from_fixed(&sys, dt, Discretisation::Exact).unwrap();
+    for i in 0..2 {
+        let got = d.autocovariance(i, i, 0);
+        assert!((got / cont[(i, i)] - 1.0).abs() < 1e-5, "output {i}: {got} vs {}", cont[(i, i)]);
+    }
+}
+
 #[test]
 fn bad_filters_are_rejected() {
     assert!(StateSpace::from_transfer_function(&[1.0, 1.0], &[1.0, 1.0]).is_err());
