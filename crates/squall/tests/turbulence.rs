@@ -576,3 +576,39 @@ fn sdg_with_tiny_gusts_is_exact_at_long_steps() {
     let se = (4.0 / n as f64).sqrt();
     assert!((var - 1.0).abs() < 4.0 * se, "variance {var} (SE {se})");
 }
+
+/// M1's start: the first sample (one 0.02 s step after construction) over 40 000 seeds has
+/// the stationary variance and kurtosis of u, v, w and p. Each filter state starts from
+/// its stationary covariance and the σ(t) modulator's filters from theirs, so the sample
+/// is `σ m z` with z ~ N(0, 1) and `m² = χ²₃/3` (kurtosis 5, n = 3, c = 1): `E x² = σ²`,
+/// kurtosis `3 E m⁴ = 5`. A start without the modulation (m = 1) has kurtosis 3, an
+/// unmodulated or too-wide state the wrong variance. Tolerances, 4 SE for N = 40 000 (unit
+/// σ): `var(x²) = E x⁴ − 1 = 4`, SE 0.010; kurtosis by the delta method,
+/// `var(k̂) ≈ [var(x⁴) − 4 E x⁴ cov(x⁴, x²) + 4 (E x⁴)² var(x²)]/N` with `E x⁶ = 15 E m⁶ =
+/// 175/3` and `E x⁸ = 105 E m⁸ = 1225`: `(1200 − 1066.7 + 400)/N`, SE 0.115.
+#[test]
+fn m1_starts_from_the_stationary_distribution() {
+    let settings = TimeDomainSettings { kurtosis: 5.0, ..TimeDomainSettings::default() };
+    let n = 40_000u64;
+    let s = scales();
+    let sigma_p = mil_filter_variance(false, Component::P, &s, V, B).unwrap().sqrt();
+    let sig = [s.sigma_u_m_s, s.sigma_v_m_s, s.sigma_w_m_s, sigma_p];
+    let mut m2 = [0.0; 4];
+    let mut m4 = [0.0; 4];
+    for seed in 0..n {
+        let mut m = M1::new(s, settings, V, 300.0, 0.02, seed).unwrap();
+        let g = m.step(V, 300.0, 0.02);
+        for (i, x) in [g.u_m_s, g.v_m_s, g.w_m_s, g.p_rad_s].iter().enumerate() {
+            let z = x / sig[i];
+            m2[i] += z * z / n as f64;
+            m4[i] += z.powi(4) / n as f64;
+        }
+    }
+    let (se_var, se_kurt) = ((4.0 / n as f64).sqrt(), ((1200.0 - 3200.0 / 3.0 + 400.0) / n as f64).sqrt());
+    for (i, c) in ["u", "v", "w", "p"].iter().enumerate() {
+        let kurt = m4[i] / (m2[i] * m2[i]);
+        eprintln!("M1 start {c}: variance {:.4} σ², kurtosis {kurt:.3}", m2[i]);
+        assert!((m2[i] - 1.0).abs() < 4.0 * se_var, "{c}: start variance {} σ² (SE {se_var:.3})", m2[i]);
+        assert!((kurt - 5.0).abs() < 4.0 * se_kurt, "{c}: start kurtosis {kurt} (SE {se_kurt:.3})");
+    }
+}

@@ -89,6 +89,11 @@ fn mil_dryden_first_samples() {
     );
 }
 
+/// Seed 12 starts with v ≈ 7.0 m/s = 4.4 σ_v: a legitimate draw of the kurtosis-5 start
+/// (σ(t) factor m = 1.62 from the modulator, the v filter's normal part 2.71 σ; under the
+/// start's distribution, σ m z with m² = χ²₃/3, P(|v| ≥ 4.4 σ_v) = 1.2e-3, against 1.2e-5
+/// for a Gaussian). The start's variance and kurtosis over many seeds are checked in
+/// tests/turbulence.rs (`m1_starts_from_the_stationary_distribution`).
 #[test]
 fn m1_first_samples() {
     let mut m = M1::new(scales(), settings(), 77.0, 300.0, 0.02, 12).unwrap();
