@@ -302,6 +302,12 @@ pub struct Loads {
     pub cm: f64,
     /// Total thrust, N.
     pub thrust_n: f64,
+    /// The airspeed `|V_B|` the loads were computed at, m/s.
+    pub airspeed_m_s: f64,
+    /// The angle of attack they were computed at, `atan2(w, u)`, rad.
+    pub alpha_rad: f64,
+    /// The sideslip they were computed at, `asin(v/V)` (0 at V = 0), rad.
+    pub beta_rad: f64,
 }
 
 /// The air-relative state the aerodynamic model needs.
@@ -530,7 +536,7 @@ impl Aircraft {
             + dv.cn_dr * controls.rudder_rad;
         let qbar_s = 0.5 * air.density_kg_m3 * speed * speed * d.wing_area_m2;
         // wind axes (−D, Y, −L) to body
-        let c_wb = squall::frames::dcm_body_to_wind(alpha, beta);
+        let c_wb = squall::frames::dcm_body_to_wind_sin_cos((sa, ca), beta.sin_cos());
         let f_aero = c_wb.transpose() * Vec3::new(-cd * qbar_s, cy * qbar_s, -cl * qbar_s);
         // stability-axis moments to body
         let (l_s, m_s, n_s) = (croll * qbar_s * d.span_m, cm * qbar_s * d.chord_m, cn * qbar_s * d.span_m);
@@ -544,7 +550,17 @@ impl Aircraft {
             m += self.engine_pos[i].cross(&fi);
             thrust += thrust_per_engine_n[i];
         }
-        Loads { force_body_n: f, moment_body_n_m: m, cl, cd, cm, thrust_n: thrust }
+        Loads {
+            force_body_n: f,
+            moment_body_n_m: m,
+            cl,
+            cd,
+            cm,
+            thrust_n: thrust,
+            airspeed_m_s: speed,
+            alpha_rad: alpha,
+            beta_rad: beta,
+        }
     }
 }
 

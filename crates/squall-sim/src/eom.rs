@@ -203,6 +203,16 @@ pub struct Outputs {
     pub gear_height_m: f64,
 }
 
+/// The wind terms of one derivative evaluation.
+struct StageWind {
+    /// `W_B`, m/s.
+    wind_body_m_s: Vec3,
+    /// Eq. 7's gust rates, rad/s.
+    gust_rates: squall::coupling::GustRates,
+    /// The wind rate the translational form subtracts (zero for the inertial form), m/s².
+    wind_rate_m_s2: Vec3,
+}
+
 /// The right-hand side: aircraft and atmosphere.
 pub struct Dynamics<'a> {
     /// The aircraft.
@@ -256,8 +266,7 @@ impl Dynamics<'_> {
     }
 
     /// [`Dynamics::derivative`] with the kinematics and the atmosphere's disturbance
-    /// already known (from [`Atmosphere::step`] at the frame start): the one function where
-    /// wind enters the equations of motion.
+    /// already known (from [`Atmosphere::step`] at the frame start).
     pub fn derivative_with(
         &self,
         s: &State,
@@ -267,21 +276,76 @@ impl Dynamics<'_> {
         stabilizer_rad: f64,
         alpha_dot_rad_s: f64,
     ) -> ([f64; N_STATE], Outputs) {
+        let wind_rate = match self.form {
+            EomForm::Inertial => Vec3::zeros(),
+            EomForm::Eq5 => dist.wind_component_rate_body_m_s2,
+            EomForm::Eq5MisusedEarthRate => dist.wind_rate_in_body_m_s2,
+        };
+        let wind =
+            StageWind { wind_body_m_s: dist.wind_body_m_s, gust_rates: dist.gust_rates, wind_rate_m_s2: wind_rate };
+        let (dx, loads, v_air, gear_h) = self.rates(s, kin, &wind, cmd, stabilizer_rad, alpha_dot_rad_s);
+        let out = Outputs {
+            disturbance: *dist,
+            wind_body_m_s: dist.wind_body_m_s,
+            wind_ned_m_s: kin.dcm_ned_to_body.transpose() * dist.wind_body_m_s,
+            velocity_ned_m_s: kin.velocity_ned_m_s,
+            v_air_body_m_s: v_air,
+            airspeed_m_s: loads.airspeed_m_s,
+            alpha_rad: loads.alpha_rad,
+            beta_rad: loads.beta_rad,
+            loads,
+            gear_height_m: gear_h,
+        };
+        (dx, out)
+    }
+
+    /// The state derivative alone at an integrator stage (state `s` at `t_s`): what
+    /// [`Dynamics::derivative`] returns first, with the same bits. The inertial form takes
+    /// only `W_B` and the gust rates from the atmosphere ([`Atmosphere::wind_body_and_rates`]);
+    /// the air-relative forms take the whole disturbance for their wind rates.
+    pub fn stage_derivative(
+        &self,
+        s: &State,
+        t_s: f64,
+        cmd: &Commands,
+        stabilizer_rad: f64,
+        alpha_dot_rad_s: f64,
+    ) -> [f64; N_STATE] {
+        let kin = self.kinematics(s, t_s);
+        let wind = match self.form {
+            EomForm::Inertial => {
+                let (wind_body_m_s, gust_rates) = self.atmosphere.wind_body_and_rates(&kin, t_s);
+                StageWind { wind_body_m_s, gust_rates, wind_rate_m_s2: Vec3::zeros() }
+            }
+            _ => return self.derivative(s, t_s, cmd, stabilizer_rad, alpha_dot_rad_s).0,
+        };
+        self.rates(s, &kin, &wind, cmd, stabilizer_rad, alpha_dot_rad_s).0
+    }
+
+    /// The one function where wind enters the equations of motion: the derivative, the
+    /// loads, the air-relative velocity and the main-gear height for the wind terms `wind`.
+    fn rates(
+        &self,
+        s: &State,
+        kin: &AircraftKinematics,
+        wind: &StageWind,
+        cmd: &Commands,
+        stabilizer_rad: f64,
+        alpha_dot_rad_s: f64,
+    ) -> ([f64; N_STATE], Loads, Vec3, f64) {
         let ac = self.aircraft;
         let data = ac.data();
         let c = kin.dcm_ned_to_body;
-        let ct = c.transpose();
         let pos = kin.position_ned_m;
         let w_rates = kin.body_rates_rad_s;
         let vel = s.velocity_body_m_s();
         let v_ned = kin.velocity_ned_m_s;
-        let dist = *dist;
-        let wind_body = dist.wind_body_m_s;
+        let wind_body = wind.wind_body_m_s;
         let v_air = match self.form {
             EomForm::Inertial => vel - wind_body,
             _ => vel,
         };
-        let rel = dist.relative_rates(&w_rates);
+        let rel = wind.gust_rates.relative_to(&w_rates);
         let gear_h = self.gear_height_m(s, &c);
         let surf = s.surfaces_rad();
         let controls = Controls { elevator_rad: surf[0], aileron_rad: surf[1], rudder_rad: surf[2], stabilizer_rad };
@@ -298,10 +362,8 @@ impl Dynamics<'_> {
         let a_spec = loads.force_body_n / data.mass_kg;
         let vdot = match self.form {
             EomForm::Inertial => a_spec + g_body - w_rates.cross(&vel),
-            EomForm::Eq5 => a_spec + g_body - dist.wind_component_rate_body_m_s2 - w_rates.cross(&(vel + wind_body)),
-            EomForm::Eq5MisusedEarthRate => {
-                a_spec + g_body - dist.wind_rate_in_body_m_s2 - w_rates.cross(&(vel + wind_body))
-            }
+            // Ẇ_B for Eq. 5, C_BE dW_E/dt for the misuse (`wind_rate_m_s2` holds the one)
+            _ => a_spec + g_body - wind.wind_rate_m_s2 - w_rates.cross(&(vel + wind_body)),
         };
         let i = ac.inertia();
         let wdot = ac.inertia_inv() * (loads.moment_body_n_m - w_rates.cross(&(i * w_rates)));
@@ -320,22 +382,7 @@ impl Dynamics<'_> {
         dx[QUAT..QUAT + 4].copy_from_slice(&qdot);
         dx[RATES..RATES + 3].copy_from_slice(wdot.as_slice());
         self.command_rates(s, cmd, &mut dx);
-        let speed = v_air.norm();
-        let alpha = v_air.z.atan2(v_air.x);
-        let beta = if speed > 0.0 { (v_air.y / speed).clamp(-1.0, 1.0).asin() } else { 0.0 };
-        let out = Outputs {
-            disturbance: dist,
-            wind_body_m_s: wind_body,
-            wind_ned_m_s: ct * wind_body,
-            velocity_ned_m_s: v_ned,
-            v_air_body_m_s: v_air,
-            airspeed_m_s: speed,
-            alpha_rad: alpha,
-            beta_rad: beta,
-            loads,
-            gear_height_m: gear_h,
-        };
-        (dx, out)
+        (dx, loads, v_air, gear_h)
     }
 
     /// The actuator and engine rates for commands `cmd` (the only part of the derivative
@@ -373,7 +420,7 @@ impl Dynamics<'_> {
         stabilizer_rad: f64,
         alpha_dot_rad_s: f64,
     ) {
-        let f = |st: &State, t: f64| self.derivative(st, t, cmd, stabilizer_rad, alpha_dot_rad_s).0;
+        let f = |st: &State, t: f64| self.stage_derivative(st, t, cmd, stabilizer_rad, alpha_dot_rad_s);
         let add = |a: &State, k: &[f64; N_STATE], h: f64| {
             let mut o = *a;
             for i in 0..N_STATE {
@@ -419,5 +466,36 @@ mod tests {
         let s = State::new(Vec3::zeros(), Vec3::zeros(), q, Vec3::zeros(), [0.0; 3], [0.0; 4]);
         let c = squall::frames::dcm_ned_to_body(psi, th, ph);
         assert!((s.dcm_ned_to_body() - c).abs().max() < 1e-12);
+    }
+
+    /// An integrator stage's derivative is the first part of `derivative` bit for bit, in
+    /// every translational form (the inertial one takes the stage wind alone).
+    #[test]
+    fn the_stage_derivative_is_the_derivative_bit_for_bit() {
+        use squall::coupling::{FourPointGeometry, FourPointModel, GustRateMethod};
+        let ac = Aircraft::new(crate::aircraft::AircraftData::default()).unwrap();
+        let field = std::sync::Arc::new(squall::field::TestField);
+        let atmosphere =
+            Atmosphere::new(field, FourPointModel::new(FourPointGeometry::boeing_747(), GustRateMethod::FourPoint));
+        let q = UnitQuaternion::from_euler_angles(0.05, 0.04, 0.3);
+        let cmd = Commands { elevator_rad: -0.02, aileron_rad: 0.01, rudder_rad: 0.003, throttle: 0.4 };
+        for form in [EomForm::Inertial, EomForm::Eq5, EomForm::Eq5MisusedEarthRate] {
+            let dynamics = Dynamics { aircraft: &ac, atmosphere: &atmosphere, form };
+            for k in 0..50 {
+                let x = k as f64;
+                let s = State::new(
+                    Vec3::new(-3000.0 + 80.0 * x, 20.0 * x.sin(), -400.0 + 3.0 * x),
+                    Vec3::new(76.0, 1.0 + x.cos(), 3.0),
+                    q,
+                    Vec3::new(0.01 * x.sin(), 0.02, -0.005),
+                    [-0.05, 0.01, 0.0],
+                    [50e3; 4],
+                );
+                let t = 0.37 * x;
+                let full = dynamics.derivative(&s, t, &cmd, 0.01, 0.002).0;
+                let stage = dynamics.stage_derivative(&s, t, &cmd, 0.01, 0.002);
+                assert_eq!(full.map(f64::to_bits), stage.map(f64::to_bits), "{form:?}, k = {k}");
+            }
+        }
     }
 }

@@ -129,6 +129,16 @@ impl GustRates {
     pub fn from_body_gradient(g: &Mat3) -> Self {
         Self { p_g_rad_s: g[(2, 1)], q_g_rad_s: -g[(2, 0)], r1_g_rad_s: -g[(0, 1)], r2_g_rad_s: g[(1, 0)] }
     }
+
+    /// Eq. 6, `ω_rel = ω_B − ω_W`, for body rates `body_rates_rad_s` (rad/s).
+    pub fn relative_to(&self, body_rates_rad_s: &Vec3) -> RelativeRates {
+        RelativeRates {
+            p_rad_s: body_rates_rad_s.x - self.p_g_rad_s,
+            q_rad_s: body_rates_rad_s.y - self.q_g_rad_s,
+            r_roll_rad_s: body_rates_rad_s.z - self.r1_g_rad_s,
+            r_yaw_rad_s: body_rates_rad_s.z - self.r2_g_rad_s,
+        }
+    }
 }
 
 /// How [`Disturbance::gust_rates`] is computed.
@@ -179,13 +189,7 @@ impl Disturbance {
 
     /// Eq. 6, `ω_rel = ω_B − ω_W`, for the aerodynamic model.
     pub fn relative_rates(&self, body_rates_rad_s: &Vec3) -> RelativeRates {
-        let g = &self.gust_rates;
-        RelativeRates {
-            p_rad_s: body_rates_rad_s.x - g.p_g_rad_s,
-            q_rad_s: body_rates_rad_s.y - g.q_g_rad_s,
-            r_roll_rad_s: body_rates_rad_s.z - g.r1_g_rad_s,
-            r_yaw_rad_s: body_rates_rad_s.z - g.r2_g_rad_s,
-        }
+        self.gust_rates.relative_to(body_rates_rad_s)
     }
 }
 
@@ -264,27 +268,7 @@ impl FourPointModel {
         let from_gradient = GustRates::from_body_gradient(&grad_body);
         let gust_rates = match self.method {
             GustRateMethod::Gradient => from_gradient,
-            GustRateMethod::FourPoint => {
-                let at = |i: usize| {
-                    let p = kin.position_ned_m + c.transpose() * self.points_body_m[i];
-                    c * field.sample(p, t_s).wind_ned_m_s
-                };
-                let g = &self.geometry;
-                let (s2, lh) = (2.0 * g.wing_point_offset_m, g.tail_arm_m);
-                let usable = |d: f64| d.is_finite() && d != 0.0;
-                let mut rates = from_gradient;
-                if usable(s2) && g.wing_station_x_m.is_finite() {
-                    let (wl, wr) = (at(1), at(2));
-                    rates.p_g_rad_s = (wr.z - wl.z) / s2;
-                    rates.r1_g_rad_s = -(wr.x - wl.x) / s2;
-                }
-                if usable(lh) {
-                    let (wf, wt) = (wind_body, at(3));
-                    rates.q_g_rad_s = -(wf.z - wt.z) / lh;
-                    rates.r2_g_rad_s = (wf.y - wt.y) / lh;
-                }
-                rates
-            }
+            GustRateMethod::FourPoint => self.point_rates(field, kin, t_s, &wind_body, from_gradient),
         };
         let d = Disturbance {
             wind_ned_m_s: cg.wind_ned_m_s,
@@ -298,6 +282,69 @@ impl FourPointModel {
             f_factor: 0.0,
         };
         (d, cg)
+    }
+
+    /// Eq. 7's rates from the four points where the geometry allows (the wing pair and the
+    /// tail separately, see [`FourPointModel::new`]); elsewhere `rates` is kept. The c.g.'s
+    /// wind in body axes is `wind_body`; the other three points need the wind alone.
+    #[inline]
+    fn point_rates<F: WindField + ?Sized>(
+        &self,
+        field: &F,
+        kin: &AircraftKinematics,
+        t_s: f64,
+        wind_body: &Vec3,
+        mut rates: GustRates,
+    ) -> GustRates {
+        let c = &kin.dcm_ned_to_body;
+        let at = |i: usize| {
+            let p = kin.position_ned_m + c.transpose() * self.points_body_m[i];
+            c * field.wind_ned_m_s(p, t_s)
+        };
+        let (wings, tail) = self.usable_arms();
+        if wings {
+            let s2 = 2.0 * self.geometry.wing_point_offset_m;
+            let (wl, wr) = (at(1), at(2));
+            rates.p_g_rad_s = (wr.z - wl.z) / s2;
+            rates.r1_g_rad_s = -(wr.x - wl.x) / s2;
+        }
+        if tail {
+            let (wf, wt, lh) = (wind_body, at(3), self.geometry.tail_arm_m);
+            rates.q_g_rad_s = -(wf.z - wt.z) / lh;
+            rates.r2_g_rad_s = (wf.y - wt.y) / lh;
+        }
+        rates
+    }
+
+    /// Whether the wing points and the tail point are usable for finite differences
+    /// (finite, non-zero spacing; the wings at a finite station).
+    #[inline]
+    fn usable_arms(&self) -> (bool, bool) {
+        let g = &self.geometry;
+        let usable = |d: f64| d.is_finite() && d != 0.0;
+        (usable(2.0 * g.wing_point_offset_m) && g.wing_station_x_m.is_finite(), usable(g.tail_arm_m))
+    }
+
+    /// Only the wind at the c.g. in body axes (`W_B`) and the gust rates of
+    /// [`FourPointModel::evaluate`], with the same bits: what an integrator stage of the
+    /// inertial-velocity form needs. With [`GustRateMethod::FourPoint`] and a geometry whose
+    /// four points are all usable, every point takes the field's wind alone
+    /// ([`WindField::wind_ned_m_s`]: no gradient, no rates along the path); otherwise the
+    /// full evaluation.
+    pub(crate) fn wind_body_and_rates<F: WindField + ?Sized>(
+        &self,
+        field: &F,
+        kin: &AircraftKinematics,
+        t_s: f64,
+    ) -> (Vec3, GustRates) {
+        if self.method == GustRateMethod::FourPoint && self.usable_arms() == (true, true) {
+            let wind_body = kin.dcm_ned_to_body * field.wind_ned_m_s(kin.position_ned_m, t_s);
+            let rates = self.point_rates(field, kin, t_s, &wind_body, GustRates::default());
+            (wind_body, rates)
+        } else {
+            let (d, _) = self.evaluate_with_sample(field, kin, t_s);
+            (d.wind_body_m_s, d.gust_rates)
+        }
     }
 }
 

@@ -76,25 +76,44 @@ impl std::ops::Mul<f64> for WindSample {
 /// A wind field over F_E and time.
 ///
 /// Contract: `sample` is pure (same inputs, same output), never panics and never returns
-/// NaN for finite inputs; it allocates nothing.
+/// NaN for finite inputs; it allocates nothing. `wind_ned_m_s` returns exactly (bit for
+/// bit) `sample(p, t).wind_ned_m_s`.
 pub trait WindField: Send + Sync {
     /// Wind, gradient and local time rate at `p_ned_m` (F_E, m) and time `t_s` (s).
     fn sample(&self, p_ned_m: Vec3, t_s: f64) -> WindSample;
+
+    /// The wind alone at `p_ned_m` (F_E, m) and `t_s` (s), NED, m/s: the same bits as
+    /// `sample(p_ned_m, t_s).wind_ned_m_s`. The four-point model's wing and tail points
+    /// need no gradient; fields whose value costs less than their full sample (the
+    /// downburst table, the combinators) override it.
+    #[inline]
+    fn wind_ned_m_s(&self, p_ned_m: Vec3, t_s: f64) -> Vec3 {
+        self.sample(p_ned_m, t_s).wind_ned_m_s
+    }
 }
 
 impl<F: WindField + ?Sized> WindField for &F {
     fn sample(&self, p: Vec3, t: f64) -> WindSample {
         (**self).sample(p, t)
     }
+    fn wind_ned_m_s(&self, p: Vec3, t: f64) -> Vec3 {
+        (**self).wind_ned_m_s(p, t)
+    }
 }
 impl<F: WindField + ?Sized> WindField for Box<F> {
     fn sample(&self, p: Vec3, t: f64) -> WindSample {
         (**self).sample(p, t)
     }
+    fn wind_ned_m_s(&self, p: Vec3, t: f64) -> Vec3 {
+        (**self).wind_ned_m_s(p, t)
+    }
 }
 impl<F: WindField + ?Sized> WindField for Arc<F> {
     fn sample(&self, p: Vec3, t: f64) -> WindSample {
         (**self).sample(p, t)
+    }
+    fn wind_ned_m_s(&self, p: Vec3, t: f64) -> Vec3 {
+        (**self).wind_ned_m_s(p, t)
     }
 }
 
@@ -148,6 +167,9 @@ impl<A: WindField, B: WindField> WindField for Sum<A, B> {
     fn sample(&self, p: Vec3, t: f64) -> WindSample {
         self.a.sample(p, t) + self.b.sample(p, t)
     }
+    fn wind_ned_m_s(&self, p: Vec3, t: f64) -> Vec3 {
+        self.a.wind_ned_m_s(p, t) + self.b.wind_ned_m_s(p, t)
+    }
 }
 
 /// The sum of any number of fields, built once (the only allocation is at construction).
@@ -191,6 +213,12 @@ impl WindField for FieldSum {
             Some((first, rest)) => rest.iter().fold(first.sample(p, t), |acc, f| acc + f.sample(p, t)),
         }
     }
+    fn wind_ned_m_s(&self, p: Vec3, t: f64) -> Vec3 {
+        match self.terms.split_first() {
+            None => Vec3::zeros(),
+            Some((first, rest)) => rest.iter().fold(first.wind_ned_m_s(p, t), |acc, f| acc + f.wind_ned_m_s(p, t)),
+        }
+    }
 }
 
 /// A field multiplied by a constant factor: `W' = k W` (e.g. intensity scaling).
@@ -206,6 +234,9 @@ impl<F: WindField> WindField for Scaled<F> {
     fn sample(&self, p: Vec3, t: f64) -> WindSample {
         self.field.sample(p, t) * self.factor
     }
+    fn wind_ned_m_s(&self, p: Vec3, t: f64) -> Vec3 {
+        self.field.wind_ned_m_s(p, t) * self.factor
+    }
 }
 
 /// A field whose origin is moved to `offset_ned_m`: `W'(x, t) = W(x − offset, t)`.
@@ -220,6 +251,9 @@ pub struct Translated<F> {
 impl<F: WindField> WindField for Translated<F> {
     fn sample(&self, p: Vec3, t: f64) -> WindSample {
         self.field.sample(p - self.offset_ned_m, t)
+    }
+    fn wind_ned_m_s(&self, p: Vec3, t: f64) -> Vec3 {
+        self.field.wind_ned_m_s(p - self.offset_ned_m, t)
     }
 }
 
@@ -249,6 +283,10 @@ impl<F: WindField> WindField for RotatedAboutVertical<F> {
             time_rate_ned_m_s2: r * s.time_rate_ned_m_s2,
         }
     }
+    fn wind_ned_m_s(&self, p: Vec3, t: f64) -> Vec3 {
+        let r = &self.rot;
+        r * self.field.wind_ned_m_s(r.transpose() * p, t)
+    }
 }
 
 /// A frozen pattern carried with the air at a constant velocity (Taylor's hypothesis):
@@ -269,6 +307,9 @@ impl<F: WindField> WindField for Advected<F> {
         let mut s = self.field.sample(p - self.velocity_ned_m_s * t, t);
         s.time_rate_ned_m_s2 -= s.gradient_ned_per_s * self.velocity_ned_m_s;
         s
+    }
+    fn wind_ned_m_s(&self, p: Vec3, t: f64) -> Vec3 {
+        self.field.wind_ned_m_s(p - self.velocity_ned_m_s * t, t)
     }
 }
 
@@ -346,12 +387,13 @@ impl WindField for TestField {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use proptest::prelude::*;
 
     fn assert_consistent(f: &impl WindField, p: Vec3, t: f64) {
         let a = f.sample(p, t);
+        assert_same_bits(f.wind_ned_m_s(p, t), a.wind_ned_m_s);
         let n = central_difference(f, p, t, 1e-3, 1e-4);
         let scale = 1.0 + a.gradient_ned_per_s.abs().max();
         assert!(
@@ -363,6 +405,11 @@ mod tests {
         assert!(
             (a.time_rate_ned_m_s2 - n.time_rate_ned_m_s2).abs().max() < 1e-6 * (1.0 + a.time_rate_ned_m_s2.abs().max())
         );
+    }
+
+    /// `wind_ned_m_s` is the sample's wind, bit for bit (the sign of a zero included).
+    pub(crate) fn assert_same_bits(a: Vec3, b: Vec3) {
+        assert!(a.iter().zip(b.iter()).all(|(x, y)| x.to_bits() == y.to_bits()), "wind {a:?} vs the sample's {b:?}");
     }
 
     #[test]

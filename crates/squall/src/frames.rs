@@ -125,9 +125,15 @@ pub fn dcm_body_to_stability(alpha_rad: f64) -> Mat3 {
 /// `C_WB`, body to wind axes (α about y, then β about z): `v_W = C_WB v_B`, and
 /// `C_WB V_B = [V, 0, 0]`.
 pub fn dcm_body_to_wind(alpha_rad: f64, beta_rad: f64) -> Mat3 {
-    let (sb, cb) = beta_rad.sin_cos();
+    dcm_body_to_wind_sin_cos(alpha_rad.sin_cos(), beta_rad.sin_cos())
+}
+
+/// [`dcm_body_to_wind`] from `(sin α, cos α)` and `(sin β, cos β)` already known (the same
+/// bits).
+#[inline]
+pub fn dcm_body_to_wind_sin_cos((sa, ca): (f64, f64), (sb, cb): (f64, f64)) -> Mat3 {
     let c_ws = Mat3::new(cb, sb, 0.0, -sb, cb, 0.0, 0.0, 0.0, 1.0);
-    c_ws * dcm_body_to_stability(alpha_rad)
+    c_ws * Mat3::new(ca, 0.0, sa, 0.0, 1.0, 0.0, -sa, 0.0, ca)
 }
 
 #[cfg(test)]

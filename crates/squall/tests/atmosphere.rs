@@ -217,3 +217,37 @@ fn the_shear_scaling_follows_the_k_epsilon_law() {
     }
     assert!(largest > 1.3, "the cell should matter somewhere on these points: largest factor {largest}");
 }
+
+/// `wind_body_and_rates` (an integrator stage's wind) is `at`'s `W_B` and gust rates bit
+/// for bit, with the four-point model (wind-only samples at the four points) and with the
+/// gradient method (the full evaluation), for a tabulated triple ring, a mean wind and
+/// held M1 gusts, at states with body rates.
+#[test]
+fn the_stage_wind_is_the_disturbances_wind_and_rates_bit_for_bit() {
+    use squall::coupling::GustRateMethod;
+    let section = "[atmosphere.mean_wind]\nspeed_m_s = 8.0\nreference_height_m = 10.0\n\
+                   [atmosphere.turbulence]\nmodel = \"m1\"\nkurtosis = 5.0\n\
+                   [[atmosphere.downburst]]\nmodel = \"triple-ring\"\ncirculation_m2_s = 45907.0\n\
+                   radius_m = 2525.48\nheight_m = 986.30\ncentre_north_m = -5000.0\ncentre_east_m = 300.0\n";
+    let config = AtmosphereConfig::from_scenario_toml(&format!("name = \"t\"\n{section}"), "t").unwrap();
+    for method in [GustRateMethod::FourPoint, GustRateMethod::Gradient] {
+        let context = AtmosphereContext { gust_rate_method: method, ..AtmosphereContext::default() };
+        let mut atm = PreparedAtmosphere::new(&config, context, Path::new(".")).unwrap().instance(4).unwrap();
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        for k in 0..300 {
+            let t = k as f64 * 0.05;
+            atm.step_point(&point(t), if k == 0 { 0.0 } else { 0.05 }).unwrap();
+            let mut kin = point(t + 0.005).kinematics();
+            kin.body_rates_rad_s = squall::field::Vec3::new(0.02, -0.01, 0.005 * (k as f64).sin());
+            let d = atm.at(&kin, t + 0.005);
+            let (w, r) = atm.wind_body_and_rates(&kin, t + 0.005);
+            let g = &d.gust_rates;
+            assert_eq!(bits(w.as_slice()), bits(d.wind_body_m_s.as_slice()), "{method:?}, t = {t}");
+            assert_eq!(
+                bits(&[r.p_g_rad_s, r.q_g_rad_s, r.r1_g_rad_s, r.r2_g_rad_s]),
+                bits(&[g.p_g_rad_s, g.q_g_rad_s, g.r1_g_rad_s, g.r2_g_rad_s]),
+                "{method:?}, t = {t}"
+            );
+        }
+    }
+}

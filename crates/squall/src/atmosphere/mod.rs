@@ -265,6 +265,15 @@ impl Atmosphere {
         with_gusts(d, &cg, &self.held, kin)
     }
 
+    /// Of [`Atmosphere::at`], only the total wind at the c.g. in body axes (`W_B`, m/s) and
+    /// the gust rates `p_G, q_G, r1_G, r2_G` (rad/s), with the same bits: what an integrator
+    /// stage of an inertial-velocity state needs. With the four-point model the four points
+    /// take the field's wind alone (no gradients, rates along the path or F-factor).
+    pub fn wind_body_and_rates(&self, kin: &AircraftKinematics, t_s: f64) -> (Vec3, GustRates) {
+        let (w, r) = self.four_point.wind_body_and_rates(self.field.as_ref(), kin, t_s);
+        (w + self.held.wind_body_m_s, add_rates(&r, &self.held.rates))
+    }
+
     /// Advance every frame source by `dt_s` (s, finite and ≥ 0; `0` on a run's first call)
     /// at the aircraft state `kin` at time `t_s`, and return the disturbance to hold over
     /// the frame. Errors: a non-finite state or step, or a source's failure (a filter

@@ -209,7 +209,7 @@ pub(crate) fn axisymmetric_local(p: Vec3, length: f64, f: impl Fn(Dual2, Dual2) 
 pub(crate) fn cylindrical_to_cartesian(p: Vec3, r: f64, length: f64, u: [f64; 2], d: [f64; 4]) -> (Vec3, Mat3) {
     let on_axis = r <= 1e-12 * length;
     let inv_r = if on_axis { 0.0 } else { 1.0 / r };
-    let (c, s) = if on_axis { (1.0, 0.0) } else { (p.x * inv_r, p.y * inv_r) };
+    let (c, s) = radial_direction(p, on_axis, inv_r);
     let [ur_r, ur_z, uz_r, uz_z] = d;
     // u_r/r → ∂u_r/∂r on the axis (u_r is odd in r); there ∂u_z/∂r = ∂u_r/∂z = 0.
     let ur_over_r = if on_axis { ur_r } else { u[0] * inv_r };
@@ -227,6 +227,21 @@ pub(crate) fn cylindrical_to_cartesian(p: Vec3, r: f64, length: f64, u: [f64; 2]
         uz_z,
     );
     (v, g)
+}
+
+/// The velocity part of [`cylindrical_to_cartesian`] alone (the same arithmetic).
+#[inline(always)]
+pub(crate) fn cylindrical_velocity(p: Vec3, r: f64, length: f64, u: [f64; 2]) -> Vec3 {
+    let on_axis = r <= 1e-12 * length;
+    let inv_r = if on_axis { 0.0 } else { 1.0 / r };
+    let (c, s) = radial_direction(p, on_axis, inv_r);
+    Vec3::new(u[0] * c, u[0] * s, u[1])
+}
+
+/// `(cos, sin)` of the azimuth of `p`, `(1, 0)` on the axis.
+#[inline(always)]
+fn radial_direction(p: Vec3, on_axis: bool, inv_r: f64) -> (f64, f64) {
+    if on_axis { (1.0, 0.0) } else { (p.x * inv_r, p.y * inv_r) }
 }
 
 #[cfg(test)]

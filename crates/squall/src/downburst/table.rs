@@ -19,7 +19,7 @@
 //! is the core to tabulate.
 
 use super::DownburstCell;
-use super::ring::cylindrical_to_cartesian;
+use super::ring::{cylindrical_to_cartesian, cylindrical_velocity};
 use crate::autodiff::Dual2;
 use crate::error::{Error, Result, require_positive};
 use crate::field::{Vec3, WindField, WindSample};
@@ -259,18 +259,50 @@ impl CellTable {
         let (ir, iz) = (self.inv_dr, self.inv_dz);
         (v[0], v[1], [vt[0] * ir, vs[0] * iz, vt[1] * ir, vs[1] * iz])
     }
-}
 
-impl WindField for CellTable {
-    fn sample(&self, p: Vec3, t: f64) -> WindSample {
+    /// The value part of [`CellTable::interpolate`] alone, `(u_r, w_up)`: the same
+    /// arithmetic, so the same bits, without the derivatives' Horner schemes.
+    #[inline(always)]
+    fn interpolate_value(&self, r: f64, z: f64) -> (f64, f64) {
+        let (fi, fj) = (r * self.inv_dr, z * self.inv_dz);
+        let i = (fi as usize).min(self.nr - 2);
+        let j = (fj as usize).min(self.nz - 2);
+        let (t, s) = (fi - i as f64, fj - j as f64);
+        let c = &self.cells[j * (self.nr - 1) + i];
+        let mut b = [[0.0; 2]; 4];
+        for a in 0..4 {
+            for q in 0..2 {
+                let (c0, c1, c2, c3) = (c[4 * a][q], c[4 * a + 1][q], c[4 * a + 2][q], c[4 * a + 3][q]);
+                b[a][q] = ((c3 * s + c2) * s + c1) * s + c0;
+            }
+        }
+        let v = |q: usize| ((b[3][q] * t + b[2][q]) * t + b[1][q]) * t + b[0][q];
+        (v(0), v(1))
+    }
+
+    /// Where `p` (F_E, m) lies relative to the cell at time `t`: the strength and its rate,
+    /// the offset from the centre with z up, its distance from the axis, and whether the
+    /// table covers it. `None` where the strength and its rate are both zero.
+    #[inline(always)]
+    fn locate(&self, p: Vec3, t: f64) -> Option<((f64, f64), Vec3, f64, bool)> {
         let (s, ds) = if self.steady { (1.0, 0.0) } else { self.cell.strength().at(t) };
         if s == 0.0 && ds == 0.0 {
-            return WindSample::ZERO;
+            return None;
         }
         let c = if self.steady { self.cell.centre_at(0.0) } else { self.cell.centre_at(t) };
         let local = Vec3::new(p.x - c[0], p.y - c[1], -p.z);
         let r = (local.x * local.x + local.y * local.y).sqrt();
-        if r > self.r_max || local.z > self.z_max || local.z < 0.0 {
+        let inside = !(r > self.r_max || local.z > self.z_max || local.z < 0.0);
+        Some(((s, ds), local, r, inside))
+    }
+}
+
+impl WindField for CellTable {
+    fn sample(&self, p: Vec3, t: f64) -> WindSample {
+        let Some(((s, ds), local, r, inside)) = self.locate(p, t) else {
+            return WindSample::ZERO;
+        };
+        if !inside {
             return self.cell.sample(p, t);
         }
         let (u, w, d) = self.interpolate(r, local.z);
@@ -286,5 +318,58 @@ impl WindField for CellTable {
         }
         let vel = self.cell.velocity_ned();
         WindSample { wind_ned_m_s: vn * s, gradient_ned_per_s: gn * s, time_rate_ned_m_s2: vn * ds - gn * vel * s }
+    }
+
+    /// The table's value alone: one Horner scheme per power of r instead of three.
+    fn wind_ned_m_s(&self, p: Vec3, t: f64) -> Vec3 {
+        let Some(((s, _), local, r, inside)) = self.locate(p, t) else {
+            return Vec3::zeros();
+        };
+        if !inside {
+            return self.cell.wind_ned_m_s(p, t);
+        }
+        let (u, w) = self.interpolate_value(r, local.z);
+        let v = cylindrical_velocity(local, r, self.dr, [u, w]);
+        let vn = Vec3::new(v.x, v.y, -v.z);
+        if self.steady { vn } else { vn * s }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::downburst::{CoreModel, StrengthProfile, triple_ring};
+    use crate::field::tests::assert_same_bits;
+    use crate::rng::stream;
+    use rand::RngExt;
+
+    /// The value-only path gives the full sample's wind bit for bit: inside the table,
+    /// outside it (the exact field), on the axis, before the onset (zero) and during the
+    /// rise and decay of a moving cell.
+    #[test]
+    fn wind_alone_is_the_samples_wind() {
+        let rings = triple_ring(800.0, 300.0, 2e4, CoreModel::LambOseen, 80.0).unwrap();
+        let steady = DownburstCell::new(rings.clone(), [-2000.0, 100.0]).unwrap();
+        let profile = StrengthProfile { onset_s: 5.0, rise_s: 20.0, hold_s: 30.0, decay_s: 20.0 };
+        let moving = DownburstCell::new(rings, [-2000.0, 100.0])
+            .unwrap()
+            .with_strength(profile)
+            .unwrap()
+            .moving([4.0, -2.0], 0.0)
+            .unwrap();
+        let mut rng = stream(7, "table-wind-test");
+        for cell in [steady, moving] {
+            let table = CellTable::build(&cell, 40.0, 3200.0, 900.0).unwrap();
+            let check = |p: Vec3, t: f64| assert_same_bits(table.wind_ned_m_s(p, t), table.sample(p, t).wind_ned_m_s);
+            check(Vec3::new(-2000.0, 100.0, -150.0), 30.0);
+            for _ in 0..2000 {
+                let p = Vec3::new(
+                    rng.random_range(-6000.0..2000.0),
+                    rng.random_range(-3000.0..3000.0),
+                    rng.random_range(-1200.0..10.0),
+                );
+                check(p, rng.random_range(0.0..100.0));
+            }
+        }
     }
 }
