@@ -432,7 +432,7 @@ impl Simulation {
                 Lateral::Heading(_) => 0.0,
             };
             let intended = match self.atmosphere.turbulence_profile() {
-                Some(p) => squall::profile::TurbulenceProfile::at_height(p, height.max(0.0)).sigmas_m_s(),
+                Some(p) => squall::profile::TurbulenceProfile::sigmas_at_height(p, height.max(0.0)),
                 None => [0.0; 3],
             };
             let held = self.atmosphere.frame_gusts();

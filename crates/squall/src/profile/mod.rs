@@ -20,6 +20,9 @@ use crate::field::{Mat3, Vec3, WindField, WindSample};
 use crate::units::{FOOT_M, KNOT_M_S};
 use serde::{Deserialize, Serialize};
 
+mod esdu;
+pub use esdu::Esdu85020;
+
 /// von Kármán's constant used by ESDU 85020 and the log law.
 pub const VON_KARMAN_CONSTANT: f64 = 0.4;
 /// Earth's angular rate used by ESDU 85020, rad/s.
@@ -86,6 +89,14 @@ pub trait TurbulenceProfile: Send + Sync {
     /// σ and L at height `h_m` above ground (m). Defined for every finite `h_m`: heights
     /// outside the model's range are clamped to it (see each model's docs).
     fn at_height(&self, h_m: f64) -> TurbulenceScales;
+
+    /// `[σ_u, σ_v, σ_w]` at height `h_m` (m/s): the same bits as
+    /// `at_height(h_m).sigmas_m_s()`, for callers that need no length scales (a model may
+    /// skip forming them).
+    #[inline]
+    fn sigmas_at_height(&self, h_m: f64) -> [f64; 3] {
+        self.at_height(h_m).sigmas_m_s()
+    }
 }
 
 /// Height-independent σ and L (a turbulence box or filter with fixed parameters).
@@ -293,153 +304,6 @@ fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
         }
     }
     ys[ys.len() - 1]
-}
-
-/// ESDU 85020: neutral atmospheric boundary layer over uniform terrain (strong winds).
-///
-/// Built from a reference mean wind `U_ref` at `z_ref`, the surface roughness length z0
-/// and the latitude φ. With `f = 2Ω sin φ`:
-/// `u* = (κ U_ref − 34.5 f z_ref)/ln(z_ref/z0)`, boundary-layer depth `h = u*/(6f)`,
-/// `U(z) = (u*/κ)[ln(z/z0) + 34.5 f z/u*]`, `η = 1 − 6fz/u*`,
-/// `σ_u/u* = 7.5η(0.538 + 0.09 ln(z/z0))^(η¹⁶)/(1 + 0.156 ln(u*/(f z0)))` (eq. 4.2),
-/// `σ_v/σ_u = 1 − 0.22 cos⁴(πz/2h)`, `σ_w/σ_u = 1 − 0.45 cos⁴(πz/2h)` (4.4, 4.5),
-/// `ˣL_u = A^(3/2)(σ_u/u*)³ z/(2.5 K_z^(3/2)(1 − z/h)²(1 + 5.75z/h))` (A2.14) with
-/// `A = 0.115[1 + 0.315(1 − z/h)⁶]^(2/3)`, `K_z = 0.19 − (0.19 − K0)exp(−B(z/h)^N)`,
-/// `K0 = 0.39/Ro^0.11`, `B = 24 Ro^0.155`, `N = 1.24 Ro^0.008`, `Ro = u*/(f z0)`;
-/// `ˣL_v = ½ ˣL_u (σ_v/σ_u)³`, `ˣL_w = ½ ˣL_u (σ_w/σ_u)³` (7.1, 7.2).
-///
-/// **Range**: heights are clamped to `[z_min, 0.95 h]` with `z_min = max(1 m, 10 z0)`;
-/// [`Esdu85020::valid_heights_m`] returns it. (Above the boundary layer σ falls to zero;
-/// use MIL-F-8785C's high-altitude model there.)
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Esdu85020 {
-    roughness_length_m: f64,
-    reference_speed_m_s: f64,
-    reference_height_m: f64,
-    latitude_rad: f64,
-    coriolis_per_s: f64,
-    friction_velocity_m_s: f64,
-    depth_m: f64,
-}
-
-impl Esdu85020 {
-    /// Build the profile. `roughness_length_m` in (0, 2] m, `reference_speed_m_s` in
-    /// (0, 100] m/s at `reference_height_m` in [1, 300] m (the usual 10 m),
-    /// `latitude_rad` with |φ| in [5°, 90°] (the model is not defined near the equator).
-    pub fn new(
-        roughness_length_m: f64,
-        reference_speed_m_s: f64,
-        reference_height_m: f64,
-        latitude_rad: f64,
-    ) -> Result<Self> {
-        require_within("roughness_length_m", roughness_length_m, 1e-5, 2.0, "finite, within [1e-5, 2] m")?;
-        require_within("reference_speed_m_s", reference_speed_m_s, 1e-3, 100.0, "finite, within [0.001, 100] m/s")?;
-        require_within("reference_height_m", reference_height_m, 1.0, 300.0, "finite, within [1, 300] m")?;
-        if !(reference_height_m > 10.0 * roughness_length_m) {
-            return Err(Error::Invalid(format!(
-                "reference_height_m ({reference_height_m} m) must exceed 10 × roughness_length_m ({roughness_length_m} m)"
-            )));
-        }
-        let lat = latitude_rad.abs();
-        require_within(
-            "latitude_rad",
-            lat,
-            5f64.to_radians(),
-            std::f64::consts::FRAC_PI_2,
-            "|φ| within [5°, 90°] (in rad)",
-        )?;
-        let f = 2.0 * EARTH_RATE_RAD_S * lat.sin();
-        let u_star = (VON_KARMAN_CONSTANT * reference_speed_m_s - 34.5 * f * reference_height_m)
-            / (reference_height_m / roughness_length_m).ln();
-        if !(u_star > 0.0) {
-            return Err(Error::Invalid(
-                "ESDU 85020: the reference wind is too weak for these parameters (u* ≤ 0)".into(),
-            ));
-        }
-        let depth = u_star / (6.0 * f);
-        Ok(Self {
-            roughness_length_m,
-            reference_speed_m_s,
-            reference_height_m,
-            latitude_rad,
-            coriolis_per_s: f,
-            friction_velocity_m_s: u_star,
-            depth_m: depth,
-        })
-    }
-
-    /// Coriolis parameter `f = 2Ω sin|φ|`, 1/s.
-    pub fn coriolis_per_s(&self) -> f64 {
-        self.coriolis_per_s
-    }
-    /// Friction velocity u*, m/s.
-    pub fn friction_velocity_m_s(&self) -> f64 {
-        self.friction_velocity_m_s
-    }
-    /// Boundary-layer depth `h = u*/(6f)`, m.
-    pub fn depth_m(&self) -> f64 {
-        self.depth_m
-    }
-    /// Heights over which the formulas are evaluated, `[max(1 m, 10 z0), 0.95 h]`, m.
-    pub fn valid_heights_m(&self) -> (f64, f64) {
-        ((10.0 * self.roughness_length_m).max(1.0), 0.95 * self.depth_m)
-    }
-    fn clamp(&self, h_m: f64) -> f64 {
-        let (lo, hi) = self.valid_heights_m();
-        if h_m.is_nan() { lo } else { h_m.clamp(lo, hi) }
-    }
-
-    /// Mean wind speed `U(z)` (m/s), z clamped to the valid range.
-    pub fn mean_speed_m_s(&self, h_m: f64) -> f64 {
-        let z = self.clamp(h_m);
-        let us = self.friction_velocity_m_s;
-        us / VON_KARMAN_CONSTANT * ((z / self.roughness_length_m).ln() + 34.5 * self.coriolis_per_s * z / us)
-    }
-
-    /// `dU/dz` (1/s); zero outside the valid range (where U is held constant).
-    pub fn mean_speed_derivative_per_s(&self, h_m: f64) -> f64 {
-        let (lo, hi) = self.valid_heights_m();
-        if !(h_m > lo && h_m < hi) {
-            return 0.0;
-        }
-        let us = self.friction_velocity_m_s;
-        us / VON_KARMAN_CONSTANT * (1.0 / h_m + 34.5 * self.coriolis_per_s / us)
-    }
-}
-
-impl TurbulenceProfile for Esdu85020 {
-    fn at_height(&self, h_m: f64) -> TurbulenceScales {
-        let z = self.clamp(h_m);
-        let (z0, us, f, h) = (self.roughness_length_m, self.friction_velocity_m_s, self.coriolis_per_s, self.depth_m);
-        let eta = 1.0 - 6.0 * f * z / us;
-        // ESDU 85020 eq. 4.2
-        let su =
-            us * 7.5 * eta * (0.538 + 0.09 * (z / z0).ln()).powf(eta.powi(16)) / (1.0 + 0.156 * (us / (f * z0)).ln());
-        // eqs. 4.4, 4.5
-        let c4 = (std::f64::consts::PI * z / (2.0 * h)).cos().powi(4);
-        let sv = su * (1.0 - 0.22 * c4);
-        let sw = su * (1.0 - 0.45 * c4);
-        // eq. A2.14
-        let ro = us / (f * z0);
-        let k0 = 0.39 / ro.powf(0.11);
-        let b = 24.0 * ro.powf(0.155);
-        let n = 1.24 * ro.powf(0.008);
-        let zh = z / h;
-        let a = 0.115 * (1.0 + 0.315 * (1.0 - zh).powi(6)).powf(2.0 / 3.0);
-        let kz = 0.19 - (0.19 - k0) * (-b * zh.powf(n)).exp();
-        let lu = a.powf(1.5) * (su / us).powi(3) * z / (2.5 * kz.powf(1.5) * (1.0 - zh).powi(2) * (1.0 + 5.75 * zh));
-        // eqs. 7.1, 7.2
-        let lv = 0.5 * lu * (sv / su).powi(3);
-        let lw = 0.5 * lu * (sw / su).powi(3);
-        TurbulenceScales {
-            sigma_u_m_s: su,
-            sigma_v_m_s: sv,
-            sigma_w_m_s: sw,
-            length_u_m: lu,
-            length_v_m: lv,
-            length_w_m: lw,
-        }
-    }
 }
 
 /// Counihan's (1975) power-law exponent from the roughness length z0 (m):

@@ -25,6 +25,14 @@ impl TurbulenceProfile for Intensity {
             Intensity::Esdu(e) => e.at_height(h_m),
         }
     }
+
+    #[inline]
+    fn sigmas_at_height(&self, h_m: f64) -> [f64; 3] {
+        match self {
+            Intensity::Esdu(e) => e.sigmas_at_height(h_m),
+            _ => self.at_height(h_m).sigmas_m_s(),
+        }
+    }
 }
 
 // ---------------------------------------------------------------------------------------
