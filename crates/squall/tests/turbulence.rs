@@ -612,3 +612,32 @@ fn m1_starts_from_the_stationary_distribution() {
         assert!((kurt - 5.0).abs() < 4.0 * se_kurt, "{c}: start kurtosis {kurt} (SE {se_kurt:.3})");
     }
 }
+
+/// Steps formed from a recorded time column (t_k = k·0.05 s, Δt_k = t_k − t_{k−1}, which
+/// differ from 0.05 in the last bits) fly the same turbulence as the exact constant step:
+/// a step within rounding of the tuned one does not retune the filters or the σ(t)
+/// modulator. Before that rule every rounded step retuned, and the two M1 records parted
+/// beyond 1e-12 m/s at the fourth step and kept drifting. Checked for M1 with
+/// kurtosis 5 and for MIL Dryden, to 1e-12 m/s (and rad/s) over 2000 steps.
+#[test]
+fn steps_from_a_time_column_fly_the_same_turbulence_as_the_exact_step() {
+    let s = scales();
+    let settings = TimeDomainSettings { kurtosis: 5.0, ..TimeDomainSettings::default() };
+    let dt = 0.05;
+    let steps: Vec<f64> = (1..=2000).map(|k| k as f64 * dt - (k - 1) as f64 * dt).collect();
+    assert!(steps.iter().any(|&d| d != dt), "the time column must carry rounding for this test to mean anything");
+    let gusts = |g: GustSample| [g.u_m_s, g.v_m_s, g.w_m_s, g.p_rad_s, g.q_rad_s, g.r_rad_s];
+    let mut exact = M1::new(s, settings, V, 300.0, dt, 3).unwrap();
+    let mut column = M1::new(s, settings, V, 300.0, dt, 3).unwrap();
+    let mut mil_exact = MilTurbulence::new(false, s, settings, V, 300.0, dt, 3).unwrap();
+    let mut mil_column = MilTurbulence::new(false, s, settings, V, 300.0, dt, 3).unwrap();
+    for (k, &d) in steps.iter().enumerate() {
+        let (a, b) = (gusts(exact.step(V, 300.0, dt)), gusts(column.step(V, 300.0, d)));
+        let (c, e) =
+            (gusts(mil_exact.try_step(V, 300.0, dt).unwrap()), gusts(mil_column.try_step(V, 300.0, d).unwrap()));
+        for i in 0..6 {
+            assert!((a[i] - b[i]).abs() < 1e-12, "M1 step {k}, output {i}: {} vs {}", a[i], b[i]);
+            assert!((c[i] - e[i]).abs() < 1e-12, "MIL step {k}, output {i}: {} vs {}", c[i], e[i]);
+        }
+    }
+}

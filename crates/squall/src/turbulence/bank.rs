@@ -315,11 +315,11 @@ pub(super) struct Tuning {
 }
 
 impl Tuning {
-    /// True when the step changed, or V, L/V or b/V moved by more than `tol` (relative).
-    /// Multiplications only: this runs every frame.
+    /// True when the step changed (beyond rounding: [`super::same_step`]), or V, L/V or b/V
+    /// moved by more than `tol` (relative). Multiplications only: this runs every frame.
     #[inline]
     pub(super) fn needs_retune(&self, v: f64, l: [f64; 3], dt: f64, tol: f64) -> bool {
-        if dt != self.dt || !l.iter().all(|x| x.is_finite() && *x > 0.0) {
+        if !super::same_step(dt, self.dt) || !l.iter().all(|x| x.is_finite() && *x > 0.0) {
             // (an invalid scale retunes, so that the retune's error is recorded)
             return true;
         }

@@ -116,6 +116,21 @@ pub trait TurbulenceModel: Send {
 /// limit V → 0 of a frozen field; patches are regions of the air mass).
 pub const HOLD_AIRSPEED_M_S: f64 = 0.1;
 
+/// Two time steps closer than this, relative, are the same step for the filters: no retune.
+/// A caller that forms its steps from a recorded time column (`squall atmosphere`, the C
+/// ABI, Python, an FMU host) gets steps like 0.15 − 0.10 that differ from 0.05 in the last
+/// bits; retuning on those made the turbulence depend on the rounding of the time column.
+/// A filter discretised for Δt₀ and stepped by Δt = Δt₀(1 + ε) makes a transition error of
+/// order ε·Δt/T and a variance error of order ε, below 10⁻⁹ here, against statistical
+/// tolerances of 10⁻² and more.
+pub(crate) const STEP_RELATIVE_TOLERANCE: f64 = 1e-9;
+
+/// True when `dt` is the step `tuned` within [`STEP_RELATIVE_TOLERANCE`].
+#[inline]
+pub(crate) fn same_step(dt: f64, tuned: f64) -> bool {
+    (dt - tuned).abs() <= STEP_RELATIVE_TOLERANCE * tuned.abs()
+}
+
 /// How the pitch gust q_G is produced in M1 (M2: see [`SdgRotary`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]

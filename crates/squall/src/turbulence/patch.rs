@@ -71,7 +71,7 @@ impl PatchModulator {
         ((1.0 - self.c) + self.c * s).max(0.0).sqrt()
     }
 
-    /// Advance by `dt_s` (retuning if the step changed) and return the new factor; a zero
+    /// Advance by `dt_s` (retuning if the step changed beyond rounding) and return the new factor; a zero
     /// step returns the current factor and changes nothing.
     pub fn step(&mut self, dt_s: f64) -> f64 {
         if self.c == 0.0 {
@@ -81,7 +81,7 @@ impl PatchModulator {
             // a zero step holds: no retune, no draw (a caller's first sample of a run)
             return self.factor();
         }
-        if dt_s != self.dt_s && self.error.is_none() {
+        if !super::same_step(dt_s, self.dt_s) && self.error.is_none() {
             let retuned = Self::shaping(self.time_constant_s)
                 .and_then(|ss| self.filters.iter_mut().try_for_each(|f| f.retune_fixed(&ss, dt_s, self.method)));
             match retuned {
