@@ -1,7 +1,7 @@
 //! Stage: a short libFuzzer run of every target in `fuzz/`.
 //!
 //! The targets are cargo-fuzz targets (`cargo fuzz run NAME` works on them for a long
-//! session). This stage does not need cargo-fuzz: it builds them the way `cargo fuzz build
+//! run). This stage does not need cargo-fuzz: it builds them the way `cargo fuzz build
 //! --sanitizer none` does — release, debug assertions on, `--cfg fuzzing` and LLVM's
 //! SanitizerCoverage passes given to rustc with `-C` flags, which stable rustc takes, for
 //! the host target only so that build scripts and proc-macros stay uninstrumented — into
