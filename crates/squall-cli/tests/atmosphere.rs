@@ -189,3 +189,18 @@ fn bad_rows_are_named_by_line_and_leave_no_file() {
     );
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "keep me");
 }
+
+/// The scenario is read bounded: `/dev/zero` (endless, no newline) is refused naming it,
+/// instead of being read until memory runs out; no output is left.
+#[cfg(unix)]
+#[test]
+fn an_endless_scenario_is_refused_not_read_forever() {
+    let traj = tmp("zero-traj.csv");
+    std::fs::write(&traj, format!("{HEADER}\n0,0,0,-300,77,0,0,0,0,0\n")).unwrap();
+    let out = tmp("zero-out.csv");
+    let o =
+        squall(&["atmosphere", "/dev/zero", "--trajectory", traj.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    err(&o, "/dev/zero");
+    err(&o, "line longer than");
+    assert!(!out.exists(), "a failed run left {}", out.display());
+}

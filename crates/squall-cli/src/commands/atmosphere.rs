@@ -13,8 +13,8 @@ pub const TRAJECTORY_COLUMNS: [&str; 10] = squall::atmosphere::TrajectoryPoint::
 
 /// `seed` is `--seed`; `None` takes the scenario file's `seed` (1 when it has none).
 pub fn run(a: &AtmosphereArgs, seed: Option<u64>) -> CliResult {
-    let text = std::fs::read_to_string(&a.scenario)
-        .map_err(|e| CliError(format!("cannot read scenario {}: {e}", a.scenario.display())))?;
+    // bounded like every other text input (a line past 1 MiB, e.g. /dev/zero, is an error)
+    let text = squall::limits::read_text(&a.scenario).map_err(|e| CliError(format!("scenario: {e}")))?;
     let shown_scenario = a.scenario.display().to_string();
     let seed = match seed {
         Some(s) => s,
