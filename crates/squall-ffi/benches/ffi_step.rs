@@ -42,14 +42,14 @@ fn path() -> Vec<SquallKinematics> {
         .collect()
 }
 
-fn step(c: &mut Criterion) {
-    let text = scenario();
+/// The three calls on `text`'s atmosphere along the same path, as one criterion group.
+fn group(c: &mut Criterion, name: &str, text: &str) {
     let path = path();
     let points: Vec<TrajectoryPoint> = path.iter().map(TrajectoryPoint::from).collect();
     let kinematics: Vec<_> = points.iter().map(TrajectoryPoint::kinematics).collect();
-    let mut g = c.benchmark_group("atmosphere step, SR1 + M1, 100 Hz approach");
+    let mut g = c.benchmark_group(name);
 
-    let mut atm = Atmosphere::from_scenario_toml(&text, "bench", Path::new("."), 1).expect("scenario");
+    let mut atm = Atmosphere::from_scenario_toml(text, "bench", Path::new("."), 1).expect("scenario");
     let mut i = 0;
     g.bench_function("Rust Atmosphere::step (kinematics given)", |b| {
         b.iter(|| {
@@ -58,7 +58,7 @@ fn step(c: &mut Criterion) {
         })
     });
 
-    let mut atm = Atmosphere::from_scenario_toml(&text, "bench", Path::new("."), 1).expect("scenario");
+    let mut atm = Atmosphere::from_scenario_toml(text, "bench", Path::new("."), 1).expect("scenario");
     let mut i = 0;
     g.bench_function("Rust Atmosphere::step_point (Euler angles given)", |b| {
         b.iter(|| {
@@ -67,7 +67,7 @@ fn step(c: &mut Criterion) {
         })
     });
 
-    let c_text = CString::new(text.clone()).expect("no NUL");
+    let c_text = CString::new(text).expect("no NUL");
     // SAFETY: NUL-terminated text; no error buffer.
     let handle = unsafe { squall_atmosphere_new(c_text.as_ptr(), 1, std::ptr::null_mut(), 0) };
     assert!(!handle.is_null());
@@ -84,43 +84,13 @@ fn step(c: &mut Criterion) {
     g.finish();
     // SAFETY: the live handle, freed once.
     unsafe { squall_atmosphere_free(handle) };
+}
 
+fn step(c: &mut Criterion) {
+    group(c, "atmosphere step, SR1 + M1, 100 Hz approach", &scenario());
     // The SR1 field alone (no turbulence: no filter retunes, whose microseconds would hide
     // the boundary's nanoseconds), along the same path.
-    let text = scenario_without_turbulence();
-    let mut g = c.benchmark_group("atmosphere step, SR1 field only, 100 Hz approach");
-    let mut atm = Atmosphere::from_scenario_toml(&text, "bench", Path::new("."), 1).expect("scenario");
-    let mut i = 0;
-    g.bench_function("Rust Atmosphere::step (kinematics given)", |b| {
-        b.iter(|| {
-            i = (i + 1) % POINTS;
-            black_box(atm.step(black_box(&kinematics[i]), points[i].t_s, DT_S))
-        })
-    });
-    let mut atm = Atmosphere::from_scenario_toml(&text, "bench", Path::new("."), 1).expect("scenario");
-    let mut i = 0;
-    g.bench_function("Rust Atmosphere::step_point (Euler angles given)", |b| {
-        b.iter(|| {
-            i = (i + 1) % POINTS;
-            black_box(atm.step_point(black_box(&points[i]), DT_S))
-        })
-    });
-    let c_text = CString::new(text).expect("no NUL");
-    // SAFETY: NUL-terminated text; no error buffer.
-    let handle = unsafe { squall_atmosphere_new(c_text.as_ptr(), 1, std::ptr::null_mut(), 0) };
-    assert!(!handle.is_null());
-    let mut i = 0;
-    g.bench_function("C ABI squall_atmosphere_step", |b| {
-        b.iter(|| {
-            i = (i + 1) % POINTS;
-            // SAFETY: a live handle used by this thread only; pointers to live values.
-            let s = unsafe { squall_atmosphere_step(handle, black_box(&path[i]), DT_S, &mut out) };
-            black_box((s, out))
-        })
-    });
-    g.finish();
-    // SAFETY: the live handle, freed once.
-    unsafe { squall_atmosphere_free(handle) };
+    group(c, "atmosphere step, SR1 field only, 100 Hz approach", &scenario_without_turbulence());
 }
 
 criterion_group!(benches, step);
