@@ -253,11 +253,13 @@ fn atmosphere_steps_do_not_allocate_for_any_source() {
              component = \"east\"\namplitude_m_s = -3.0\ngradient_distance_m = 300.0\nstart_time_s = 20.0\n"
                 .to_string(),
         ),
+        // a 150 m core keeps the table small (its spacing is a tenth of a Rankine core): what is
+        // checked is the lookup, not its resolution
         (
             "triple-ring table",
             format!(
                 "{mean}[[atmosphere.downburst]]\nmodel = \"triple-ring\"\nradius_m = 1000.0\nheight_m = 500.0\n\
-                 circulation_m2_s = 25000.0\ncentre_along_m = -3500.0\n"
+                 circulation_m2_s = 25000.0\ncentre_along_m = -3500.0\ncore_radius_m = 150.0\n"
             ),
         ),
         (

@@ -242,14 +242,16 @@ fn the_shear_scaling_follows_the_k_epsilon_law() {
 /// `wind_body_and_rates` (an integrator stage's wind) is `at`'s `W_B` and gust rates bit
 /// for bit, with the four-point model (wind-only samples at the four points) and with the
 /// gradient method (the full evaluation), for a tabulated triple ring, a mean wind and
-/// held M1 gusts, at states with body rates.
+/// held M1 gusts, at states with body rates (a 300 m core keeps the table small: the
+/// identity does not depend on the table's resolution).
 #[test]
 fn the_stage_wind_is_the_disturbances_wind_and_rates_bit_for_bit() {
     use squall::coupling::GustRateMethod;
     let section = "[atmosphere.mean_wind]\nspeed_m_s = 8.0\nreference_height_m = 10.0\n\
                    [atmosphere.turbulence]\nmodel = \"m1\"\nkurtosis = 5.0\n\
                    [[atmosphere.downburst]]\nmodel = \"triple-ring\"\ncirculation_m2_s = 45907.0\n\
-                   radius_m = 2525.48\nheight_m = 986.30\ncentre_north_m = -5000.0\ncentre_east_m = 300.0\n";
+                   radius_m = 2525.48\nheight_m = 986.30\ncentre_north_m = -5000.0\ncentre_east_m = 300.0\n\
+                   core_radius_m = 300.0\n";
     let config = AtmosphereConfig::from_scenario_toml(&format!("name = \"t\"\n{section}"), "t").unwrap();
     for method in [GustRateMethod::FourPoint, GustRateMethod::Gradient] {
         let context = AtmosphereContext { gust_rate_method: method, ..AtmosphereContext::default() };
