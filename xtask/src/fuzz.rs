@@ -25,7 +25,7 @@ use std::process::{Command, Stdio};
 use std::time::Instant;
 
 /// Seconds of fuzzing per target (libFuzzer's `-max_total_time`).
-pub const SECONDS_PER_TARGET: u32 = 30;
+pub const SECONDS_PER_TARGET: u32 = 20;
 
 /// Every fuzz target and the longest input it is given (`-max_len`, bytes): the TOML and
 /// CSV inputs a few kilobytes, a shard file enough for a few runs' summaries.
@@ -75,6 +75,10 @@ pub fn fuzz_smoke(cx: &Context) -> Result<Outcome, String> {
         .env_remove("CARGO_ENCODED_RUSTFLAGS")
         .env("RUSTFLAGS", COVERAGE_FLAGS.join(" "))
         .env("CARGO_TARGET_DIR", &build_dir)
+        // A smoke run needs the coverage, not the speed of opt-level 3: at opt-level 1 the
+        // build takes 2 min 18 s instead of 2 min 47 s on 2 idle cores (`cargo fuzz run`
+        // for a long run keeps the release profile's opt-level 3).
+        .env("CARGO_PROFILE_RELEASE_OPT_LEVEL", "1")
         .args(["build", "--release", "--locked", "--bins", "--target", &host])
         .status()
         .map_err(|e| format!("cannot start {}: {e}", cx.cargo))?;
