@@ -222,18 +222,22 @@ pub struct LatinSquareArgs {
     pub seed: Option<u64>,
 }
 
-/// Time-domain model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum TurbulenceModelArg {
-    /// MIL-F-8785C Dryden filters.
-    Dryden,
-    /// MIL-F-8785C von Kármán (rational filter approximations).
-    VonKarman,
-    /// Robinson & Reid's modulated model M1.
-    M1,
-    /// Statistical discrete gusts (M2; also accepted as m2, the scenario files' name).
-    #[value(alias = "m2")]
-    Sdg,
+/// `--model` of `squall turbulence`: a time-domain model of the library's one model enum
+/// ([`squall::turbulence::TurbulenceKind`], whose names and help it shows; the boxes M3 and
+/// M4 are made by `squall box`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TurbulenceModelArg(pub squall::turbulence::TurbulenceKind);
+
+impl ValueEnum for TurbulenceModelArg {
+    fn value_variants<'a>() -> &'a [Self] {
+        use squall::turbulence::TurbulenceKind as K;
+        &[Self(K::Dryden), Self(K::VonKarman), Self(K::M1), Self(K::M2)]
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        let k = self.0;
+        Some(clap::builder::PossibleValue::new(k.name()).help(k.description()).aliases(k.aliases().iter().copied()))
+    }
 }
 
 /// Pitch-gust method for M1 (SDG: see --sdg-rotary).

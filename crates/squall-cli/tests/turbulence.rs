@@ -140,5 +140,5 @@ fn sdg_rotary_option() {
         csv.to_str().unwrap(),
     ]);
     assert!(!o.status.success());
-    assert!(String::from_utf8_lossy(&o.stderr).contains("--sdg-rotary applies to --model sdg only"));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--sdg-rotary applies to --model m2 (sdg) only"));
 }

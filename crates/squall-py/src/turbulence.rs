@@ -7,7 +7,7 @@ use pyo3::types::PyDict;
 use squall::filters::Discretisation;
 use squall::profile::{Esdu85020, MilF8785c, Severity, TurbulenceScales};
 use squall::turbulence::{
-    Intensity, PitchGust, SdgCalibration, SdgRotary, TimeDomainKind, TimeDomainSettings, VonKarmanFilter,
+    Intensity, PitchGust, SdgCalibration, SdgRotary, TimeDomainSettings, TurbulenceKind, VonKarmanFilter,
 };
 
 /// Largest record returned, samples (six f64 arrays of this length).
@@ -44,13 +44,16 @@ fn finite_positive(name: &str, v: f64, unit: &str) -> Result<(), String> {
 
 /// The model's kind, its intensity, the height and the settings, checked as the CLI checks
 /// its options.
-fn resolve(o: &Options) -> Result<(TimeDomainKind, Intensity, f64, TimeDomainSettings, usize), String> {
-    let kind = match choice(o.model).as_str() {
-        "dryden" => TimeDomainKind::Dryden,
-        "von-karman" => TimeDomainKind::VonKarman,
-        "m1" => TimeDomainKind::M1,
-        "sdg" => TimeDomainKind::Sdg,
-        _ => return Err(format!("model must be \"dryden\", \"von-karman\", \"m1\" or \"sdg\", got {:?}", o.model)),
+fn resolve(o: &Options) -> Result<(TurbulenceKind, Intensity, f64, TimeDomainSettings, usize), String> {
+    // the library's one model enum and its names (`m2` also as `sdg`); the boxes are `squall.box`
+    let kind: TurbulenceKind = match choice(o.model).parse() {
+        Ok(k) if TurbulenceKind::is_time_domain(k) => k,
+        _ => {
+            return Err(format!(
+                "model must be \"dryden\", \"von-karman\", \"m1\" or \"m2\" (or \"sdg\"), got {:?}",
+                o.model
+            ));
+        }
     };
     if !(o.airspeed_m_s.is_finite() && (0.0..=1000.0).contains(&o.airspeed_m_s)) {
         return Err(format!("airspeed_m_s must be within [0, 1000] m/s, got {}", o.airspeed_m_s));
@@ -71,7 +74,7 @@ fn resolve(o: &Options) -> Result<(TimeDomainKind, Intensity, f64, TimeDomainSet
         return Err(format!("duration_s / dt_s gives {steps:e} samples; at most {MAX_SAMPLES:e} are allowed"));
     }
     let (intensity, height) = intensity(o, kind)?;
-    let sdg = kind == TimeDomainKind::Sdg;
+    let sdg = kind == TurbulenceKind::M2;
     let kurtosis = match (o.kurtosis, o.intermittency) {
         (Some(_), Some(_)) => return Err("give kurtosis or intermittency, not both".into()),
         (Some(k), None) => {
@@ -79,29 +82,29 @@ fn resolve(o: &Options) -> Result<(TimeDomainKind, Intensity, f64, TimeDomainSet
                 return Err(format!("kurtosis must be within [3, 9] (3 = Gaussian), got {k}"));
             }
             if sdg && k == 3.0 {
-                return Err("kurtosis must be > 3 for sdg (discrete gusts are never Gaussian), got 3".into());
+                return Err("kurtosis must be > 3 for m2 (discrete gusts are never Gaussian), got 3".into());
             }
             k
         }
         (None, Some(f)) => {
             if !sdg {
-                return Err("intermittency applies to model sdg only; use kurtosis for the other models".into());
+                return Err("intermittency applies to model m2 (sdg) only; use kurtosis for the other models".into());
             }
             SdgCalibration::kurtosis_from_intermittency(f).map_err(|e| e.to_string())?
         }
         (None, None) => match kind {
-            TimeDomainKind::Dryden | TimeDomainKind::VonKarman => 3.0,
-            TimeDomainKind::M1 | TimeDomainKind::Sdg => 5.0,
+            TurbulenceKind::M1 | TurbulenceKind::M2 => 5.0,
+            _ => 3.0,
         },
     };
     let pitch_gust = match choice(o.pitch_gust).as_str() {
         "tail-delay" => PitchGust::TailDelay,
-        "mil-filter" if kind == TimeDomainKind::M1 => PitchGust::MilFilter,
+        "mil-filter" if kind == TurbulenceKind::M1 => PitchGust::MilFilter,
         "mil-filter" => return Err("pitch_gust \"mil-filter\" applies to model m1 only".into()),
         _ => return Err(format!("pitch_gust must be \"tail-delay\" or \"mil-filter\", got {:?}", o.pitch_gust)),
     };
     let sdg_rotary = match o.sdg_rotary.map(choice).as_deref() {
-        Some(_) if !sdg => return Err("sdg_rotary applies to model sdg only".into()),
+        Some(_) if !sdg => return Err("sdg_rotary applies to model m2 (sdg) only".into()),
         Some("paper-wingtips") => SdgRotary::PaperWingtips,
         Some("gradient-trains") | None => SdgRotary::GradientTrains,
         Some(other) => {
@@ -133,7 +136,7 @@ fn resolve(o: &Options) -> Result<(TimeDomainKind, Intensity, f64, TimeDomainSet
 }
 
 /// σ and L from the height model at `height_m`, or fixed ones (at 300 m, as the CLI).
-fn intensity(o: &Options, kind: TimeDomainKind) -> Result<(Intensity, f64), String> {
+fn intensity(o: &Options, kind: TurbulenceKind) -> Result<(Intensity, f64), String> {
     match (o.height_m, o.sigma_m_s, o.length_scale_m) {
         (Some(h), None, None) => {
             if !(h.is_finite() && h >= 0.0) {

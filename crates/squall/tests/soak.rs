@@ -16,7 +16,7 @@
 //! a filter slowly going unstable, gives |t| in the tens or more).
 
 use squall::profile::TurbulenceScales;
-use squall::turbulence::{TimeDomainKind, TimeDomainSettings};
+use squall::turbulence::{TimeDomainSettings, TurbulenceKind};
 
 const BLOCKS: usize = 10;
 
@@ -48,7 +48,7 @@ fn every_time_domain_model_stays_finite_and_stationary_for_1e8_steps() {
     let per_block = steps / BLOCKS as u64;
     let (v, h, dt) = (77.0, 300.0, 0.01);
     let scales = TurbulenceScales::isotropic(1.5, 533.0).unwrap();
-    for kind in [TimeDomainKind::Dryden, TimeDomainKind::VonKarman, TimeDomainKind::M1, TimeDomainKind::Sdg] {
+    for kind in [TurbulenceKind::Dryden, TurbulenceKind::VonKarman, TurbulenceKind::M1, TurbulenceKind::M2] {
         let settings = TimeDomainSettings { kurtosis: 5.0, ..TimeDomainSettings::default() };
         let mut m = kind.build(scales, settings, v, h, dt, 20261218).unwrap();
         let (mut means, mut vars) = ([[0.0; BLOCKS]; 3], [[0.0; BLOCKS]; 3]);

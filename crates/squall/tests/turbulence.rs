@@ -16,8 +16,9 @@ use squall::profile::TurbulenceScales;
 use squall::spectra::{Component, Spectra1d, integrate_0_inf, temporal_psd_per_hz};
 use squall::stats::{Moments, Window, autocorrelation, cross_correlation, welch_psd};
 use squall::turbulence::{
-    GustSample, M1, MilTurbulence, PatchModulator, PitchGust, SdgCalibration, StatisticalDiscreteGusts, TimeDomainKind,
-    TimeDomainSettings, TurbulenceModel, VonKarmanFilter, mil_filter_variance, sampled_model_psd_per_hz,
+    GustSample, M1, MilTurbulence, PatchModulator, PitchGust, SdgCalibration, StatisticalDiscreteGusts,
+    TimeDomainSettings, TurbulenceKind, TurbulenceModel, VonKarmanFilter, mil_filter_variance,
+    sampled_model_psd_per_hz,
 };
 
 const V: f64 = 77.0;
@@ -54,7 +55,7 @@ fn series(r: &[GustSample], c: Component) -> Vec<f64> {
 /// One-sided temporal PSD per Hz of the sampled process (exact discretisation samples the
 /// continuous process, whose spectrum folds at f_s/2).
 fn theory_psd(von_karman: bool, c: Component, f: f64, dt: f64) -> f64 {
-    let kind = if von_karman { TimeDomainKind::VonKarman } else { TimeDomainKind::Dryden };
+    let kind = if von_karman { TurbulenceKind::VonKarman } else { TurbulenceKind::Dryden };
     let settings = TimeDomainSettings { von_karman_filter: VonKarmanFilter::MilHdbk1797, ..Default::default() };
     sampled_model_psd_per_hz(kind, c, &scales(), &settings, V, f, dt).unwrap()
 }
@@ -424,7 +425,7 @@ fn sdg_psd_follows_campbell() {
         // Theory with the aliasing of the sampled process folded in (the ramps' corners give
         // an Ω⁻⁴ tail that folds back noticeably at f_s = 5 Hz).
         let aliased = |f: f64| {
-            sampled_model_psd_per_hz(TimeDomainKind::Sdg, Component::W, &scales(), &settings, V, f, dt).unwrap()
+            sampled_model_psd_per_hz(TurbulenceKind::M2, Component::W, &scales(), &settings, V, f, dt).unwrap()
         };
         let th = freqs.iter().map(|f| aliased(*f)).sum::<f64>() / freqs.len() as f64;
         let se = (mo.sample_variance() / 8.0).sqrt();
@@ -650,4 +651,36 @@ fn steps_from_a_time_column_fly_the_same_turbulence_as_the_exact_step() {
             assert!((c[i] - e[i]).abs() < 1e-12, "MIL step {k}, output {i}: {} vs {}", c[i], e[i]);
         }
     }
+}
+
+/// One model enum, one name each: the serde name (scenario files) is `name()`, `str::parse`
+/// takes it and the aliases (`sdg` for M2) and nothing else, and only M3 and M4 are not
+/// time-domain models (their `build` is an error naming `squall box`).
+#[test]
+fn each_turbulence_model_has_one_name_everywhere() {
+    use squall::turbulence::TurbulenceKind;
+    #[derive(serde::Deserialize)]
+    struct Key {
+        model: TurbulenceKind,
+    }
+    let read = |name: &str| toml::from_str::<Key>(&format!("model = \"{name}\"")).map(|k| k.model);
+    for k in TurbulenceKind::ALL {
+        assert_eq!(toml::Value::try_from(k).unwrap(), toml::Value::String(k.name().into()), "{k:?}");
+        assert_eq!(k.name().parse::<TurbulenceKind>().unwrap(), k);
+        assert_eq!(read(k.name()).unwrap(), k);
+        for a in k.aliases() {
+            assert_eq!(a.parse::<TurbulenceKind>().unwrap(), k);
+            assert_eq!(read(a).unwrap(), k);
+        }
+        assert_eq!(k.is_time_domain(), !matches!(k, TurbulenceKind::M3 | TurbulenceKind::M4));
+    }
+    assert_eq!("sdg".parse::<TurbulenceKind>().unwrap(), TurbulenceKind::M2);
+    let e = "m5".parse::<TurbulenceKind>().unwrap_err().to_string();
+    assert!(e.contains("m1, m2, m3, m4, dryden, von-karman"), "{e}");
+    let e = TurbulenceKind::M4
+        .build(squall::turbulence::Intensity::Fixed(scales()), TimeDomainSettings::default(), 77.0, 300.0, 0.01, 1)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("M4 is a 3-D spectral box") && e.contains("squall box"), "{e}");
 }

@@ -1,8 +1,6 @@
 //! `squall turbulence`: a gust time history as CSV, and its PSD against theory.
 
-use crate::args::{
-    PitchGustArg, ProfileModel, SdgRotaryArg, SeverityArg, TurbulenceArgs, TurbulenceModelArg, VonKarmanFilterArg,
-};
+use crate::args::{PitchGustArg, ProfileModel, SdgRotaryArg, SeverityArg, TurbulenceArgs, VonKarmanFilterArg};
 use crate::error::{CliError, CliResult, fail};
 use crate::output::Output;
 use crate::plot::{self, Panel, Series, Style};
@@ -12,7 +10,7 @@ use squall::profile::{Esdu85020, MilF8785c, Severity, TurbulenceProfile, Turbule
 use squall::spectra::Component;
 use squall::stats::{Window, welch_psd};
 use squall::turbulence::{
-    GustSample, Intensity, PitchGust, SdgCalibration, SdgRotary, TimeDomainKind, TimeDomainSettings, VonKarmanFilter,
+    GustSample, Intensity, PitchGust, SdgCalibration, SdgRotary, TimeDomainSettings, TurbulenceKind, VonKarmanFilter,
     sampled_model_psd_per_hz,
 };
 use std::io::Write;
@@ -68,34 +66,34 @@ pub fn run(a: &TurbulenceArgs, seed: u64) -> CliResult {
             if !(k.is_finite() && (3.0..=9.0).contains(&k)) {
                 return fail(format!("--kurtosis must be within [3, 9] (3 = Gaussian), got {k}"));
             }
-            if a.model == TurbulenceModelArg::Sdg && k == 3.0 {
+            if a.model.0 == TurbulenceKind::M2 && k == 3.0 {
                 return fail("--kurtosis must be > 3 for sdg (discrete gusts are never Gaussian), got 3");
             }
             k
         }
         (None, Some(f)) => {
-            if a.model != TurbulenceModelArg::Sdg {
-                return fail("--intermittency applies to --model sdg only; use --kurtosis for the other models");
+            if a.model.0 != TurbulenceKind::M2 {
+                return fail("--intermittency applies to --model m2 (sdg) only; use --kurtosis for the other models");
             }
             SdgCalibration::kurtosis_from_intermittency(f)
                 .map_err(|e| CliError(e.to_string().replace("intermittency", "--intermittency")))?
         }
-        (None, None) => match a.model {
-            TurbulenceModelArg::Dryden | TurbulenceModelArg::VonKarman => 3.0,
-            TurbulenceModelArg::M1 | TurbulenceModelArg::Sdg => 5.0,
+        (None, None) => match a.model.0 {
+            TurbulenceKind::M1 | TurbulenceKind::M2 => 5.0,
+            _ => 3.0,
         },
     };
     let pitch_gust = match a.pitch_gust {
         PitchGustArg::TailDelay => PitchGust::TailDelay,
         PitchGustArg::MilFilter => {
-            if a.model != TurbulenceModelArg::M1 {
+            if a.model.0 != TurbulenceKind::M1 {
                 return fail("--pitch-gust mil-filter applies to --model m1 only");
             }
             PitchGust::MilFilter
         }
     };
-    let sdg_rotary = match (a.sdg_rotary, a.model) {
-        (Some(_), m) if m != TurbulenceModelArg::Sdg => return fail("--sdg-rotary applies to --model sdg only"),
+    let sdg_rotary = match (a.sdg_rotary, a.model.0) {
+        (Some(_), m) if m != TurbulenceKind::M2 => return fail("--sdg-rotary applies to --model m2 (sdg) only"),
         (Some(SdgRotaryArg::PaperWingtips), _) => SdgRotary::PaperWingtips,
         _ => SdgRotary::GradientTrains,
     };
@@ -114,7 +112,7 @@ pub fn run(a: &TurbulenceArgs, seed: u64) -> CliResult {
         ..TimeDomainSettings::default()
     };
     let v = a.airspeed_m_s;
-    let kind = kind_of(a.model);
+    let kind = a.model.0;
     let mut model = kind.build(intensity, settings, v, height, a.dt_s, seed)?;
 
     let out = Output::reserve(&a.out)?;
@@ -136,8 +134,7 @@ pub fn run(a: &TurbulenceArgs, seed: u64) -> CliResult {
     w.flush().map_err(werr)?;
     drop(w);
     if let Some(p) = &plot_out {
-        psd_plot(p.path(), &kept, kind, &intensity.at_height(height), &settings, v, a.dt_s, a.model)
-            .map_err(|e| p.named(e))?;
+        psd_plot(p.path(), &kept, kind, &intensity.at_height(height), &settings, v, a.dt_s).map_err(|e| p.named(e))?;
     }
     out.commit()?;
     eprintln!("wrote {steps} samples to {}", a.out.display());
@@ -162,15 +159,6 @@ pub(crate) fn dropped_gusts_warning(dropped: u64) -> Option<String> {
     })
 }
 
-fn kind_of(m: TurbulenceModelArg) -> TimeDomainKind {
-    match m {
-        TurbulenceModelArg::Dryden => TimeDomainKind::Dryden,
-        TurbulenceModelArg::VonKarman => TimeDomainKind::VonKarman,
-        TurbulenceModelArg::M1 => TimeDomainKind::M1,
-        TurbulenceModelArg::Sdg => TimeDomainKind::Sdg,
-    }
-}
-
 fn intensity(a: &TurbulenceArgs) -> CliResult<(Intensity, f64)> {
     match (a.height_m, a.sigma_m_s, a.length_scale_m) {
         (Some(h), None, None) => {
@@ -191,7 +179,7 @@ fn intensity(a: &TurbulenceArgs) -> CliResult<(Intensity, f64)> {
                         SeverityArg::Severe => Severity::Severe,
                     };
                     // the form follows the model (the rule the scenarios use too)
-                    Intensity::Mil(MilF8785c::new(sev, kind_of(a.model).spectrum_form()))
+                    Intensity::Mil(MilF8785c::new(sev, a.model.0.spectrum_form()))
                 }
                 ProfileModel::Esdu85020 => {
                     if let Some(s) = a.severity {
@@ -262,16 +250,14 @@ fn smoothed(p: &squall::stats::series::Psd) -> Vec<(f64, f64, f64, f64)> {
 /// Reads one component of a gust sample.
 type Getter = fn(&GustSample) -> f64;
 
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn psd_plot(
     path: &std::path::Path,
     r: &[GustSample],
-    kind: TimeDomainKind,
+    kind: TurbulenceKind,
     scales: &TurbulenceScales,
     settings: &TimeDomainSettings,
     v: f64,
     dt: f64,
-    model: TurbulenceModelArg,
 ) -> CliResult {
     let comps: [(Component, &str, &str, Getter); 6] = [
         (Component::U, "u_G", "m²/s²/Hz", |g| g.u_m_s),
@@ -289,7 +275,7 @@ pub(crate) fn psd_plot(
     let mut panels = Vec::new();
     // the band-limited von Kármán filters differ from the exact spectrum near the Nyquist
     // frequency (and within their ±2.7 % fit): both are drawn
-    let own_filter = kind == TimeDomainKind::VonKarman
+    let own_filter = kind == TurbulenceKind::VonKarman
         && settings.von_karman_filter == squall::turbulence::VonKarmanFilter::Accurate;
     for (c, name, unit, get) in comps {
         let x: Vec<f64> = r.iter().map(get).collect();
@@ -335,12 +321,7 @@ pub(crate) fn psd_plot(
     }
     let title = format!(
         "turbulence --model {}: V = {v} m/s, σ_w = {:.2} m/s, L_w = {:.0} m, kurtosis {}",
-        match model {
-            TurbulenceModelArg::Dryden => "dryden",
-            TurbulenceModelArg::VonKarman => "von-karman",
-            TurbulenceModelArg::M1 => "m1",
-            TurbulenceModelArg::Sdg => "sdg",
-        },
+        kind.name(),
         scales.sigma_w_m_s,
         scales.length_w_m,
         settings.kurtosis

@@ -4,7 +4,7 @@
 
 use crate::downburst::CoreModel;
 use crate::profile::{Esdu85020, MilF8785c, Severity, SpectrumForm, TurbulenceScales};
-use crate::turbulence::{Intensity, PitchGust, SdgRotary, TimeDomainKind, VonKarmanFilter};
+use crate::turbulence::{Intensity, PitchGust, SdgRotary, VonKarmanFilter};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
@@ -47,24 +47,8 @@ impl Default for MeanWindConfig {
     }
 }
 
-/// Turbulence model choice.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum TurbulenceKind {
-    /// M1, the modulated time-domain model.
-    M1,
-    /// M2, statistical discrete gusts (also spelled `sdg`, the CLI's name).
-    #[serde(alias = "sdg")]
-    M2,
-    /// M3, 3-D spectral von Kármán, uncorrelated components.
-    M3,
-    /// M4, 3-D spectral von Kármán with the u–w correlation.
-    M4,
-    /// MIL-F-8785C Dryden.
-    Dryden,
-    /// MIL-F-8785C von Kármán.
-    VonKarman,
-}
+/// Turbulence model choice: the library's one model enum (the `model` key).
+pub use crate::turbulence::TurbulenceKind;
 
 /// Intensity and scale source.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -315,26 +299,12 @@ pub fn toml_error(text: &str, origin: &str, e: &toml::de::Error) -> crate::error
 }
 
 impl TurbulenceConfig {
-    /// The time-domain model of `model`, `None` for the boxes (M3, M4).
-    pub fn time_domain_kind(&self) -> Option<TimeDomainKind> {
-        match self.model {
-            TurbulenceKind::M1 => Some(TimeDomainKind::M1),
-            TurbulenceKind::M2 => Some(TimeDomainKind::Sdg),
-            TurbulenceKind::Dryden => Some(TimeDomainKind::Dryden),
-            TurbulenceKind::VonKarman => Some(TimeDomainKind::VonKarman),
-            TurbulenceKind::M3 | TurbulenceKind::M4 => None,
-        }
-    }
-
     /// The MIL-F-8785C spectral form whose length scales this model uses — the form
-    /// follows the model: [`TimeDomainKind::spectrum_form`] for the time-domain models
+    /// follows the model: [`TurbulenceKind::spectrum_form`] for the time-domain models
     /// (the rule `squall turbulence` uses too), the box spectrum for M3/M4 (von Kármán
     /// unless `box_spectrum = "dryden"`).
     pub fn spectrum_form(&self) -> SpectrumForm {
-        match self.time_domain_kind() {
-            Some(k) => k.spectrum_form(),
-            None => self.box_spectrum.spectrum_form(),
-        }
+        if self.model.is_time_domain() { self.model.spectrum_form() } else { self.box_spectrum.spectrum_form() }
     }
 
     /// The intensity and scale source, with `surface_wind_m_s` at 10 m for ESDU 85020

@@ -26,7 +26,7 @@
 //! step in the wind that an air-relative state takes as a jump of its velocity (the
 //! inertial velocity is continuous). Gust rates `p_G, q_G, r1_G, r2_G` (Eq. 7) are the sum
 //! of the field's (four-point or gradient) and the sources'; the time-domain models give
-//! r1_G or r2_G as their filters define them ([`crate::turbulence::TimeDomainKind::yaw_gust`]),
+//! r1_G or r2_G as their filters define them ([`crate::turbulence::TurbulenceKind::yaw_gust`]),
 //! the box and the field both.
 //!
 //! Build it from the `[atmosphere]` section of a scenario file

@@ -272,11 +272,12 @@ impl PreparedAtmosphere {
         if let (Some(t), Some(intensity)) = (&self.turbulence, self.intensity) {
             let h = (-ctx.start_position_ned_m.z).max(1.0);
             let dt = ctx.frame_dt_s;
-            let source: Box<dyn super::FrameGustSource> = match (t.time_domain_kind(), &self.box_plan) {
-                (Some(kind), _) => {
+            let kind = t.model;
+            let source: Box<dyn super::FrameGustSource> = match (kind.yaw_gust(t.sdg_rotary), &self.box_plan) {
+                (Some(yaw), _) => {
                     let settings = t.settings(&ctx.geometry)?;
                     let model = kind.build(intensity, settings, ctx.start_airspeed_m_s, h, dt, seed)?;
-                    Box::new(TimeDomainGusts::new(model, kind.yaw_gust(t.sdg_rotary)))
+                    Box::new(TimeDomainGusts::new(model, yaw))
                 }
                 (None, Some(plan)) => {
                     let realised = Arc::new(plan.realise(crate::rng::child_seed(seed, "box/field")));

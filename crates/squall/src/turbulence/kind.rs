@@ -39,18 +39,88 @@ impl TurbulenceProfile for Intensity {
 // Theoretical spectra of the models (verification oracles)
 // ---------------------------------------------------------------------------------------
 
-/// The four time-domain models.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+/// The turbulence models, one name for each wherever a model is chosen: the scenario
+/// files' `model` key (serde), `squall turbulence --model` and the Python package (through
+/// [`TurbulenceKind::name`] and [`str::parse`]). Robinson & Reid's M1–M4 and the two
+/// MIL-F-8785C models; M2 is also accepted as `sdg` (statistical discrete gusts), its name
+/// on the command line before the names were made one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
-pub enum TimeDomainKind {
+pub enum TurbulenceKind {
+    /// Robinson & Reid's M1: the modulated time-domain model (Dryden u, v, w, roll and yaw
+    /// filters, the Eq. 17 pitch gust, shared noise sources).
+    M1,
+    /// M2: statistical discrete gusts (ramp and exponential washout, intermittency F).
+    #[serde(alias = "sdg")]
+    M2,
+    /// M3: the 3-D spectral von Kármán box (Eqs. 8–13), uncorrelated components.
+    M3,
+    /// M4: the 3-D spectral von Kármán box with the u–w correlation (Eq. 14).
+    M4,
     /// MIL-F-8785C Dryden filters.
     Dryden,
-    /// MIL-F-8785C von Kármán (rational filter approximations).
+    /// MIL-F-8785C von Kármán (shaping filters: accurate, or MIL-HDBK-1797's rational
+    /// approximations).
     VonKarman,
-    /// Robinson & Reid's M1.
-    M1,
-    /// Statistical discrete gusts (M2).
-    Sdg,
+}
+
+impl TurbulenceKind {
+    /// Every model, in the paper's order then the MIL models.
+    pub const ALL: [TurbulenceKind; 6] = [Self::M1, Self::M2, Self::M3, Self::M4, Self::Dryden, Self::VonKarman];
+
+    /// The model's name in scenario files, on the command line and in Python (`m1`, `m2`,
+    /// `m3`, `m4`, `dryden`, `von-karman`; the serde name).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::M1 => "m1",
+            Self::M2 => "m2",
+            Self::M3 => "m3",
+            Self::M4 => "m4",
+            Self::Dryden => "dryden",
+            Self::VonKarman => "von-karman",
+        }
+    }
+
+    /// Other names the model is accepted under (`sdg` for M2).
+    pub fn aliases(self) -> &'static [&'static str] {
+        if self == Self::M2 { &["sdg"] } else { &[] }
+    }
+
+    /// A one-line description (the command line's help for each value).
+    pub fn description(self) -> &'static str {
+        match self {
+            Self::M1 => "Robinson & Reid's modulated time-domain model M1",
+            Self::M2 => "statistical discrete gusts M2 (also accepted as sdg)",
+            Self::M3 => "3-D spectral von Kármán box M3, uncorrelated components",
+            Self::M4 => "3-D spectral von Kármán box M4, u–w correlated",
+            Self::Dryden => "MIL-F-8785C Dryden filters",
+            Self::VonKarman => "MIL-F-8785C von Kármán shaping filters",
+        }
+    }
+
+    /// A time-domain model (filters or gust trains stepped in time: M1, M2, Dryden, von
+    /// Kármán); `false` for the 3-D boxes M3 and M4, which are generated as a field.
+    pub fn is_time_domain(self) -> bool {
+        !matches!(self, Self::M3 | Self::M4)
+    }
+}
+
+impl std::fmt::Display for TurbulenceKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for TurbulenceKind {
+    type Err = Error;
+
+    /// A model by its [`name`](TurbulenceKind::name) or an alias; the error lists the names.
+    fn from_str(s: &str) -> Result<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == s || k.aliases().contains(&s)).ok_or_else(|| {
+            let names: Vec<&str> = Self::ALL.iter().map(|k| k.name()).collect();
+            Error::Invalid(format!("unknown turbulence model {s:?}: one of {}", names.join(", ")))
+        })
+    }
 }
 
 /// Which of Eq. 7's two yaw gusts a time-domain model's one yaw output is.
@@ -63,33 +133,38 @@ pub enum YawGust {
     R2,
 }
 
-impl TimeDomainKind {
+impl TurbulenceKind {
     /// Which yaw gust the model's `r` output is: r1_G for M1 (filtered from the u source,
     /// Robinson & Reid's "yawing gust r1_G") and for M2 with the paper's wingtip trains
     /// (`−(u_R − u_L)/b`); r2_G for the MIL-F-8785C Dryden and von Kármán models (MIL's
     /// `r_g = ∂v_g/∂x`) and M2's default gradient trains (which carry MIL's r).
-    pub fn yaw_gust(self, sdg_rotary: SdgRotary) -> YawGust {
+    /// `None` for the boxes M3 and M4, whose gust rates come from the four-point model's
+    /// differences (both r1_G and r2_G).
+    pub fn yaw_gust(self, sdg_rotary: SdgRotary) -> Option<YawGust> {
         match self {
-            TimeDomainKind::M1 => YawGust::R1,
-            TimeDomainKind::Sdg if sdg_rotary == SdgRotary::PaperWingtips => YawGust::R1,
-            TimeDomainKind::Sdg | TimeDomainKind::Dryden | TimeDomainKind::VonKarman => YawGust::R2,
+            Self::M1 => Some(YawGust::R1),
+            Self::M2 if sdg_rotary == SdgRotary::PaperWingtips => Some(YawGust::R1),
+            Self::M2 | Self::Dryden | Self::VonKarman => Some(YawGust::R2),
+            Self::M3 | Self::M4 => None,
         }
     }
 
     /// The MIL-F-8785C spectral form whose length scales go with this model (the one rule
     /// for the CLI and the scenarios; the scales differ above 2000 ft, 1750 ft vs 2500 ft):
     /// Dryden for the Dryden model, M1 (Dryden filters) and M2 (Dryden reference
-    /// intensities), von Kármán for the von Kármán model.
+    /// intensities), von Kármán for the von Kármán model and for the boxes M3 and M4 (the
+    /// paper's box spectrum; a scenario's `box_spectrum = "dryden"` chooses the other).
     pub fn spectrum_form(self) -> crate::profile::SpectrumForm {
         match self {
-            TimeDomainKind::VonKarman => crate::profile::SpectrumForm::VonKarman,
-            TimeDomainKind::Dryden | TimeDomainKind::M1 | TimeDomainKind::Sdg => crate::profile::SpectrumForm::Dryden,
+            Self::VonKarman | Self::M3 | Self::M4 => crate::profile::SpectrumForm::VonKarman,
+            Self::Dryden | Self::M1 | Self::M2 => crate::profile::SpectrumForm::Dryden,
         }
     }
 
     /// The model of this kind with intensities from `profile`, started at `airspeed_m_s`,
     /// `height_m` with step `dt_s` and master seed `seed` (the one place that maps a kind to
-    /// its constructor, for the CLI, scenarios and reports).
+    /// its constructor, for the CLI, scenarios and reports). The boxes M3 and M4 are not
+    /// time-domain models: an error (they are generated by [`crate::field3d`]).
     pub fn build<P: TurbulenceProfile + 'static>(
         self,
         profile: P,
@@ -101,10 +176,10 @@ impl TimeDomainKind {
     ) -> Result<Box<dyn TurbulenceModel>> {
         let (v, h) = (airspeed_m_s, height_m);
         Ok(match self {
-            TimeDomainKind::Dryden => {
+            TurbulenceKind::Dryden => {
                 Box::new(MilTurbulence::new(crate::profile::SpectrumForm::Dryden, profile, settings, v, h, dt_s, seed)?)
             }
-            TimeDomainKind::VonKarman => Box::new(MilTurbulence::new(
+            TurbulenceKind::VonKarman => Box::new(MilTurbulence::new(
                 crate::profile::SpectrumForm::VonKarman,
                 profile,
                 settings,
@@ -113,10 +188,20 @@ impl TimeDomainKind {
                 dt_s,
                 seed,
             )?),
-            TimeDomainKind::M1 => Box::new(M1::new(profile, settings, v, h, dt_s, seed)?),
-            TimeDomainKind::Sdg => Box::new(StatisticalDiscreteGusts::new(profile, settings, h, seed)?),
+            TurbulenceKind::M1 => Box::new(M1::new(profile, settings, v, h, dt_s, seed)?),
+            TurbulenceKind::M2 => Box::new(StatisticalDiscreteGusts::new(profile, settings, h, seed)?),
+            TurbulenceKind::M3 | TurbulenceKind::M4 => return Err(not_time_domain(self)),
         })
     }
+}
+
+/// The error for a box model (M3, M4) where a time-domain model is needed.
+fn not_time_domain(kind: TurbulenceKind) -> Error {
+    Error::Invalid(format!(
+        "{} is a 3-D spectral box, not a time-domain model: make it with `squall box` or a scenario's \
+         [atmosphere.turbulence] (time-domain models: m1, m2, dryden, von-karman)",
+        kind.name().to_uppercase()
+    ))
 }
 
 /// Fourier transform of the unit SDG element of length H at wavenumber Ω (rad/m):
@@ -146,7 +231,7 @@ pub fn sdg_unit_psd(cal: &SdgCalibration, l: f64, omega_rad_m: f64) -> f64 {
 /// and the Eq. 17 delay for M1 (`|1 − e^{−iωτ}|² Φ_w / l_h²`, τ = l_h/V), Campbell's PSD
 /// for the discrete gusts. σ(t) modulation leaves these unchanged (Eq. 15).
 pub fn model_psd_per_hz(
-    kind: TimeDomainKind,
+    kind: TurbulenceKind,
     c: crate::spectra::Component,
     scales: &TurbulenceScales,
     settings: &TimeDomainSettings,
@@ -167,9 +252,9 @@ pub fn model_psd_per_hz(
         (su * su / lu) * 0.8 * (PI * lu / (4.0 * b)).powf(1.0 / 3.0) / (1.0 + (4.0 * b * om / PI).powi(2))
     };
     Ok(match kind {
-        TimeDomainKind::Dryden => temporal_psd_per_hz(|om| Spectra1d::dryden(*scales, b).psd(c, om), v, f_hz),
-        TimeDomainKind::VonKarman => temporal_psd_per_hz(|om| Spectra1d::von_karman(*scales, b).psd(c, om), v, f_hz),
-        TimeDomainKind::M1 => {
+        TurbulenceKind::Dryden => temporal_psd_per_hz(|om| Spectra1d::dryden(*scales, b).psd(c, om), v, f_hz),
+        TurbulenceKind::VonKarman => temporal_psd_per_hz(|om| Spectra1d::von_karman(*scales, b).psd(c, om), v, f_hz),
+        TurbulenceKind::M1 => {
             let d = Spectra1d::dryden(*scales, b);
             match (c, settings.pitch_gust) {
                 (C::R, _) => temporal_psd_per_hz(yaw_from_u, v, f_hz),
@@ -177,7 +262,7 @@ pub fn model_psd_per_hz(
                 _ => temporal_psd_per_hz(|om| d.psd(c, om), v, f_hz),
             }
         }
-        TimeDomainKind::Sdg => {
+        TurbulenceKind::M2 => {
             let cal = SdgCalibration::for_kurtosis(settings.kurtosis)?;
             let unit = |l: f64, om: f64| sdg_unit_psd(&cal, l, om);
             let s = scales;
@@ -199,6 +284,7 @@ pub fn model_psd_per_hz(
                 C::Q => delay_q(&|om| s.sigma_w_m_s.powi(2) * unit(s.length_w_m, om)),
             }
         }
+        TurbulenceKind::M3 | TurbulenceKind::M4 => return Err(not_time_domain(kind)),
     })
 }
 
@@ -210,7 +296,7 @@ pub fn model_psd_per_hz(
 /// `|1 − e^{−iωτ}|²/l_h²` multiplies the folded spectrum (linear interpolation of the delayed
 /// sample is neglected).
 pub fn sampled_model_psd_per_hz(
-    kind: TimeDomainKind,
+    kind: TurbulenceKind,
     c: crate::spectra::Component,
     scales: &TurbulenceScales,
     settings: &TimeDomainSettings,
@@ -229,13 +315,13 @@ pub fn sampled_model_psd_per_hz(
         }
         Ok(s)
     };
-    if kind == TimeDomainKind::VonKarman && settings.von_karman_filter == VonKarmanFilter::Accurate {
+    if kind == TurbulenceKind::VonKarman && settings.von_karman_filter == VonKarmanFilter::Accurate {
         // band-limited by design: the exact spectrum in band, nothing folded
         return model_psd_per_hz(kind, c, scales, settings, airspeed_m_s, f_hz.abs());
     }
     let delay_q = c == C::Q
-        && ((kind == TimeDomainKind::Sdg && settings.sdg_rotary == SdgRotary::PaperWingtips)
-            || (kind == TimeDomainKind::M1 && settings.pitch_gust == PitchGust::TailDelay));
+        && ((kind == TurbulenceKind::M2 && settings.sdg_rotary == SdgRotary::PaperWingtips)
+            || (kind == TurbulenceKind::M1 && settings.pitch_gust == PitchGust::TailDelay));
     if delay_q {
         let lh = settings.tail_arm_m;
         let tau = lh / airspeed_m_s;

@@ -3,7 +3,7 @@
 //! batch means (32 batches) so that it is honest for correlated and patchy records; a check
 //! passes within 4 standard errors. Closed forms are checked against reference values.
 
-use crate::args::{TurbulenceModelArg, VerifyArgs};
+use crate::args::VerifyArgs;
 use crate::commands::report::table::{Cell, Table};
 use crate::commands::turbulence::psd_plot;
 use crate::error::{CliError, CliResult, fail};
@@ -13,7 +13,7 @@ use squall::field::{Vec3, WindField};
 use squall::field3d::{BoxComponents, BoxPlan, BoxSpec, LowWavenumberCorrection};
 use squall::profile::TurbulenceScales;
 use squall::spectra::Component;
-use squall::turbulence::{GustSample, Intensity, TimeDomainKind, TimeDomainSettings, sdg_rotary_reference};
+use squall::turbulence::{GustSample, Intensity, TimeDomainSettings, TurbulenceKind, sdg_rotary_reference};
 use std::fmt::Write as _;
 
 mod biot_savart;
@@ -62,11 +62,11 @@ impl Check {
 fn time_domain(dir: &std::path::Path, seeds: Seeds, checks: &mut Vec<Check>) -> CliResult {
     let scales = TurbulenceScales::isotropic(1.0, 300.0)?;
     let (v, dt, n, n_long) = (77.0, 0.02, 1usize << 18, 1usize << 22);
-    for (arg, kind, kurt, label) in [
-        (TurbulenceModelArg::Dryden, TimeDomainKind::Dryden, 3.0, "Dryden"),
-        (TurbulenceModelArg::VonKarman, TimeDomainKind::VonKarman, 3.0, "von Kármán"),
-        (TurbulenceModelArg::M1, TimeDomainKind::M1, 5.0, "M1"),
-        (TurbulenceModelArg::Sdg, TimeDomainKind::Sdg, 5.0, "M2 (SDG)"),
+    for (kind, kurt, label) in [
+        (TurbulenceKind::Dryden, 3.0, "Dryden"),
+        (TurbulenceKind::VonKarman, 3.0, "von Kármán"),
+        (TurbulenceKind::M1, 5.0, "M1"),
+        (TurbulenceKind::M2, 5.0, "M2 (SDG)"),
     ] {
         let settings = TimeDomainSettings { kurtosis: kurt, ..Default::default() };
         let mut m = kind.build(Intensity::Fixed(scales), settings, v, 300.0, dt, seeds.nth(1))?;
@@ -124,7 +124,7 @@ fn time_domain(dir: &std::path::Path, seeds: Seeds, checks: &mut Vec<Check>) -> 
                 basis: format!("4 batch-means SE ({:.2}) of m4, over m2²", se4 / (m2 * m2)),
             });
         }
-        if kind == TimeDomainKind::Sdg {
+        if kind == TurbulenceKind::M2 {
             // M2's rotary gusts: the MIL-F-8785C Dryden variance of the same σ, L and span,
             // and the paper's kurtosis 5 for all gust series
             for (i, (c, name)) in
@@ -169,7 +169,7 @@ fn time_domain(dir: &std::path::Path, seeds: Seeds, checks: &mut Vec<Check>) -> 
             });
         }
         let file = dir.join(format!("psd-{}.png", label.split_whitespace().next().unwrap_or("m").to_lowercase()));
-        psd_plot(&file, &rec, kind, &scales, &settings, v, dt, arg)?;
+        psd_plot(&file, &rec, kind, &scales, &settings, v, dt)?;
     }
     Ok(())
 }

@@ -4,7 +4,7 @@
 use super::{Check, Seeds};
 use crate::error::CliResult;
 use squall::profile::TurbulenceScales;
-use squall::turbulence::{Intensity, TimeDomainKind, TimeDomainSettings};
+use squall::turbulence::{Intensity, TimeDomainSettings, TurbulenceKind};
 
 /// PSD shape per component: the Welch PSD of each of u, v, w, p, q, r in octave bands up
 /// to the Nyquist frequency against its theory — for the von Kármán model (the accurate,
@@ -23,8 +23,8 @@ pub(super) fn spectra_per_component(seeds: Seeds, checks: &mut Vec<Check>) -> Cl
     let fs = 1.0 / dt;
     let df = fs / seg as f64;
     for (kind, label, aliased, design) in [
-        (TimeDomainKind::VonKarman, "von Kármán (accurate filters)", false, 0.027),
-        (TimeDomainKind::Dryden, "Dryden", true, 0.0),
+        (TurbulenceKind::VonKarman, "von Kármán (accurate filters)", false, 0.027),
+        (TurbulenceKind::Dryden, "Dryden", true, 0.0),
     ] {
         let settings = TimeDomainSettings::default();
         let mut m = kind.build(Intensity::Fixed(scales), settings, v, 300.0, dt, seeds.nth(7))?;
@@ -95,7 +95,7 @@ pub(super) fn m1_kurtosis(seeds: Seeds, checks: &mut Vec<Check>) -> CliResult {
     let scales = TurbulenceScales::isotropic(1.0, 300.0)?;
     let (v, dt, n) = (77.0, 0.02, 1usize << 22);
     let settings = TimeDomainSettings { kurtosis: 5.0, ..Default::default() };
-    let mut m = TimeDomainKind::M1.build(Intensity::Fixed(scales), settings, v, 300.0, dt, seeds.nth(11))?;
+    let mut m = TurbulenceKind::M1.build(Intensity::Fixed(scales), settings, v, 300.0, dt, seeds.nth(11))?;
     let batches = 32usize;
     let per = n / batches;
     // per batch and component: Σx², Σx⁴
