@@ -1,5 +1,5 @@
-//! The per-frame calls allocate nothing (DESIGN.md, "plan once, execute without
-//! allocating"): each loop runs under allocation-counter's counting global allocator.
+//! The per-frame calls allocate nothing (plans and tables are made before the loop, which
+//! only executes them): each loop runs under allocation-counter's counting global allocator.
 
 use squall::coupling::{AircraftKinematics, FourPointGeometry, FourPointModel, GustRateMethod};
 use squall::field::{SteadyWind, TestField, WindFieldExt};

@@ -30,8 +30,8 @@ use squall::field::{Mat3, Vec3};
 /// Sea-level standard density, kg/m³ (the approach is flown below 1 km; ISA density lapse
 /// is applied in [`density_kg_m3`]).
 pub const RHO0_KG_M3: f64 = 1.225;
-/// Standard gravity, m/s².
-pub const G_M_S2: f64 = 9.80665;
+/// Standard gravity, m/s² (squall's [`squall::units::STANDARD_GRAVITY_M_S2`]).
+pub const G_M_S2: f64 = squall::units::STANDARD_GRAVITY_M_S2;
 
 /// ISA troposphere density at geometric height `h_m` above sea level (runway at sea level),
 /// kg/m³: `ρ0 (1 − 2.25577e-5 h)^4.25588`, clamped to the troposphere.
@@ -211,9 +211,9 @@ impl Default for AircraftData {
             inertia_kg_m2: [1.857e7, 4.135e7, 5.844e7],
             ixz_kg_m2: 1.125e6,
             wing_area_m2: 511.0,
-            span_m: 59.64,
+            span_m: squall::coupling::BOEING_747_SPAN_M,
             chord_m: 8.32,
-            tail_arm_m: 32.5,
+            tail_arm_m: squall::coupling::BOEING_747_TAIL_ARM_M,
             flaps: Flaps::F30,
             gear_drag_coefficient: 0.020,
             gear_down: true,

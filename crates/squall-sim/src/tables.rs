@@ -45,31 +45,12 @@ pub(crate) const BASIC: [[Pchip<14>; 3]; 3] = {
     out
 };
 
-/// Linear interpolation in a table on an increasing grid, end values held outside.
-#[inline]
-fn interp(grid: &[f64], values: &[f64], x: f64) -> f64 {
-    let n = grid.len();
-    if !(x > grid[0]) {
-        return values[0];
-    }
-    if x >= grid[n - 1] {
-        return values[n - 1];
-    }
-    // uniform grids are the common case, but a short scan is cheap and general
-    let mut i = 0;
-    while x > grid[i + 1] {
-        i += 1;
-    }
-    let f = (x - grid[i]) / (grid[i + 1] - grid[i]);
-    values[i] + f * (values[i + 1] - values[i])
-}
-
 /// Ground-effect height factors of Hanke & Nordwall against main-gear height, (K_A, K_B):
 /// K_B (lift, moment) 1 on the ground, 0.5 at 34 ft, 0 at 90 ft; K_A (drag) reaches 0 at
 /// 82 ft (docs/aircraft-747.md §1.3), piecewise linear between those points (squall's choice).
 pub fn ground_effect_factors(gear_height_m: f64) -> (f64, f64) {
     let h = gear_height_m.max(0.0);
-    let kb = interp(&[0.0, 10.36, 27.43], &[1.0, 0.5, 0.0], h);
-    let ka = interp(&[0.0, 9.44, 24.99], &[1.0, 0.5, 0.0], h);
+    let kb = squall::profile::linear_in_table(&[0.0, 10.36, 27.43], &[1.0, 0.5, 0.0], h);
+    let ka = squall::profile::linear_in_table(&[0.0, 9.44, 24.99], &[1.0, 0.5, 0.0], h);
     (ka, kb)
 }

@@ -297,7 +297,7 @@ impl MilF8785c {
     /// High-altitude σ (Fig. 7, linear interpolation in altitude) and L, valid above
     /// 2000 ft; held constant above 80 000 ft and below 500 ft.
     pub fn high_altitude(&self, h_m: f64) -> TurbulenceScales {
-        let sigma = interp(&POE_ALTITUDE_FT, &POE_SIGMA_FT_S[self.exceedance.row()], h_m / FOOT_M) * FOOT_M;
+        let sigma = linear_in_table(&POE_ALTITUDE_FT, &POE_SIGMA_FT_S[self.exceedance.row()], h_m / FOOT_M) * FOOT_M;
         let l = match self.form {
             SpectrumForm::Dryden => 1750.0,
             SpectrumForm::VonKarman => 2500.0,
@@ -330,18 +330,25 @@ impl TurbulenceProfile for MilF8785c {
     }
 }
 
-/// Piecewise-linear interpolation in a sorted table, constant beyond its ends.
-fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
-    if x <= xs[0] {
-        return ys[0];
+/// Piecewise-linear interpolation in a table on an increasing grid, the end values held
+/// outside it (and for a NaN `x`): the one linear table lookup of squall (the MIL-F-8785C
+/// high-altitude table here, the 747's ground-effect factors in squall-sim). `grid` and
+/// `values` have the same length ≥ 1.
+#[inline]
+pub fn linear_in_table(grid: &[f64], values: &[f64], x: f64) -> f64 {
+    let n = grid.len();
+    if !(x > grid[0]) {
+        return values[0];
     }
-    for i in 1..xs.len() {
-        if x <= xs[i] {
-            let s = (x - xs[i - 1]) / (xs[i] - xs[i - 1]);
-            return ys[i - 1] + s * (ys[i] - ys[i - 1]);
-        }
+    if x >= grid[n - 1] {
+        return values[n - 1];
     }
-    ys[ys.len() - 1]
+    let mut i = 0;
+    while x > grid[i + 1] {
+        i += 1;
+    }
+    let f = (x - grid[i]) / (grid[i + 1] - grid[i]);
+    values[i] + f * (values[i + 1] - values[i])
 }
 
 #[cfg(test)]
