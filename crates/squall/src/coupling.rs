@@ -39,6 +39,26 @@
 //! pitch-gust time delay of Eq. 17. Etkin's exact point locations were not available; the
 //! geometry is configurable and defaults to the 747 (`s_y = b/2 = 29.82 m`,
 //! `l_h = 32.5 m`, docs/aircraft-747.md §1.1).
+//!
+//! # Example
+//! The wind and gust rates a 747 at 77 m/s meets in a uniform 5 m/s headwind (no gradient,
+//! so no rates):
+//! ```
+//! use squall::coupling::{AircraftKinematics, FourPointGeometry, FourPointModel, GustRateMethod};
+//! use squall::field::SteadyWind;
+//! use squall::{Mat3, Vec3};
+//!
+//! let model = FourPointModel::new(FourPointGeometry::boeing_747(), GustRateMethod::FourPoint);
+//! let kin = AircraftKinematics {
+//!     position_ned_m: Vec3::new(-5000.0, 0.0, -300.0),
+//!     velocity_ned_m_s: Vec3::new(77.0, 0.0, 0.0), // flying north
+//!     dcm_ned_to_body: Mat3::identity(),
+//!     body_rates_rad_s: Vec3::zeros(),
+//! };
+//! let d = model.evaluate(&SteadyWind { wind_ned_m_s: [-5.0, 0.0, 0.0] }, &kin, 0.0);
+//! assert_eq!(d.wind_body_m_s, Vec3::new(-5.0, 0.0, 0.0));
+//! assert_eq!(d.gust_rates.p_g_rad_s, 0.0);
+//! ```
 
 use crate::error::{Result, require_finite_vec, require_positive};
 use crate::field::{Mat3, Vec3, WindField};

@@ -130,3 +130,16 @@ pub mod units;
 
 pub use error::{Error, Result};
 pub use field::{Mat3, Vec3, WindField, WindFieldExt, WindSample};
+/// The linear-algebra crate of squall's signatures ([`Vec3`], [`Mat3`] are its
+/// `Vector3<f64>`, `Matrix3<f64>`), re-exported so a user's version always matches.
+pub use nalgebra;
+
+/// The names most programs need, in one `use squall::prelude::*;`: the atmosphere and its
+/// inputs and outputs, the wind-field contract, the model choices, the error type.
+pub mod prelude {
+    pub use crate::atmosphere::{Atmosphere, PreparedAtmosphere, TrajectoryPoint};
+    pub use crate::coupling::{AircraftKinematics, Disturbance, FourPointGeometry, GustRates};
+    pub use crate::error::{Error, Result};
+    pub use crate::field::{Mat3, Vec3, WindField, WindFieldExt, WindSample};
+    pub use crate::turbulence::{TurbulenceKind, TurbulenceModel};
+}

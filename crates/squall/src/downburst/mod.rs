@@ -11,6 +11,22 @@
 //! The ground image: each ring's field is mirrored through the ground plane,
 //! `u_img(p) = M u(M p)`, `M = diag(1, 1, −1)`, which makes `W_z = 0` on the ground
 //! exactly (docs/models.md §3.1).
+//!
+//! # Example
+//! A single ring with its ground image (R 1000 m at 500 m, Γ 20 000 m²/s, Lamb–Oseen core):
+//! beneath the centre the air goes down, on the ground beside it outward.
+//! ```
+//! use squall::downburst::{CoreModel, DownburstCell, VortexRing};
+//! use squall::{Vec3, WindField};
+//!
+//! let ring = VortexRing::new(1000.0, 500.0, 20_000.0, CoreModel::LambOseen, 100.0)?;
+//! let cell = DownburstCell::new(vec![ring], [0.0, 0.0])?; // centre north, east (m)
+//! let centre = cell.sample(Vec3::new(0.0, 0.0, -300.0), 0.0).wind_ned_m_s; // 300 m up
+//! assert!(centre.z > 0.0); // down is positive in F_E
+//! let beside = cell.sample(Vec3::new(1000.0, 0.0, -10.0), 0.0).wind_ned_m_s;
+//! assert!(beside.x > 0.0); // outflow north of a centre at the origin
+//! # Ok::<(), squall::Error>(())
+//! ```
 
 pub mod analytic;
 pub(crate) mod elliptic;

@@ -36,6 +36,28 @@
 //! the column FFTs gather at most N2·N3/16 columns at a time: about 12.9 bytes per point at
 //! peak for N3 = 64 ([`BoxPlan::peak_bytes`]). The FFTs are single precision, the spectral
 //! factor double (its fractional power single: see `FactorConstants::radial`).
+//!
+//! # Example
+//! A small M4 box (u–w correlated von Kármán), planned once and realised for a seed; the
+//! plan says what fraction of σ² the box can hold.
+//! ```
+//! use squall::field3d::{BoxComponents, BoxPlan, BoxSpec, BoxSpectrum, LowWavenumberCorrection};
+//!
+//! let spec = BoxSpec {
+//!     n: [64, 16, 16],
+//!     spacing_m: [10.0, 10.0, 10.0],
+//!     sigma_m_s: 1.5,
+//!     length_scale_m: 100.0,
+//!     components: BoxComponents::Correlated,
+//!     spectrum: BoxSpectrum::VonKarman,
+//!     low_wavenumber_correction: LowWavenumberCorrection::Auto,
+//! };
+//! let plan = BoxPlan::new(spec)?;
+//! let field = plan.realise(7); // the same seed gives the same box, bit for bit
+//! let w = field.get(2, 10, 3, 4); // component w (index 2) at grid point (10, 3, 4), m/s
+//! assert!(w.is_finite());
+//! # Ok::<(), squall::Error>(())
+//! ```
 
 use crate::error::{Error, Result, require_positive};
 use crate::field::{Mat3, Vec3, WindField, WindSample};

@@ -14,6 +14,16 @@
 //!   of high-altitude intensity), as digitised in JSBSim `FGWinds.cpp` (`POE_Table`).
 //! * ESDU 85020 (1985, amended), eqs. 4.2, 4.4, 4.5, 7.1, 7.2 and A2.14 as restated in the
 //!   model specification; Counihan (1975) for the power-law exponent.
+//!
+//! # Example
+//! MIL-F-8785C moderate intensities and the Dryden length scales at 100 m:
+//! ```
+//! use squall::profile::{MilF8785c, Severity, SpectrumForm, TurbulenceProfile};
+//!
+//! let s = MilF8785c::new(Severity::Moderate, SpectrumForm::Dryden).at_height(100.0);
+//! assert!(s.length_w_m == 100.0); // L_w = h below 1000 ft
+//! assert!(s.sigma_u_m_s > s.sigma_w_m_s); // σ_u/σ_w = 1/(0.177 + 0.000823 h_ft)^0.4
+//! ```
 
 use crate::error::{Error, Result, require_positive, require_within};
 use crate::field::{Mat3, Vec3, WindField, WindSample};

@@ -34,6 +34,25 @@
 //!   second-order low-pass Gaussian processes (R_yy smooth at 0, Eq. 16). Then
 //!   `kurtosis = 3(1 + 2c²/n)` exactly; n = 3, c = 1 gives the paper's 5 (docs/models.md
 //!   §2.2). Any kurtosis in [3, 9] is reachable.
+//!
+//! # Example
+//! M1 with the paper's kurtosis, 500 steps of 0.02 s at 77 m/s and 300 m; every model of
+//! [`TurbulenceKind`] but the boxes is made the same way.
+//! ```
+//! use squall::profile::TurbulenceScales;
+//! use squall::turbulence::{Intensity, TimeDomainSettings, TurbulenceKind};
+//!
+//! let scales = TurbulenceScales::isotropic(1.5, 533.0)?; // σ (m/s), L (m)
+//! let settings = TimeDomainSettings { kurtosis: 5.0, ..Default::default() };
+//! let mut m1 = TurbulenceKind::M1.build(Intensity::Fixed(scales), settings, 77.0, 300.0, 0.02, 1)?;
+//! let mut sum_w2 = 0.0;
+//! for _ in 0..500 {
+//!     let g = m1.try_step(77.0, 300.0, 0.02)?; // u, v, w (m/s); p, q, r (rad/s)
+//!     sum_w2 += g.w_m_s * g.w_m_s;
+//! }
+//! assert!(sum_w2.is_finite() && sum_w2 > 0.0);
+//! # Ok::<(), squall::Error>(())
+//! ```
 
 use crate::error::{Error, Result, require_positive, require_within};
 use crate::filters::{DiscreteShaping, Discretisation, FixedStateSpace, TransferFunction, tf};
