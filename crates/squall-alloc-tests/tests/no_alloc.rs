@@ -2,11 +2,14 @@
 //! only executes them): each loop runs under allocation-counter's counting global allocator.
 
 use squall::coupling::{AircraftKinematics, FourPointGeometry, FourPointModel, GustRateMethod};
-use squall::field::{SteadyWind, TestField, WindFieldExt};
+use squall::field::{SteadyWind, WindFieldExt};
+#[path = "../../squall/tests/support/test_field.rs"]
+mod test_field;
 use squall::frames::EulerAngles;
 use squall::profile::{MeanWindProfile, MilF8785c, Severity, SpectrumForm, TurbulenceScales};
 use squall::turbulence::{Intensity, M1, MilTurbulence, StatisticalDiscreteGusts, TimeDomainSettings, TurbulenceModel};
 use squall::{Vec3, WindField};
+use test_field::TestField;
 
 fn settings() -> TimeDomainSettings {
     TimeDomainSettings { kurtosis: 5.0, ..TimeDomainSettings::default() }

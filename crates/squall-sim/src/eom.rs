@@ -486,7 +486,7 @@ mod tests {
     fn the_stage_derivative_is_the_derivative_bit_for_bit() {
         use squall::coupling::{FourPointGeometry, FourPointModel, GustRateMethod};
         let ac = Aircraft::new(crate::aircraft::AircraftData::default()).unwrap();
-        let field = std::sync::Arc::new(squall::field::TestField);
+        let field = std::sync::Arc::new(crate::eom_test_field::TestField);
         let atmosphere =
             Atmosphere::new(field, FourPointModel::new(FourPointGeometry::boeing_747(), GustRateMethod::FourPoint));
         let q = UnitQuaternion::from_euler_angles(0.05, 0.04, 0.3);

@@ -42,6 +42,9 @@ pub mod aircraft;
 pub mod atmosphere;
 pub mod campaign;
 pub mod eom;
+#[cfg(test)]
+#[path = "../../squall/tests/support/test_field.rs"]
+mod eom_test_field;
 mod frame_log;
 pub mod gear;
 pub mod interp;

@@ -92,7 +92,17 @@ pub fn compact(v: f64) -> String {
 /// Result alias for squall.
 pub type Result<T> = std::result::Result<T, Error>;
 
-/// Check that `value` is finite and strictly positive.
+// The `require_*` checks are public on purpose: crates built on squall (squall-sim, a
+// user's simulator) check their own inputs with them and report them as squall does,
+// `Error::OutOfRange` naming the field and the allowed range.
+
+/// Check that `value` is finite and strictly positive (else [`Error::OutOfRange`] naming
+/// `name` and `allowed`).
+///
+/// ```
+/// let e = squall::error::require_positive("mass_kg", -1.0, "finite and > 0 kg").unwrap_err();
+/// assert!(e.to_string().contains("mass_kg"));
+/// ```
 pub fn require_positive(name: &'static str, value: f64, allowed: &'static str) -> Result<f64> {
     if value.is_finite() && value > 0.0 { Ok(value) } else { Err(Error::OutOfRange { name, value, allowed }) }
 }

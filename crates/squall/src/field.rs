@@ -355,40 +355,10 @@ pub fn central_difference(field: &(impl WindField + ?Sized), p: Vec3, t: f64, h_
     WindSample { wind_ned_m_s: field.sample(p, t).wind_ned_m_s, gradient_ned_per_s: g, time_rate_ned_m_s2: rate }
 }
 
-/// A smooth, non-uniform, time-varying test field with an exact analytic gradient,
-/// used to check combinators and the coupling (public so integration tests and benches can
-/// use it).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TestField;
-
-impl WindField for TestField {
-    fn sample(&self, p: Vec3, t: f64) -> WindSample {
-        // W = [a sin(kx y + w t) + 0.3 z, b cos(kz z) x/100, c x y / 1e4 + 0.5 sin(w t)]
-        let (kx, kz, w) = (0.01, 0.004, 0.2);
-        let (x, y, z) = (p.x, p.y, p.z);
-        let ph = kx * y + w * t;
-        let (sp, cp) = ph.sin_cos();
-        let (sz, cz) = (kz * z).sin_cos();
-        let wind = Vec3::new(5.0 * sp + 0.3 * z, 3.0 * cz * x / 100.0, 2.0 * x * y / 1e4 + 0.5 * (w * t).sin());
-        let grad = Mat3::new(
-            0.0,
-            5.0 * kx * cp,
-            0.3,
-            3.0 * cz / 100.0,
-            0.0,
-            -3.0 * kz * sz * x / 100.0,
-            2.0 * y / 1e4,
-            2.0 * x / 1e4,
-            0.0,
-        );
-        let rate = Vec3::new(5.0 * w * cp, 0.0, 0.5 * w * (w * t).cos());
-        WindSample { wind_ned_m_s: wind, gradient_ned_per_s: grad, time_rate_ned_m_s2: rate }
-    }
-}
-
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
+    use crate::test_field::TestField;
     use proptest::prelude::*;
 
     fn assert_consistent(f: &impl WindField, p: Vec3, t: f64) {

@@ -108,6 +108,14 @@
 #[doc = include_str!("../../../README.md")]
 pub struct ReadmeDoctests;
 
+// The test wind field lives with the integration tests (crates/squall/tests/support);
+// the unit tests include it too, through `squall::` paths that name this crate.
+#[cfg(test)]
+extern crate self as squall;
+#[cfg(test)]
+#[path = "../tests/support/test_field.rs"]
+mod test_field;
+
 pub mod atmosphere;
 pub(crate) mod autodiff;
 pub mod coupling;

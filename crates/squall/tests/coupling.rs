@@ -6,9 +6,12 @@ use squall::coupling::{
     AircraftKinematics, FourPointGeometry, FourPointModel, GustRateMethod, GustRates, air_velocity_rate_earth_form,
     air_velocity_rate_eq5, validate_kinematics,
 };
-use squall::field::{SteadyWind, TestField, WindFieldExt};
+use squall::field::{SteadyWind, WindFieldExt};
+#[path = "support/test_field.rs"]
+mod test_field;
 use squall::frames::{EulerAngles, dcm_ned_to_body, euler_rates_from_body_rates};
 use squall::{Mat3, Vec3, WindField, WindSample};
+use test_field::TestField;
 
 /// A rigidly rotating air mass `W = W0 + Ω × (x − x0)` (NED), an exact oracle for Eq. 7.
 struct RigidRotation {

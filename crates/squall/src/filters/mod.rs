@@ -323,7 +323,9 @@ impl StateSpace {
 /// Unit-σ transfer functions of the MIL-F-8785C shaping filters for unit-intensity noise
 /// (docs/models.md §2.3, the √π of the specification's intensity-π noise folded into the gain). `t`
 /// is `L/V` (s), `v` the airspeed (m/s), `b` the span (m). Each returns a
-/// [`TransferFunction`] (ascending powers of s, fixed storage: no allocation).
+/// [`TransferFunction`] (ascending powers of s, fixed storage: no allocation). Public as
+/// the specification's filters themselves, the reference a user checks their own
+/// discretisation or another tool's filters against (squall's tests do).
 pub mod tf {
     use super::{TF_CAP, TransferFunction};
     use std::f64::consts::PI;
