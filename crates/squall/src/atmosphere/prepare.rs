@@ -381,7 +381,7 @@ pub fn downburst_fields(ds: &[DownburstConfig], runway: &RunwayFrame) -> Result<
 /// The rings of one `[[atmosphere.downburst]]` and their centre.
 fn downburst_cell(d: &DownburstConfig, runway: &RunwayFrame) -> Result<DownburstCell> {
     require_positive("radius_m", d.radius_m, "finite and > 0 m")?;
-    let core_radius = d.core_radius_m.unwrap_or(crate::downburst::fit::FIT_CORE_FRACTION * d.radius_m.min(d.height_m));
+    let core_radius = d.core_radius_m.unwrap_or(crate::downburst::FIT_CORE_FRACTION * d.radius_m.min(d.height_m));
     let rings = match d.model {
         RingModel::SingleRing => {
             vec![VortexRing::new(d.radius_m, d.height_m, d.circulation_m2_s, d.core, core_radius)?]

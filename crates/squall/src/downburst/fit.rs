@@ -92,7 +92,7 @@ pub struct RingFit {
 }
 
 /// Core radius as a fraction of min(R, h) for glide-path-only fits ([`fit_rings`]).
-pub const FIT_CORE_FRACTION: f64 = 0.1;
+pub use super::FIT_CORE_FRACTION;
 
 /// Default physical bound on the highest speed of a fitted field, m/s (≈ 100 kt): an
 /// engineering limit stated here, not a measured one — ring cores faster than this are an

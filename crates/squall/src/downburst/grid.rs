@@ -170,14 +170,21 @@ impl VerticalSection {
     }
 
     /// Read the NetCDF-3 format (module docs), placing it along a track.
+    #[cfg(feature = "netcdf")]
     pub fn read_netcdf(path: &Path, origin_ned_m: [f64; 2], track_rad: f64) -> Result<Self> {
         let mut r = open_netcdf(path)?;
         let mut get = |name: &str| netcdf_f64(&mut r, path, name);
         let (s, h, wa, wu) = (get("s")?, get("height")?, get("w_along")?, get("w_up")?);
         Self::new(s, h, wa, wu, origin_ned_m, track_rad).map_err(|e| at(path, e))
     }
+    /// Read the NetCDF-3 format (module docs), placing it along a track.
+    #[cfg(not(feature = "netcdf"))]
+    pub fn read_netcdf(path: &Path, _origin_ned_m: [f64; 2], _track_rad: f64) -> Result<Self> {
+        Err(no_netcdf(path))
+    }
 
     /// Write the NetCDF-3 format.
+    #[cfg(feature = "netcdf")]
     pub fn write_netcdf(&self, path: &Path) -> Result<()> {
         let (ns, nh) = (self.s.0.len(), self.h.0.len());
         let nc = |e| Error::Invalid(format!("{}: {e:?}", path.display()));
@@ -198,6 +205,11 @@ impl VerticalSection {
             w.write_var_f64(v, d).map_err(|e| nc(format!("{e:?}")))?;
         }
         w.close().map_err(|e| nc(format!("{e:?}")))
+    }
+    /// Write the NetCDF-3 format.
+    #[cfg(not(feature = "netcdf"))]
+    pub fn write_netcdf(&self, path: &Path) -> Result<()> {
+        Err(no_netcdf(path))
     }
 
     /// Bilinear value and partials (∂/∂s, ∂/∂h) of both components.
@@ -305,6 +317,7 @@ impl Grid3d {
     }
 
     /// Read the NetCDF-3 format (module docs).
+    #[cfg(feature = "netcdf")]
     pub fn read_netcdf(path: &Path) -> Result<Self> {
         let mut r = open_netcdf(path)?;
         let mut get = |name: &str| netcdf_f64(&mut r, path, name);
@@ -316,8 +329,14 @@ impl Grid3d {
         let w = (0..wx.len()).map(|k| [wx[k], wy[k], wz[k]]).collect();
         Self::new(x, y, h, w).map_err(|e| at(path, e))
     }
+    /// Read the NetCDF-3 format (module docs).
+    #[cfg(not(feature = "netcdf"))]
+    pub fn read_netcdf(path: &Path) -> Result<Self> {
+        Err(no_netcdf(path))
+    }
 
     /// Write the NetCDF-3 format.
+    #[cfg(feature = "netcdf")]
     pub fn write_netcdf(&self, path: &Path) -> Result<()> {
         let nc = |e: String| Error::Invalid(format!("{}: {e}", path.display()));
         let mut ds = netcdf3::DataSet::new();
@@ -343,6 +362,11 @@ impl Grid3d {
             w.write_var_f64(v, d).map_err(|e| nc(format!("{e:?}")))?;
         }
         w.close().map_err(|e| nc(format!("{e:?}")))
+    }
+    /// Write the NetCDF-3 format.
+    #[cfg(not(feature = "netcdf"))]
+    pub fn write_netcdf(&self, path: &Path) -> Result<()> {
+        Err(no_netcdf(path))
     }
 }
 
@@ -382,11 +406,22 @@ impl WindField for Grid3d {
     }
 }
 
+/// The error of a NetCDF call in a build without the `netcdf` feature.
+#[cfg(not(feature = "netcdf"))]
+fn no_netcdf(path: &Path) -> Error {
+    Error::Invalid(format!(
+        "{}: this build of squall reads and writes no NetCDF (cargo feature `netcdf`, on by default)",
+        path.display()
+    ))
+}
+
+#[cfg(feature = "netcdf")]
 fn open_netcdf(path: &Path) -> Result<netcdf3::FileReader> {
     check_netcdf_header(path)?;
     netcdf3::FileReader::open(path).map_err(|e| Error::Invalid(format!("cannot read {}: {e:?}", path.display())))
 }
 
+#[cfg(feature = "netcdf")]
 /// Walk a NetCDF-3 (classic or 64-bit offset) header without allocating, and refuse it
 /// where a count or a length runs past the end of the file: the `netcdf3` parser reserves
 /// each list's capacity from the header's count before reading the list (a corrupted count
@@ -406,11 +441,13 @@ fn check_netcdf_header(path: &Path) -> Result<()> {
     })
 }
 
+#[cfg(feature = "netcdf")]
 struct Cursor<'a> {
     b: &'a [u8],
     at: usize,
 }
 
+#[cfg(feature = "netcdf")]
 impl Cursor<'_> {
     fn take(&mut self, n: usize) -> Option<&[u8]> {
         let end = self.at.checked_add(n).filter(|e| *e <= self.b.len())?;
@@ -461,6 +498,7 @@ impl Cursor<'_> {
     }
 }
 
+#[cfg(feature = "netcdf")]
 fn walk_netcdf_header(c: &mut Cursor) -> Option<()> {
     let magic = c.take(4)?;
     if &magic[..3] != b"CDF" || !(magic[3] == 1 || magic[3] == 2) {
@@ -481,6 +519,7 @@ fn walk_netcdf_header(c: &mut Cursor) -> Option<()> {
     }) // variables
 }
 
+#[cfg(feature = "netcdf")]
 fn netcdf_f64(r: &mut netcdf3::FileReader, path: &Path, name: &str) -> Result<Vec<f64>> {
     // The header's dimensions set the size of the array read: check it against the data
     // the file actually holds before anything is allocated (a corrupted header can ask

@@ -30,6 +30,7 @@
 
 pub mod analytic;
 pub(crate) mod elliptic;
+#[cfg(feature = "fit")]
 pub mod fit;
 pub mod grid;
 pub mod hazard;
@@ -38,6 +39,10 @@ pub mod ring;
 pub mod table;
 
 pub use analytic::{OsegueraBowles, Vicroy};
+
+/// Core radius as a fraction of min(R, h) where none is given: a scenario's rings and the
+/// glide-path-only fits of `downburst::fit`.
+pub const FIT_CORE_FRACTION: f64 = 0.1;
 pub use ring::CoreModel;
 pub use table::CellTable;
 
