@@ -397,3 +397,41 @@ fn box_gusts_seven_series() {
         assert!((series[k].wind_body_m_s[0] - u).abs() < 1e-12);
     }
 }
+
+/// `realise_streaming` hands over u, v, w in order, each the final component of the same
+/// box `realise` makes, bit for bit; the `.npy` header followed by the three components is
+/// `write_npy`'s file; a sink's error is returned.
+#[test]
+fn a_streamed_box_is_the_box_and_its_file() {
+    use squall::field3d::{TurbulenceBox, write_f32_le};
+    let spec = BoxSpec {
+        n: [32, 8, 6],
+        spacing_m: [5.0, 5.0, 5.0],
+        sigma_m_s: 1.5,
+        length_scale_m: 30.0,
+        components: BoxComponents::Correlated,
+        spectrum: BoxSpectrum::VonKarman,
+        low_wavenumber_correction: LowWavenumberCorrection::Auto,
+    };
+    let plan = BoxPlan::new(spec).unwrap();
+    let whole = plan.realise(11);
+    let mut file = Vec::new();
+    TurbulenceBox::write_npy_header(spec.n, &mut file).unwrap();
+    let mut order = Vec::new();
+    let streamed = plan
+        .realise_streaming(11, &|_| {}, |c, values| {
+            order.push(c);
+            assert_eq!(values, whole.component(c), "component {c} handed over before it was final");
+            write_f32_le(values, &mut file)
+        })
+        .unwrap();
+    assert_eq!(order, [0, 1, 2]);
+    assert_eq!(streamed.component(0), whole.component(0));
+    assert_eq!(streamed.component(2), whole.component(2));
+    let mut direct = Vec::new();
+    whole.write_npy(&mut direct).unwrap();
+    assert!(file == direct, "the streamed .npy differs from write_npy's");
+    let failed =
+        plan.realise_streaming(11, &|_| {}, |c, _| if c == 1 { Err(format!("disk full at {c}")) } else { Ok(()) });
+    assert_eq!(failed.err().as_deref(), Some("disk full at 1"));
+}

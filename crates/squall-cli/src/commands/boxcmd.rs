@@ -5,8 +5,8 @@ use crate::error::{CliError, CliResult, fail};
 use crate::output::Output;
 use crate::plot::{self, Panel, Series, Style};
 use squall::field3d::{
-    BoxComponents, BoxPlan, BoxSpec, BoxSpectrum, LowWavenumberCorrection, TurbSimOptions, one_dimensional_spectra,
-    turbsim_default_hub_height_m, turbsim_min_hub_height_m,
+    BoxComponents, BoxPlan, BoxSpec, BoxSpectrum, LowWavenumberCorrection, TurbSimOptions, TurbulenceBox,
+    one_dimensional_spectra, turbsim_default_hub_height_m, turbsim_min_hub_height_m, write_f32_le,
 };
 use std::io::Write;
 
@@ -95,54 +95,63 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
         indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {percent}% ({elapsed})").expect("valid template"),
     );
     bar.set_message(format!("box {}×{}×{}", n[0], n[1], n[2]));
-    let b = plan.realise_with_progress(seed, &|f| bar.set_position((f * 1000.0) as u64));
-    bar.finish_and_clear();
-    let generation_s = clock.elapsed().as_secs_f64() - plan_s;
     let werr = |t: &std::path::Path, e: std::io::Error| CliError(format!("cannot write {}: {e}", t.display()));
-    let write_files = || -> CliResult {
-        match a.format {
-            BoxFormatArg::Npy => {
-                let mut w = files[0].writer()?;
-                b.write_npy(&mut w).and_then(|_| w.flush()).map_err(|e| werr(files[0].target(), e))?;
+    let progress = |f: f64| bar.set_position((f * 1000.0) as u64);
+    // .npy and HAWC2 files are written component by component while the next component is
+    // transformed (each component's values are contiguous in both); the TurbSim file
+    // interleaves the components, so it waits for the box.
+    let (b, var, frac) = match a.format {
+        BoxFormatArg::Npy | BoxFormatArg::Hawc2 => {
+            let mut writers = files.iter().map(|f| f.writer()).collect::<CliResult<Vec<_>>>()?;
+            if a.format == BoxFormatArg::Npy {
+                TurbulenceBox::write_npy_header(n, &mut writers[0]).map_err(|e| werr(files[0].target(), e))?;
             }
-            BoxFormatArg::Hawc2 => {
-                for (c, f) in files.iter().enumerate() {
-                    let mut w = f.writer()?;
-                    b.write_hawc2(c, &mut w).and_then(|_| w.flush()).map_err(|e| werr(f.target(), e))?;
+            let (mut var, mut frac) = ([0.0; 3], [0.0; 3]);
+            let b = plan.realise_streaming(seed, &progress, |c, values| -> CliResult {
+                let i = if writers.len() == 1 { 0 } else { c };
+                write_f32_le(values, &mut writers[i]).map_err(|e| werr(files[i].target(), e))?;
+                var[c] = mean_square(values);
+                if c == 0 {
+                    frac = plan.captured_fractions();
                 }
+                Ok(())
+            })?;
+            for (w, f) in writers.iter_mut().zip(&files) {
+                w.flush().map_err(|e| werr(f.target(), e))?;
             }
-            BoxFormatArg::Turbsim => {
-                let o = turbsim.as_ref().expect("checked before the work");
-                let mut w = files[0].writer()?;
-                b.write_turbsim(o, &mut w).and_then(|_| w.flush()).map_err(|e| werr(files[0].target(), e))?;
-                eprintln!(
-                    "TurbSim: {} steps of {:.6} s (periodic), grid {} × {} from {} m to {} m above ground, zRef {} m, uRef {} m/s",
-                    n[0],
-                    d[0] / o.mean_speed_m_s,
-                    n[1],
-                    n[2],
-                    o.hub_height_m - turbsim_min_hub_height_m(n[2], d[2]),
-                    o.hub_height_m + turbsim_min_hub_height_m(n[2], d[2]),
-                    o.hub_height_m,
-                    o.mean_speed_m_s
-                );
-            }
+            (b, var.to_vec(), frac)
         }
-        Ok(())
+        BoxFormatArg::Turbsim => {
+            let b = plan.realise_with_progress(seed, &progress);
+            let o = turbsim.as_ref().expect("checked before the work");
+            // the statistics on the other core while the file is written (the kernel's copy
+            // into the page cache)
+            let (written, (var, frac)) = std::thread::scope(|scope| {
+                let stats = scope.spawn(|| {
+                    ((0..3).map(|c| mean_square(b.component(c))).collect::<Vec<f64>>(), plan.captured_fractions())
+                });
+                let written = files[0].writer().and_then(|mut w| {
+                    b.write_turbsim(o, &mut w).and_then(|_| w.flush()).map_err(|e| werr(files[0].target(), e))
+                });
+                (written, stats.join().expect("the statistics do not panic"))
+            });
+            written?;
+            eprintln!(
+                "TurbSim: {} steps of {:.6} s (periodic), grid {} × {} from {} m to {} m above ground, zRef {} m, uRef {} m/s",
+                n[0],
+                d[0] / o.mean_speed_m_s,
+                n[1],
+                n[2],
+                o.hub_height_m - turbsim_min_hub_height_m(n[2], d[2]),
+                o.hub_height_m + turbsim_min_hub_height_m(n[2], d[2]),
+                o.hub_height_m,
+                o.mean_speed_m_s
+            );
+            (b, var, frac)
+        }
     };
-    // The statistics run on the other core while the file is written (the write is the
-    // kernel's copy into the page cache), so they add nothing to the wall time.
-    let (written, (var, frac, statistics_s)) = std::thread::scope(|scope| {
-        let stats = scope.spawn(|| {
-            let t = std::time::Instant::now();
-            let var: Vec<f64> = (0..3).map(|c| mean_square(b.component(c))).collect();
-            (var, plan.captured_fractions(), t.elapsed().as_secs_f64())
-        });
-        let written = write_files();
-        (written, stats.join().expect("the statistics do not panic"))
-    });
-    written?;
-    let writing_s = clock.elapsed().as_secs_f64() - plan_s - generation_s;
+    bar.finish_and_clear();
+    let total_s = clock.elapsed().as_secs_f64() - plan_s;
     let s2 = a.sigma_m_s.powi(2);
     eprintln!(
         "variance u, v, w: {:.4}, {:.4}, {:.4} m²/s² = {:.3}, {:.3}, {:.3} σ² (σ² = {s2:.4} m²/s²)",
@@ -178,8 +187,12 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
         );
     }
     eprintln!(
-        "time: plan {plan_s:.2} s, generation {generation_s:.2} s, writing {writing_s:.2} s (the statistics \
-         alongside: {statistics_s:.2} s)"
+        "time: plan {plan_s:.2} s, generation and writing {total_s:.2} s ({}; the statistics alongside)",
+        if a.format == BoxFormatArg::Turbsim {
+            "the TurbSim file after the box"
+        } else {
+            "each component written while the next is made"
+        }
     );
     if let Some(p) = &plot_out {
         let (k, s) = b.spectra_along_x();

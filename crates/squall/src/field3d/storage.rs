@@ -67,10 +67,17 @@ impl TurbulenceBox {
     /// Write `.npy` (NumPy format 1.0, little-endian float32, C order, shape
     /// `(3, N1, N2, N3)`).
     pub fn write_npy(&self, w: &mut impl std::io::Write) -> std::io::Result<()> {
-        let header = format!(
-            "{{'descr': '<f4', 'fortran_order': False, 'shape': (3, {}, {}, {}), }}",
-            self.n[0], self.n[1], self.n[2]
-        );
+        Self::write_npy_header(self.n, w)?;
+        write_f32_le(&self.data, w)
+    }
+
+    /// The `.npy` header of [`TurbulenceBox::write_npy`] for a box of `n` points: followed
+    /// by the three components' values ([`write_f32_le`], u then v then w) it is the same
+    /// file, so a box can be written component by component as it is made
+    /// ([`BoxPlan::realise_streaming`]).
+    pub fn write_npy_header(n: [usize; 3], w: &mut impl std::io::Write) -> std::io::Result<()> {
+        let header =
+            format!("{{'descr': '<f4', 'fortran_order': False, 'shape': (3, {}, {}, {}), }}", n[0], n[1], n[2]);
         // magic (6) + version (2) + header length (2) + header + padding + '\n' ≡ 0 mod 64
         let mut h = header.into_bytes();
         let total = 10 + h.len() + 1;
@@ -78,8 +85,7 @@ impl TurbulenceBox {
         h.push(b'\n');
         w.write_all(b"\x93NUMPY\x01\x00")?;
         w.write_all(&(h.len() as u16).to_le_bytes())?;
-        w.write_all(&h)?;
-        write_f32_le(&self.data, w)
+        w.write_all(&h)
     }
 
     /// Write component `c` in the HAWC2/Mann binary format: headerless little-endian
@@ -124,8 +130,8 @@ impl TurbulenceBox {
 
 /// Write `values` as little-endian f32: on a little-endian machine the data's own bytes in one
 /// `write_all` (no copy, so a file is written at the disk's speed), elsewhere converted in
-/// 64 KiB blocks.
-fn write_f32_le(values: &[f32], w: &mut impl std::io::Write) -> std::io::Result<()> {
+/// 64 KiB blocks: the layout of the `.npy` and HAWC2 files.
+pub fn write_f32_le(values: &[f32], w: &mut impl std::io::Write) -> std::io::Result<()> {
     if cfg!(target_endian = "little") {
         w.write_all(bytemuck::cast_slice(values))
     } else {
