@@ -2,14 +2,35 @@
 //! in time order, through [`squall::atmosphere::Atmosphere::step_point`] — the reference
 //! the C ABI, the Python package and the FMU are held to.
 
-use crate::args::AtmosphereArgs;
 use crate::error::{CliError, CliResult, fail};
 use crate::output::Output;
+use clap::Args;
 use squall::atmosphere::{Atmosphere, DisturbanceRecord, TrajectoryPoint};
 use std::io::Write;
 
 /// The trajectory columns, in the order [`TrajectoryPoint`] takes them.
 pub const TRAJECTORY_COLUMNS: [&str; 10] = squall::atmosphere::TrajectoryPoint::COLUMNS;
+
+/// `squall atmosphere`.
+#[derive(Debug, Args)]
+pub struct AtmosphereArgs {
+    /// Scenario file (TOML); its [atmosphere] section is used (and the [ils] runway and
+    /// [aircraft] span/tail-arm keys that place and size it; other sections ignored).
+    pub scenario: std::path::PathBuf,
+    /// Trajectory CSV with the header columns t_s,x_m,y_m,z_m,vn_m_s,ve_m_s,vd_m_s,roll_rad,
+    /// pitch_rad,yaw_rad (F_E north-east-down position in m, ground velocity in m/s, Euler
+    /// angles in rad; any order, extra columns passed through), rows in time order.
+    #[arg(long)]
+    pub trajectory: std::path::PathBuf,
+    /// Output CSV: the trajectory's columns, then wind_north_m_s … f_factor (written to a
+    /// temporary file and renamed on success).
+    #[arg(long)]
+    pub out: std::path::PathBuf,
+    /// Master seed; wins over the scenario file's top-level `seed` (absent: the file's
+    /// seed, which defaults to 1).
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
+}
 
 /// `seed` is `--seed`; `None` takes the scenario file's `seed` (1 when it has none).
 pub fn run(a: &AtmosphereArgs, seed: Option<u64>) -> CliResult {

@@ -1,9 +1,9 @@
 //! `squall box`: a 3-D spectral turbulence box.
 
-use crate::args::{BoxArgs, BoxComponentsArg, BoxFormatArg, BoxSpectrumArg, LowWavenumberCorrectionArg};
 use crate::error::{CliError, CliResult, fail};
 use crate::output::Output;
 use crate::plot::{self, Panel, Series, Style};
+use clap::{Args, ValueEnum};
 use squall::field3d::{
     BoxComponents, BoxPlan, BoxSpec, BoxSpectrum, LowWavenumberCorrection, TurbSimOptions, one_dimensional_spectra,
     turbsim_default_hub_height_m, turbsim_min_hub_height_m,
@@ -14,6 +14,100 @@ use std::io::Write;
 /// box is written (a small box is a legitimate test input) but most of the variance the
 /// spectrum asks for is missing. Half: the study's boxes hold ≥ 0.85 (squall verify).
 pub const MIN_CAPTURED_FRACTION: f64 = 0.5;
+
+/// `squall box`.
+#[derive(Debug, Args)]
+pub struct BoxArgs {
+    /// Points N1 N2 N3 (x north, y east, z down).
+    #[arg(long, num_args = 3, value_names = ["N1", "N2", "N3"], allow_negative_numbers = true, required = true)]
+    pub n: Vec<i64>,
+    /// Spacings D1 D2 D3, m.
+    #[arg(long, num_args = 3, value_names = ["D1", "D2", "D3"], allow_negative_numbers = true, required = true)]
+    pub spacing_m: Vec<f64>,
+    /// σ of the spectrum (of the continuum; the box captures a fraction, reported after
+    /// the run, with a warning below 50 % of σ²), m/s.
+    #[arg(long, allow_negative_numbers = true)]
+    pub sigma_m_s: f64,
+    /// Length scale L, m.
+    #[arg(long, allow_negative_numbers = true)]
+    pub length_scale_m: f64,
+    /// Correlated (M4) or uncorrelated (M3) components.
+    #[arg(long, value_enum, default_value_t = BoxComponentsArg::Correlated)]
+    pub components: BoxComponentsArg,
+    /// Energy spectrum of the isotropic tensor.
+    #[arg(long, value_enum, default_value_t = BoxSpectrumArg::VonKarman)]
+    pub spectrum: BoxSpectrumArg,
+    /// Average the tensor over each wavenumber cell near the origin (for boxes narrow
+    /// across, width ~ L; see `squall::field3d::BoxPlan`). The flag alone means `on`.
+    #[arg(long, value_enum, default_value_t = LowWavenumberCorrectionArg::Auto, num_args = 0..=1,
+          default_missing_value = "on")]
+    pub low_wavenumber_correction: LowWavenumberCorrectionArg,
+    /// Output file (.npy or .bts), or the prefix of the HAWC2 files.
+    #[arg(long)]
+    pub out: std::path::PathBuf,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = BoxFormatArg::Npy)]
+    pub format: BoxFormatArg,
+    /// TurbSim only (required there): mean wind speed U along x, m/s, within (0, 500]. The
+    /// time step is D1/U, and U is added to u and written as the reference speed.
+    #[arg(long, allow_negative_numbers = true)]
+    pub mean_speed_m_s: Option<f64>,
+    /// TurbSim only: reference ("hub") height of the grid's centre above ground, m, at
+    /// least (N3 − 1)·D3/2 so the grid is not below ground [default: (N3 − 1)·D3/2 + D3,
+    /// the bottom row one spacing above ground].
+    #[arg(long, allow_negative_numbers = true)]
+    pub hub_height_m: Option<f64>,
+    /// Also draw the 1-D spectra along x over F11 and F22 (.png or .svg).
+    #[arg(long)]
+    pub plot: Option<std::path::PathBuf>,
+    /// Seed of the box's random Fourier coefficients [default: 1].
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
+}
+
+/// Box energy spectrum.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BoxSpectrumArg {
+    /// von Kármán (Eq. 10).
+    VonKarman,
+    /// Dryden (isotropic tensor with the Dryden 1-D spectra).
+    Dryden,
+}
+
+/// M3 or M4.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BoxComponentsArg {
+    /// M4: lower-triangular factor, the cross-correlations of isotropic turbulence.
+    Correlated,
+    /// M3: diagonal factor, independent components.
+    Uncorrelated,
+}
+
+/// When the box averages the tensor over the wavenumber cells near the origin.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LowWavenumberCorrectionArg {
+    /// Wherever it changes a component's variance by more than 1 % of σ² (boxes narrow
+    /// across, width of the order of L).
+    Auto,
+    /// Always.
+    On,
+    /// Never (the plain midpoint rule).
+    Off,
+}
+
+/// Box file format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BoxFormatArg {
+    /// NumPy .npy, float32, shape (3, N1, N2, N3).
+    Npy,
+    /// HAWC2/Mann: three headerless little-endian float32 files (OUT_u.bin, OUT_v.bin,
+    /// OUT_w.bin), x slowest.
+    Hawc2,
+    /// TurbSim full-field binary (.bts, periodic, int16) as OpenFAST's InflowWind reads it;
+    /// needs --mean-speed-m-s (the time step is D1/U); the y and z axes are turned 180°
+    /// about x to TurbSim's (z up), see `squall::field3d::TurbulenceBox::write_turbsim`.
+    Turbsim,
+}
 
 pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
     let mut n = [0usize; 3];

@@ -2,9 +2,9 @@
 //! merge of shard files; with the helpers `squall demo` shares.
 
 use super::sim::werr;
-use crate::args::CampaignCommand;
 use crate::error::{CliError, CliResult, fail};
 use crate::output::Output;
+use clap::{Args, Subcommand};
 use squall_sim::campaign::{Campaign, Shard, ShardResult, merge};
 use std::path::{Path, PathBuf};
 
@@ -21,6 +21,48 @@ pub(super) fn progress_bar(n: u64, msg: &str) -> indicatif::ProgressBar {
 pub(super) fn write_json(path: &Path, r: &ShardResult) -> CliResult {
     let json = serde_json::to_string_pretty(r).map_err(|e| werr(path, e))?;
     std::fs::write(path, json).map_err(|e| werr(path, e))
+}
+
+/// `squall campaign …`.
+#[derive(Debug, Subcommand)]
+pub enum CampaignCommand {
+    /// Fly a campaign file's scenarios × seeds (or one shard of them) and write the results
+    /// as JSON.
+    Run(CampaignRunArgs),
+    /// Merge shard files of one campaign into one results file.
+    Merge(CampaignMergeArgs),
+}
+
+/// `squall campaign run`.
+#[derive(Debug, Args)]
+pub struct CampaignRunArgs {
+    /// Campaign file (TOML: name, scenarios = [...], seeds = { first, count }).
+    pub campaign: std::path::PathBuf,
+    /// Results file (JSON).
+    #[arg(long)]
+    pub out: std::path::PathBuf,
+    /// Run only shard I of N (1-based), e.g. 2/8 for the second of eight batch jobs.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Worker threads (0 = all cores).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    /// First seed: the runs fly seeds N … N + seeds.count − 1, winning over the campaign
+    /// file's seeds.first (absent: the file's seeds; the scenario files' own `seed` keys
+    /// are never used by a campaign).
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
+}
+
+/// `squall campaign merge`.
+#[derive(Debug, Args)]
+pub struct CampaignMergeArgs {
+    /// Shard files written by `squall campaign run --shard`.
+    #[arg(required = true)]
+    pub shards: Vec<std::path::PathBuf>,
+    /// Merged results file (JSON).
+    #[arg(long)]
+    pub out: std::path::PathBuf,
 }
 
 /// `squall campaign …`; `seed` is `campaign run --seed`, the first seed replacing the

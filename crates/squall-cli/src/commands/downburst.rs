@@ -1,12 +1,9 @@
 //! `squall downburst sample|section|fit`.
 
-use crate::args::{
-    CoreArg, DownburstCommand, DownburstFitArgs, DownburstModelArg, DownburstModelArgs, DownburstSampleArgs,
-    DownburstSectionArgs,
-};
 use crate::error::{CliError, CliResult, fail};
 use crate::output::Output;
 use crate::plot;
+use clap::{Args, Subcommand, ValueEnum};
 use squall::downburst::fit::{
     FitOptions, OutflowTarget, ProfilePoint, RingFitModel, fit_rings_with, glide_path_profile,
 };
@@ -15,6 +12,165 @@ use squall::downburst::hazard::along_path;
 use squall::downburst::{CellTable, CoreModel, DownburstCell, OsegueraBowles, Vicroy, VortexRing, triple_ring};
 use squall::{Vec3, WindField};
 use std::io::Write;
+
+/// `squall downburst …`.
+#[derive(Debug, Subcommand)]
+pub enum DownburstCommand {
+    /// Evaluate a model at the points of a CSV (x_m,y_m,z_m,t_s; NED, z negative above
+    /// ground) and write the wind and its nine gradient components.
+    Sample(DownburstSampleArgs),
+    /// Draw a vertical cross-section through the cell centre with a glide slope.
+    Section(DownburstSectionArgs),
+    /// Fit single- or triple-ring parameters to a glide-path wind profile.
+    Fit(DownburstFitArgs),
+}
+
+/// Which downburst model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DownburstModelArg {
+    /// One vortex ring and its ground image.
+    Ring,
+    /// Eq. 18's triple ring and images.
+    TripleRing,
+    /// Oseguera & Bowles (NASA TM-100632).
+    OsegueraBowles,
+    /// Vicroy (NASA TM-104053).
+    Vicroy,
+}
+
+/// Core model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CoreArg {
+    /// Rankine (solid body inside r_c).
+    Rankine,
+    /// Lamb–Oseen.
+    LambOseen,
+    /// Scully.
+    Scully,
+    /// No core (singular on the filament; zero there).
+    None,
+}
+
+/// The parameters of a downburst model (SI, the library's names).
+#[derive(Debug, Args, Clone)]
+pub struct DownburstModelArgs {
+    /// Model.
+    #[arg(long, value_enum)]
+    pub model: DownburstModelArg,
+    /// Ring radius R (ring), reference radius r0 (triple ring), radius R (Oseguera–Bowles)
+    /// or peak-outflow radius r_p (Vicroy), m.
+    #[arg(long, default_value_t = 1000.0, allow_negative_numbers = true)]
+    pub radius_m: f64,
+    /// Ring height above ground, m (ring models only) [default: 500].
+    #[arg(long, allow_negative_numbers = true)]
+    pub height_m: Option<f64>,
+    /// Circulation, m²/s; positive is a downburst (ring models only; Γ_ref for the triple
+    /// ring) [default: 28000].
+    #[arg(long, allow_negative_numbers = true)]
+    pub circulation_m2_s: Option<f64>,
+    /// Core radius, m (ring models only; of r0 for the triple ring, scaled with each ring)
+    /// [default: 100].
+    #[arg(long, allow_negative_numbers = true)]
+    pub core_radius_m: Option<f64>,
+    /// Core model (ring models only) [default: rankine].
+    #[arg(long, value_enum)]
+    pub core: Option<CoreArg>,
+    /// Height of the maximum outflow z_m, m (Oseguera–Bowles and Vicroy only) [default: 75].
+    #[arg(long, allow_negative_numbers = true)]
+    pub outflow_height_m: Option<f64>,
+    /// Maximum outflow, m/s (Oseguera–Bowles and Vicroy only) [default: 11].
+    #[arg(long, allow_negative_numbers = true)]
+    pub max_outflow_m_s: Option<f64>,
+    /// Cell centre, north, m.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub x_m: f64,
+    /// Cell centre, east, m.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub y_m: f64,
+    /// Sample through a look-up table (ring models with a smooth or Rankine core) instead
+    /// of the exact closed form.
+    #[arg(long)]
+    pub table: bool,
+}
+
+/// `squall downburst sample`.
+#[derive(Debug, Args)]
+pub struct DownburstSampleArgs {
+    /// Model parameters.
+    #[command(flatten)]
+    pub model: DownburstModelArgs,
+    /// Input CSV with columns x_m,y_m,z_m,t_s.
+    #[arg(long)]
+    pub points: std::path::PathBuf,
+    /// Output CSV.
+    #[arg(long)]
+    pub out: std::path::PathBuf,
+}
+
+/// `squall downburst section`.
+#[derive(Debug, Args)]
+pub struct DownburstSectionArgs {
+    /// Model parameters.
+    #[command(flatten)]
+    pub model: DownburstModelArgs,
+    /// Half-width of the section either side of the centre, m.
+    #[arg(long, default_value_t = 4000.0, allow_negative_numbers = true)]
+    pub half_width_m: f64,
+    /// Top of the section, m above ground.
+    #[arg(long, default_value_t = 1500.0, allow_negative_numbers = true)]
+    pub top_m: f64,
+    /// Glide-slope angle, degrees (0 to omit).
+    #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
+    pub glide_slope_deg: f64,
+    /// Where the glide slope meets the ground, m north of the centre (the aircraft flies
+    /// north toward it).
+    #[arg(long, default_value_t = 3000.0, allow_negative_numbers = true)]
+    pub touchdown_x_m: f64,
+    /// Plot file (.png or .svg).
+    #[arg(long)]
+    pub plot: std::path::PathBuf,
+    /// Ground speed for the hazard summary along the glide slope (F-factor, Part 60 cues),
+    /// m/s.
+    #[arg(long, default_value_t = 77.0, allow_negative_numbers = true)]
+    pub approach_speed_m_s: f64,
+    /// Also write the winds along the glide slope as CSV (distance, height, along-track
+    /// and vertical wind), the input format of `squall downburst fit`.
+    #[arg(long)]
+    pub profile_out: Option<std::path::PathBuf>,
+}
+
+/// `squall downburst fit`.
+#[derive(Debug, Args)]
+pub struct DownburstFitArgs {
+    /// Profile CSV: x_m (along track, north), z_m (height above ground, positive up),
+    /// wx_m_s (along-track wind), wz_up_m_s (vertical wind, positive up).
+    #[arg(long)]
+    pub profile: std::path::PathBuf,
+    /// Ring model to fit.
+    #[arg(long, value_enum)]
+    pub model: DownburstModelArg,
+    /// Core model of the fitted rings.
+    #[arg(long, value_enum, default_value_t = CoreArg::LambOseen)]
+    pub core: CoreArg,
+    /// Near-ground outflow target: the peak horizontal outflow, m/s, at
+    /// --near-ground-height-m (e.g. the source microburst's maximum outflow).
+    #[arg(long, allow_negative_numbers = true, requires = "near_ground_height_m")]
+    pub near_ground_outflow_m_s: Option<f64>,
+    /// Height of the near-ground outflow target, m above ground.
+    #[arg(long, allow_negative_numbers = true, requires = "near_ground_outflow_m_s")]
+    pub near_ground_height_m: Option<f64>,
+    /// Physical bound on the fitted field's highest speed (at the ring cores), m/s: the fit
+    /// is penalised above it and a fit still above it is rejected.
+    #[arg(long, default_value_t = squall::downburst::fit::DEFAULT_MAX_SPEED_M_S, allow_negative_numbers = true)]
+    pub max_speed_m_s: f64,
+    /// Fit the glide path alone (core radius 0.1 min(R, h), no speed bound): the old fit,
+    /// for comparison; the peaks are still reported.
+    #[arg(long, conflicts_with_all = ["near_ground_outflow_m_s", "near_ground_height_m"])]
+    pub glide_path_only: bool,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
 
 pub fn run(c: &DownburstCommand) -> CliResult {
     match c {

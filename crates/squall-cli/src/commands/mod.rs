@@ -1,20 +1,22 @@
 //! One module per subcommand.
 
-mod atmosphere;
-mod boxcmd;
-mod campaign;
-mod downburst;
+pub mod atmosphere;
+pub mod boxcmd;
+pub mod campaign;
+pub mod downburst;
 pub mod modes;
 pub mod part60;
-mod profile;
+pub mod profile;
 mod report;
-mod sim;
-mod stats;
-mod turbulence;
-mod verify;
+pub mod sim;
+pub mod stats;
+pub mod turbulence;
+pub mod verify;
 
-use crate::args::{CampaignCommand, Cli, Command, StatsCommand};
+use crate::args::{Cli, Command};
 use crate::error::{CliResult, fail};
+use campaign::CampaignCommand;
+use stats::StatsCommand;
 
 /// The seed of a command that takes one: `--seed` after the command or before it (the
 /// same option; given in both places it must agree). `None` when neither gives one, so

@@ -1,10 +1,77 @@
 //! `squall profile`: σ and L per component and the mean wind at one height.
 
-use crate::args::{FormArg, MeanWindArg, ProfileArgs, ProfileModel, SeverityArg};
+use crate::args::{ProfileModel, SeverityArg};
 use crate::error::{CliResult, fail};
+use clap::{Args, ValueEnum};
 use squall::profile::{
     Esdu85020, MeanWindLaw, MeanWindProfile, MilF8785c, Severity, SpectrumForm, TurbulenceProfile, counihan_exponent,
 };
+
+/// `squall profile`.
+#[derive(Debug, Args)]
+pub struct ProfileArgs {
+    /// Height above ground level, m (finite, ≥ 0).
+    #[arg(long, value_name = "H", allow_negative_numbers = true)]
+    pub height_m: f64,
+    /// Intensity and scale model.
+    #[arg(long, value_enum, default_value_t = ProfileModel::MilF8785c)]
+    pub model: ProfileModel,
+    /// MIL-F-8785C severity (sets W20 and the exceedance curve) [default: moderate]; not
+    /// with --model esdu-85020.
+    #[arg(long, value_enum)]
+    pub severity: Option<SeverityArg>,
+    /// MIL-F-8785C: W20, wind speed at 20 ft that sets the low-altitude intensity, m/s
+    /// (overrides the severity's value; within [0, 100]).
+    #[arg(long, value_name = "W", allow_negative_numbers = true)]
+    pub w20_m_s: Option<f64>,
+    /// MIL-F-8785C: spectral form the length scales are for.
+    #[arg(long, value_enum, default_value_t = FormArg::Dryden)]
+    pub form: FormArg,
+    /// Mean wind speed at the reference height, m/s (the paper: 8 m/s at 10 m).
+    #[arg(long, default_value_t = 8.0, allow_negative_numbers = true)]
+    pub reference_wind_m_s: f64,
+    /// Reference height of the mean wind, m.
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+    pub reference_height_m: f64,
+    /// Surface roughness length z0, m (ESDU 85020, log law, Counihan exponent).
+    #[arg(long, default_value_t = 0.03, allow_negative_numbers = true)]
+    pub roughness_length_m: f64,
+    /// Latitude for ESDU 85020's Coriolis parameter, degrees (|φ| within [5, 90]).
+    #[arg(long, default_value_t = 43.7, allow_negative_numbers = true)]
+    pub latitude_deg: f64,
+    /// Mean-wind law [default: power-law with --model mil-f-8785c, esdu-85020 with
+    /// --model esdu-85020].
+    #[arg(long, value_enum)]
+    pub mean_wind: Option<MeanWindArg>,
+    /// Power-law exponent α (default: Counihan's relation for z0); with --mean-wind
+    /// power-law only.
+    #[arg(long, allow_negative_numbers = true)]
+    pub exponent: Option<f64>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Spectral form for the MIL-F-8785C scales.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FormArg {
+    /// Dryden (L = 1750 ft above 2000 ft).
+    Dryden,
+    /// von Kármán (L = 2500 ft above 2000 ft).
+    VonKarman,
+}
+
+/// Mean-wind law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MeanWindArg {
+    /// U = U_ref (h/h_ref)^α, α from Counihan's relation with z0 unless --exponent is given.
+    PowerLaw,
+    /// U = U_ref ln(h/z0)/ln(h_ref/z0).
+    LogLaw,
+    /// ESDU 85020 log-linear profile.
+    #[value(name = "esdu-85020")]
+    Esdu85020,
+}
 
 pub fn run(a: &ProfileArgs) -> CliResult {
     let h = a.height_m;

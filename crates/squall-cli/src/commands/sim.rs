@@ -5,10 +5,11 @@ use super::campaign::{progress_bar, seed_range, write_json};
 use super::report::demo::{self, DemoContext};
 use super::report::study::FPDPS;
 use super::report::{SHEARS, ending};
-use crate::args::{DemoArgs, RunArgs};
+use crate::args::at_least_one_u64;
 use crate::error::{CliError, CliResult, fail};
 use crate::output::StagedDir;
 use crate::plot::{BarPanel, Panel, Series, Style, draw, draw_bars};
+use clap::Args;
 use squall::field::Vec3;
 use squall_sim::campaign::{Campaign, Shard};
 use squall_sim::scenario::{Scenario, load, parse};
@@ -152,6 +153,23 @@ fn plot_run(approach: &Path, wind: &Path, name: &str, sc: &Scenario, r: &RunResu
 }
 
 /// `squall run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Scenario file (TOML; see scenarios/ for examples).
+    pub scenario: std::path::PathBuf,
+    /// Output directory (created): history.csv, summary.json, approach.png, wind.png.
+    #[arg(long)]
+    pub out: std::path::PathBuf,
+    /// Master seed; wins over the scenario file's `seed` (absent: the file's seed, which
+    /// defaults to 1).
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
+    /// Figures as png, svg, or both (each PNG with an SVG of the same name beside it).
+    #[arg(long, value_enum, default_value_t = crate::plot::Format::Both)]
+    pub format: crate::plot::Format,
+}
+
+/// `squall run`.
 pub fn run(a: &RunArgs, seed: Option<u64>) -> CliResult {
     crate::plot::set_format(a.format);
     let sc = load(&a.scenario)?;
@@ -225,6 +243,27 @@ pub const BUILT_IN: [(&str, &str); 10] = [
     ("downburst-sr2.toml", include_str!("../../../../scenarios/downburst-sr2.toml")),
     ("downburst-tr2.toml", include_str!("../../../../scenarios/downburst-tr2.toml")),
 ];
+
+/// `squall demo`.
+#[derive(Debug, Args)]
+pub struct DemoArgs {
+    /// Output directory (created): report.md, plots, campaign results, the scenarios used.
+    #[arg(long, default_value = "squall-demo")]
+    pub out: std::path::PathBuf,
+    /// Pilots (seeds) per scenario, 1–50.
+    #[arg(long, default_value_t = 6, allow_negative_numbers = true, value_parser = at_least_one_u64)]
+    pub pilots: u64,
+    /// Worker threads (0 = all cores).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    /// First pilot's seed: the pilots are seeds N … N + pilots − 1 (the built-in scenarios'
+    /// own `seed` keys are not used) [default: 1].
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
+    /// Figures as png, svg, or both (each PNG with an SVG of the same name beside it).
+    #[arg(long, value_enum, default_value_t = crate::plot::Format::Both)]
+    pub format: crate::plot::Format,
+}
 
 /// `squall demo`; the pilots are seeds `first` … `first + pilots − 1`.
 pub fn demo(a: &DemoArgs, first: u64) -> CliResult {

@@ -1,11 +1,57 @@
 //! `squall stats anova|paired|latin-square`.
 
-use crate::args::{LatinSquareArgs, StatsCommand, StatsFileArgs};
+use crate::args::at_least_one_usize;
 use crate::error::{CliError, CliResult, fail};
+use clap::{Args, Subcommand};
 use squall::stats::anova::{AnovaRow, Observation, Significance, TwoWayAnova, anova_by_scale};
 use squall::stats::design::{latin_square, williams_design};
 use squall::stats::paired::{Comparison, PairedComparisons};
 use std::path::Path;
+
+/// `squall stats …`.
+#[derive(Debug, Subcommand)]
+pub enum StatsCommand {
+    /// Two-way ANOVA without replication from a long-format CSV with columns
+    /// subject,treatment,value and an optional scale column (one table per scale plus a
+    /// summary like the paper's Table 2).
+    Anova(StatsFileArgs),
+    /// Paired comparisons from a CSV with columns judge,winner,loser: circular triads,
+    /// consistence per judge, agreement u, Kendall's W and the overall ranking.
+    Paired(StatsFileArgs),
+    /// A Latin-square presentation order (Williams-balanced for an even number of models);
+    /// randomised when --seed is given.
+    LatinSquare(LatinSquareArgs),
+}
+
+/// A CSV input and an output format.
+#[derive(Debug, Args)]
+pub struct StatsFileArgs {
+    /// Input CSV file (with a header row).
+    pub file: std::path::PathBuf,
+    /// Print JSON instead of tables.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `squall stats latin-square`.
+#[derive(Debug, Args)]
+pub struct LatinSquareArgs {
+    /// Number of models (within [2, 64]).
+    #[arg(long, allow_negative_numbers = true, value_parser = at_least_one_usize)]
+    pub n: usize,
+    /// Model names, comma-separated (default M1, M2, …).
+    #[arg(long, value_delimiter = ',')]
+    pub models: Option<Vec<String>>,
+    /// For an odd number of models, print the 2n-row Williams design balanced for
+    /// first-order carry-over instead of a single square.
+    #[arg(long)]
+    pub balanced: bool,
+    /// Randomise the presentation: the square's rows and the models' labels permuted with
+    /// this seed (the column order kept, so a Williams square stays balanced). Without it
+    /// the standard (unrandomised) square is printed, so there is no default seed.
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
+}
 
 /// `seed` is latin-square's `--seed` (`None`: the standard, unrandomised square).
 pub fn run(c: &StatsCommand, seed: Option<u64>) -> CliResult {

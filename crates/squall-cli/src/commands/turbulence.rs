@@ -1,12 +1,10 @@
 //! `squall turbulence`: a gust time history as CSV, and its PSD against theory.
 
-use crate::args::{
-    PitchGustArg, ProfileModel, SdgRotaryArg, SeverityArg, TurbulenceArgs, TurbulenceModelArg, VonKarmanFilterArg,
-};
+use crate::args::{ProfileModel, SeverityArg};
 use crate::error::{CliError, CliResult, fail};
 use crate::output::Output;
 use crate::plot::{self, Panel, Series, Style};
-use clap::ValueEnum;
+use clap::{Args, ValueEnum};
 use squall::filters::Discretisation;
 use squall::profile::{Esdu85020, MilF8785c, Severity, TurbulenceProfile, TurbulenceScales};
 use squall::spectra::Component;
@@ -26,6 +24,121 @@ const MAX_SAMPLES: f64 = 1e9;
 
 fn finite_positive(name: &str, v: f64, unit: &str) -> CliResult {
     if v.is_finite() && v > 0.0 { Ok(()) } else { fail(format!("{name} must be a finite number > 0 {unit}, got {v}")) }
+}
+
+/// `squall turbulence`.
+#[derive(Debug, Args)]
+pub struct TurbulenceArgs {
+    /// Model.
+    #[arg(long, value_enum)]
+    pub model: TurbulenceModelArg,
+    /// True airspeed, m/s (finite, ≥ 0; below 0.1 m/s the frozen field is not traversed).
+    #[arg(long, default_value_t = 77.0, allow_negative_numbers = true)]
+    pub airspeed_m_s: f64,
+    /// Record length, s (finite, > 0).
+    #[arg(long, default_value_t = 600.0, allow_negative_numbers = true)]
+    pub duration_s: f64,
+    /// Time step, s (finite, > 0, ≤ duration).
+    #[arg(long, default_value_t = 0.02, allow_negative_numbers = true)]
+    pub dt_s: f64,
+    /// Height above ground, m: σ and L from the height model (MIL-F-8785C moderate unless
+    /// --severity or --height-model say otherwise).
+    #[arg(long, allow_negative_numbers = true, conflicts_with_all = ["sigma_m_s", "length_scale_m"])]
+    pub height_m: Option<f64>,
+    /// Height model used with --height-m.
+    #[arg(long, value_enum, default_value_t = ProfileModel::MilF8785c)]
+    pub height_model: ProfileModel,
+    /// MIL-F-8785C severity used with --height-m and --height-model mil-f-8785c [default:
+    /// moderate]; ESDU 85020 and a fixed σ have no severity.
+    #[arg(long, value_enum, conflicts_with = "sigma_m_s")]
+    pub severity: Option<SeverityArg>,
+    /// The same σ for u, v and w, m/s (finite, > 0); needs --length-scale-m.
+    #[arg(long, allow_negative_numbers = true, requires = "length_scale_m")]
+    pub sigma_m_s: Option<f64>,
+    /// The same length scale L for u, v and w, m (finite, > 0); needs --sigma-m-s.
+    #[arg(long, allow_negative_numbers = true, requires = "sigma_m_s")]
+    pub length_scale_m: Option<f64>,
+    /// Wing span b for the rotary gusts, m.
+    #[arg(long, default_value_t = squall::coupling::BOEING_747_SPAN_M, allow_negative_numbers = true)]
+    pub span_m: f64,
+    /// Tail arm l_h for the Eq. 17 pitch gust, m.
+    #[arg(long, default_value_t = squall::coupling::BOEING_747_TAIL_ARM_M, allow_negative_numbers = true)]
+    pub tail_arm_m: f64,
+    /// Kurtosis of the gusts, within [3, 9] (3 = Gaussian) [default: 3 for dryden and
+    /// von-karman, 5 for m1 and sdg, as in the paper]. For sdg it sets the intermittency.
+    #[arg(long, allow_negative_numbers = true, conflicts_with = "intermittency")]
+    pub kurtosis: Option<f64>,
+    /// SDG intermittency F, within (0, 2/3]; kurtosis = 3/(1 − F) (the paper: F = 0.4).
+    #[arg(long, allow_negative_numbers = true)]
+    pub intermittency: Option<f64>,
+    /// Time constant of the σ(t) patch generator, s.
+    #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
+    pub patch_time_constant_s: f64,
+    /// Pitch-gust method for m1 (sdg's pitch gust follows --sdg-rotary).
+    #[arg(long, value_enum, default_value_t = PitchGustArg::TailDelay)]
+    pub pitch_gust: PitchGustArg,
+    /// How sdg makes its rotary gusts p, q, r [default: gradient-trains].
+    #[arg(long, value_enum)]
+    pub sdg_rotary: Option<SdgRotaryArg>,
+    /// Discretise the filters with Tustin's method instead of exactly.
+    #[arg(long)]
+    pub tustin: bool,
+    /// Shaping filters of --model von-karman.
+    #[arg(long, value_enum, default_value_t = VonKarmanFilterArg::Accurate)]
+    pub von_karman_filter: VonKarmanFilterArg,
+    /// Output CSV (header t_s,u_m_s,v_m_s,w_m_s,p_rad_s,q_rad_s,r_rad_s, body axes).
+    #[arg(long)]
+    pub out: std::path::PathBuf,
+    /// Also draw the estimated PSD of each component over its theoretical spectrum
+    /// (.png or .svg).
+    #[arg(long)]
+    pub plot: Option<std::path::PathBuf>,
+    /// Master seed; every noise source draws its own named stream of it [default: 1].
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
+}
+
+/// Time-domain model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TurbulenceModelArg {
+    /// MIL-F-8785C Dryden filters.
+    Dryden,
+    /// MIL-F-8785C von Kármán (rational filter approximations).
+    VonKarman,
+    /// Robinson & Reid's modulated model M1.
+    M1,
+    /// Statistical discrete gusts (M2; also accepted as m2, the scenario files' name).
+    #[value(alias = "m2")]
+    Sdg,
+}
+
+/// Pitch-gust method for M1 (SDG: see --sdg-rotary).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PitchGustArg {
+    /// Eq. 17 tail delay.
+    TailDelay,
+    /// MIL-F-8785C q filter (M1 only).
+    MilFilter,
+}
+
+/// Shaping filters of the von Kármán model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum VonKarmanFilterArg {
+    /// Band-limited filters fitted to the exact spectra (up to the frame's Nyquist
+    /// frequency).
+    Accurate,
+    /// MIL-HDBK-1797 rational approximations (as JSBSim and MATLAB).
+    MilHdbk1797,
+}
+
+/// How SDG makes p, q and r.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SdgRotaryArg {
+    /// Rotary gust trains of their own: kurtosis as asked, MIL-F-8785C p, q, r variances.
+    GradientTrains,
+    /// The paper's: independent trains at each wingtip, q by Eq. 17 (kurtosis 4 for 5,
+    /// variance 2σ²/b²).
+    PaperWingtips,
 }
 
 pub fn run(a: &TurbulenceArgs, seed: u64) -> CliResult {

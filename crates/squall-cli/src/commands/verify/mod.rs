@@ -3,11 +3,11 @@
 //! batch means (32 batches) so that it is honest for correlated and patchy records; a check
 //! passes within 4 standard errors. Closed forms are checked against reference values.
 
-use crate::args::{TurbulenceModelArg, VerifyArgs};
 use crate::commands::report::table::{Cell, Table};
-use crate::commands::turbulence::psd_plot;
+use crate::commands::turbulence::{TurbulenceModelArg, psd_plot};
 use crate::error::{CliError, CliResult, fail};
 use crate::plot;
+use clap::Args;
 use squall::downburst::{CellTable, CoreModel, DownburstCell, triple_ring, triple_ring_strengths};
 use squall::field::{Vec3, WindField};
 use squall::field3d::{BoxComponents, BoxPlan, BoxSpec, LowWavenumberCorrection};
@@ -562,6 +562,21 @@ impl Seeds {
     pub(super) fn nth(self, k: u64) -> u64 {
         self.0.wrapping_add(k - 1)
     }
+}
+
+/// `squall verify`.
+#[derive(Debug, Args)]
+pub struct VerifyArgs {
+    /// Output directory (created).
+    #[arg(long, default_value = "squall-verify")]
+    pub out: std::path::PathBuf,
+    /// First seed of the statistical checks: they draw from seeds N, N + 1, … where the
+    /// default report draws from 1, 2, … [default: 1].
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
+    /// Figures as png, svg, or both (each PNG with an SVG of the same name beside it).
+    #[arg(long, value_enum, default_value_t = crate::plot::Format::Both)]
+    pub format: crate::plot::Format,
 }
 
 /// `squall verify`; `seed` is the first seed of the statistical checks.
