@@ -232,16 +232,16 @@ fn one_line(name: &str, seed: u64, s: &Summary) -> String {
 
 /// The built-in scenarios (the files in scenarios/, compiled in).
 pub const BUILT_IN: [(&str, &str); 10] = [
-    ("turbulence-nt.toml", include_str!("../../../../scenarios/turbulence-nt.toml")),
-    ("turbulence-m1.toml", include_str!("../../../../scenarios/turbulence-m1.toml")),
-    ("turbulence-m2.toml", include_str!("../../../../scenarios/turbulence-m2.toml")),
-    ("turbulence-m3.toml", include_str!("../../../../scenarios/turbulence-m3.toml")),
-    ("turbulence-m4.toml", include_str!("../../../../scenarios/turbulence-m4.toml")),
-    ("downburst-ns.toml", include_str!("../../../../scenarios/downburst-ns.toml")),
-    ("downburst-sr1.toml", include_str!("../../../../scenarios/downburst-sr1.toml")),
-    ("downburst-tr1.toml", include_str!("../../../../scenarios/downburst-tr1.toml")),
-    ("downburst-sr2.toml", include_str!("../../../../scenarios/downburst-sr2.toml")),
-    ("downburst-tr2.toml", include_str!("../../../../scenarios/downburst-tr2.toml")),
+    ("turbulence-nt.toml", include_str!("../../scenarios/turbulence-nt.toml")),
+    ("turbulence-m1.toml", include_str!("../../scenarios/turbulence-m1.toml")),
+    ("turbulence-m2.toml", include_str!("../../scenarios/turbulence-m2.toml")),
+    ("turbulence-m3.toml", include_str!("../../scenarios/turbulence-m3.toml")),
+    ("turbulence-m4.toml", include_str!("../../scenarios/turbulence-m4.toml")),
+    ("downburst-ns.toml", include_str!("../../scenarios/downburst-ns.toml")),
+    ("downburst-sr1.toml", include_str!("../../scenarios/downburst-sr1.toml")),
+    ("downburst-tr1.toml", include_str!("../../scenarios/downburst-tr1.toml")),
+    ("downburst-sr2.toml", include_str!("../../scenarios/downburst-sr2.toml")),
+    ("downburst-tr2.toml", include_str!("../../scenarios/downburst-tr2.toml")),
 ];
 
 /// `squall demo`.

@@ -93,14 +93,14 @@ pub struct RunSpec {
     pub recovery: bool,
 }
 
-const APPROACH_CALM: &str = include_str!("../../../../../scenarios/approach-calm.toml");
-const APPROACH_SURVIVABLE: &str = include_str!("../../../../../scenarios/approach-survivable.toml");
-const APPROACH_NOT_SURVIVABLE: &str = include_str!("../../../../../scenarios/approach-not-survivable.toml");
-const TAKEOFF_CALM: &str = include_str!("../../../../../scenarios/takeoff-calm.toml");
-const TAKEOFF_ROLL: &str = include_str!("../../../../../scenarios/takeoff-survivable-roll.toml");
-const TAKEOFF_LIFTOFF: &str = include_str!("../../../../../scenarios/takeoff-survivable-liftoff.toml");
-const TAKEOFF_CLIMB: &str = include_str!("../../../../../scenarios/takeoff-survivable-climb.toml");
-const TAKEOFF_NOT_SURVIVABLE: &str = include_str!("../../../../../scenarios/takeoff-not-survivable.toml");
+const APPROACH_CALM: &str = include_str!("../../../scenarios/approach-calm.toml");
+const APPROACH_SURVIVABLE: &str = include_str!("../../../scenarios/approach-survivable.toml");
+const APPROACH_NOT_SURVIVABLE: &str = include_str!("../../../scenarios/approach-not-survivable.toml");
+const TAKEOFF_CALM: &str = include_str!("../../../scenarios/takeoff-calm.toml");
+const TAKEOFF_ROLL: &str = include_str!("../../../scenarios/takeoff-survivable-roll.toml");
+const TAKEOFF_LIFTOFF: &str = include_str!("../../../scenarios/takeoff-survivable-liftoff.toml");
+const TAKEOFF_CLIMB: &str = include_str!("../../../scenarios/takeoff-survivable-climb.toml");
+const TAKEOFF_NOT_SURVIVABLE: &str = include_str!("../../../scenarios/takeoff-not-survivable.toml");
 
 const fn run(
     id: &'static str,

@@ -7,8 +7,8 @@ use squall::field::Vec3;
 
 /// The fitted profiles: name, text, and the shears fitted to it.
 const TARGETS: [(&str, &str, [&str; 2]); 2] = [
-    ("target profile 1", include_str!("../../../../../scenarios/profiles/shear1-vicroy.csv"), ["SR1", "TR1"]),
-    ("target profile 2", include_str!("../../../../../scenarios/profiles/shear2-vicroy.csv"), ["SR2", "TR2"]),
+    ("target profile 1", include_str!("../../../scenarios/profiles/shear1-vicroy.csv"), ["SR1", "TR1"]),
+    ("target profile 2", include_str!("../../../scenarios/profiles/shear2-vicroy.csv"), ["SR2", "TR2"]),
 ];
 
 /// A target profile as (distance from the threshold, along-track wind, vertical wind down
