@@ -39,6 +39,7 @@
 #![forbid(unsafe_code)]
 
 pub mod aircraft;
+mod approach;
 pub mod atmosphere;
 pub mod campaign;
 pub mod eom;

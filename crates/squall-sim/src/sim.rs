@@ -15,13 +15,12 @@
 //! the run's maximum duration up front. A non-finite or runaway state stops the run with
 //! [`SimError::Diverged`] before anything non-finite is recorded.
 
-use crate::aircraft::{Aircraft, G_M_S2};
-use crate::eom::{Commands, Dynamics, EomForm, State};
-use crate::frame_log::{FrameView, GearSample, RunStats, part60_cues};
-use crate::metrics::Fpdp;
+use crate::aircraft::Aircraft;
+use crate::approach::Approach;
+use crate::eom::{Dynamics, EomForm, State};
 pub use crate::metrics::{ChannelStats, ZoneStats};
-use crate::pilot::{Instruments, Mode, Pilot, PilotGains, Recovery, wrap};
-use crate::task::{Guidance, Nav, Task};
+use crate::pilot::{Pilot, PilotGains, Recovery};
+use crate::task::Task;
 use crate::trim::{Trim, trim};
 use nalgebra::UnitQuaternion;
 use serde::{Deserialize, Serialize};
@@ -300,7 +299,7 @@ pub struct RunResult {
 pub struct Simulation {
     pub(crate) aircraft: Aircraft,
     pub(crate) atmosphere: Atmosphere,
-    pilot: Pilot,
+    pub(crate) pilot: Pilot,
     pub(crate) task: Task,
     pub(crate) settings: SimSettings,
     pub(crate) trim: Trim,
@@ -396,207 +395,29 @@ impl Simulation {
         Ok((kin, dist))
     }
 
-    /// Fly the task to its end.
+    /// Fly the task to its end: the frame loop of the module documentation, one frame
+    /// after another until the approach ends (the takeoff has its executive of its own).
     pub fn run(mut self) -> Result<RunResult, SimError> {
         if matches!(self.task.kind(), crate::task::TaskKind::Takeoff(_)) {
             return crate::takeoff::run(self);
         }
-        let st = self.settings;
-        let dt = st.dt_s;
-        let max_frames = (st.max_time_s / dt).ceil() as u64;
-        let mut rows = Vec::with_capacity((max_frames as usize) / st.log_every + 2);
-        let mut stats = RunStats::new(max_frames);
-        let mut cmd = Commands { throttle: self.trim.throttle, ..Default::default() };
-        let mut prev_alpha = self.trim.alpha_rad;
-        let mut alpha_dot = 0.0;
-        let mut t = 0.0;
-        let mut frame: u64 = 0;
-        let mut prev_gear: Option<GearSample> = None;
-        let ils = *self.task.ils();
-        let stab = self.trim.stabilizer_rad;
-        let mut outcome = Outcome::TimeLimit;
-        let mut touchdown = None;
-        let mut rollout = None;
+        let mut approach = Approach::new(&self);
         loop {
-            let c = self.state.dcm_ned_to_body();
-            let pos = self.state.position_ned_m();
-            // 1. atmosphere: the frame sources advance, the disturbance at the frame start
-            let (kin, dist) = self.step_atmosphere(t, dt, None)?;
-            let dynamics =
-                Dynamics { aircraft: &self.aircraft, atmosphere: &self.atmosphere, form: st.eom_form, gear: None };
-            // 2. sensing (first RK stage)
-            let (mut k1, out) = dynamics.derivative_with(&self.state, &kin, &dist, &cmd, stab, alpha_dot);
-            if frame > 0 {
-                alpha_dot = (out.alpha_rad - prev_alpha) / dt;
-            }
-            prev_alpha = out.alpha_rad;
-            let euler = squall::frames::euler_from_dcm_ned_to_body(&c);
-            let (along, cross) = ils.along_cross_m(&pos);
-            let v_e = out.velocity_ned_m_s;
-            let (sh, ch) = ils.runway_heading_rad.sin_cos();
-            let along_speed = v_e.x * ch + v_e.y * sh;
-            let cross_rate = -v_e.x * sh + v_e.y * ch;
-            let height = -pos.z;
-            let ff = out.disturbance.f_factor;
-            let rates = self.state.body_rates_rad_s();
+            // 1.–2. atmosphere and sensing at the start-of-frame state
+            let mut frame = approach.sense(&mut self)?;
             // 3. task and pilot
-            let nav = Nav {
-                along_m: along,
-                cross_m: cross,
-                height_m: height,
-                along_speed_m_s: along_speed,
-                relative_heading_rad: wrap(euler.psi_rad - ils.runway_heading_rad),
-            };
-            let guidance: Guidance = self.task.guidance(&nav, dt);
-            let ins = Instruments {
-                t_s: t,
-                airspeed_m_s: out.airspeed_m_s,
-                alpha_rad: out.alpha_rad,
-                theta_rad: euler.theta_rad,
-                phi_rad: euler.phi_rad,
-                psi_rad: euler.psi_rad,
-                track_rad: v_e.y.atan2(v_e.x),
-                rates_rad_s: [rates.x, rates.y, rates.z],
-                height_m: height,
-                gear_height_m: out.gear_height_m,
-                vertical_speed_m_s: -v_e.z,
-                along_m: along,
-                cross_m: cross,
-                cross_rate_m_s: cross_rate,
-                runway_heading_rad: ils.runway_heading_rad,
-                glide_slope_rad: ils.glide_slope_rad,
-                aim_point_m: ils.aim_point_m,
-                f_factor: ff,
-            };
-            cmd = self.pilot.step(&ins, &guidance, dt);
-            dynamics.command_rates(&self.state, &cmd, &mut k1);
+            let guidance = approach.command(&mut self, &mut frame);
             // 5. metrics and log (for the start-of-frame state)
-            let h_gs = ils.glide_slope_height_m(along);
-            let recovery = self.pilot.mode() == Mode::Recovery;
-            let surf = self.state.surfaces_rad();
-            let nz = -out.loads.force_body_n.z / (self.aircraft.data().mass_kg * G_M_S2);
-            let h_err = guidance.vertical.height_m - height;
-            // against the commanded track (intercepts and the sidestep included); zone 1 holds
-            // a heading and commands no track
-            let cross_err = self.task.track().map_or(0.0, |l| l.error_m(along, cross));
-            let intended = match self.atmosphere.turbulence_profile() {
-                Some(p) => squall::profile::TurbulenceProfile::sigmas_at_height(p, height.max(0.0)),
-                None => [0.0; 3],
-            };
-            let held = self.atmosphere.frame_gusts();
-            let vals = [
-                surf[0].to_degrees(),
-                surf[1].to_degrees(),
-                surf[2].to_degrees(),
-                cmd.throttle,
-                euler.theta_rad.to_degrees(),
-                euler.phi_rad.to_degrees(),
-                out.airspeed_m_s,
-                out.alpha_rad.to_degrees(),
-                h_err,
-                cross_err,
-                nz,
-                held.wind_body_m_s.x,
-                held.wind_body_m_s.y,
-                held.wind_body_m_s.z,
-                intended[0],
-                intended[1],
-                intended[2],
-            ];
-            let view = FrameView {
-                frame,
-                t_s: t,
-                dt_s: dt,
-                out: &out,
-                zone: guidance.zone,
-                on_glide_slope: guidance.vertical.glide_slope,
-                cmd: &cmd,
-                position_ned_m: pos,
-                euler,
-                rates_rad_s: rates,
-                surfaces_rad: surf,
-                along_m: along,
-                cross_m: cross,
-                height_m: height,
-                glide_slope_height_m: h_gs,
-                load_factor_g: nz,
-                recovery,
-            };
-            stats.record(&view, vals, &st, self.aircraft.data().stick_shaker_alpha_rad);
-            if frame.is_multiple_of(st.log_every as u64) {
-                rows.push(view.row());
-            }
+            let gear = approach.log_frame(&self, &frame, &guidance);
             // termination checks on the start-of-frame state
-            if out.gear_height_m <= 0.0 && -v_e.z <= 0.0 && frame > 0 {
-                // interpolate the contact between the previous frame and this one
-                let td = view.gear().touchdown(prev_gear, &ils);
-                let a = td.along_m;
-                touchdown = Some(td);
-                outcome = if a >= 0.0 { Outcome::Landed } else { Outcome::GroundContactShort };
-                if st.rollout && outcome == Outcome::Landed {
-                    rollout = Some(crate::takeoff::rollout(&mut self, t, a)?);
-                }
+            if approach.check_end(&mut self, &frame, gear)? {
                 break;
             }
-            if let Some(tr) = self.pilot.recovery_time_s()
-                && t - tr >= st.climb_out_s
-            {
-                outcome = Outcome::GoAround;
-                break;
-            }
-            if frame >= max_frames {
-                break;
-            }
-            prev_gear = Some(view.gear());
+            approach.prev_gear = Some(gear);
             // 4. aircraft
-            dynamics.rk4_step_from(&mut self.state, &k1, t, dt, &cmd, stab, alpha_dot);
-            t += dt;
-            frame += 1;
-            if !self.state.is_finite() {
-                return Err(SimError::Diverged { t_s: t, what: "a state variable became non-finite".into() });
-            }
-            let v = self.state.velocity_body_m_s().norm();
-            if !(v < 400.0) || self.state.body_rates_rad_s().amax() > 5.0 {
-                return Err(SimError::Diverged {
-                    t_s: t,
-                    what: format!(
-                        "runaway state: body speed {v:.1} m/s, largest body rate {:.2} rad/s",
-                        self.state.body_rates_rad_s().amax()
-                    ),
-                });
-            }
+            approach.advance(&mut self, &frame)?;
         }
-        let f: Fpdp = stats.fpdp(&st);
-        let zones = stats.zone_stats();
-        let summary = Summary {
-            outcome,
-            duration_s: t,
-            frames: frame,
-            trim_alpha_deg: self.trim.alpha_rad.to_degrees(),
-            trim_theta_deg: self.trim.theta_rad.to_degrees(),
-            trim_thrust_kn: self.trim.thrust_total_n / 1e3,
-            touchdown,
-            gs_plus: f.gs_plus,
-            gs_minus: f.gs_minus,
-            v_plus_m_s: f.v_plus_m_s,
-            v_minus_m_s: f.v_minus_m_s,
-            fpdp_min_glide_slope_height_m: st.fpdp_min_glide_slope_height_m,
-            min_airspeed_m_s: stats.min_airspeed_m_s,
-            max_airspeed_m_s: stats.max_airspeed_m_s,
-            max_alpha_deg: stats.max_alpha_rad.to_degrees(),
-            stick_shaker_s: stats.stick_shaker_s,
-            max_below_glide_slope_m: stats.max_below_m,
-            max_above_glide_slope_m: stats.max_above_m,
-            encounter_max_below_glide_slope_m: stats.encounter_below_m,
-            max_f_factor: stats.max_f_factor,
-            max_f_factor_1km: stats.max_f_factor_1km,
-            recovery_time_s: self.pilot.recovery_time_s(),
-            part60_cues: part60_cues(&rows, st.fpdp_min_glide_slope_height_m),
-            zones,
-            takeoff: None,
-            rollout,
-        };
-        Ok(RunResult { summary, rows })
+        Ok(approach.finish(&self))
     }
 }
 
