@@ -69,6 +69,7 @@ fn spec(
     n, spacing_m, sigma_m_s, length_scale_m, components = "correlated", seed = 1,
     spectrum = "von-karman", low_wavenumber_correction = "auto"
 ))]
+// one parameter per Python keyword argument (the CLI option names): the signature is the API
 #[allow(clippy::too_many_arguments)]
 pub fn box_<'py>(
     py: Python<'py>,

@@ -207,6 +207,7 @@ fn intensity(o: &Options, kind: TurbulenceKind) -> Result<(Intensity, f64), Stri
     patch_time_constant_s = 60.0, pitch_gust = "tail-delay", sdg_rotary = None, tustin = false,
     von_karman_filter = "accurate"
 ))]
+// one parameter per Python keyword argument (the CLI option names): the signature is the API
 #[allow(clippy::too_many_arguments)]
 pub fn turbulence<'py>(
     py: Python<'py>,

@@ -3,7 +3,6 @@
 //! points from the aircraft, the frame step and the start of the task.
 
 use crate::aircraft::AircraftData;
-use crate::scenario::AtmosphereConfig;
 use crate::sim::SimSettings;
 use crate::task::IlsGeometry;
 use squall::atmosphere::{Atmosphere, AtmosphereContext, PreparedAtmosphere, RunwayFrame};
@@ -37,19 +36,17 @@ pub fn context(
     })
 }
 
-/// Build the atmosphere of `config` for one run (`seed`), grid paths relative to
-/// `base_dir`.
-#[allow(clippy::too_many_arguments)]
+/// Build the `[atmosphere]` of `scenario` (placed by its `[ils]`, sized by its
+/// `[aircraft]`, stepped at its `[sim]` frame) for one run (`seed`), the task starting at
+/// `start_ned_m` (m, F_E) and `start_airspeed_m_s` (m/s); grid paths relative to `base_dir`.
 pub fn build(
-    config: &AtmosphereConfig,
-    ils: &IlsGeometry,
-    aircraft: &AircraftData,
-    sim: &SimSettings,
+    scenario: &crate::scenario::Scenario,
     seed: u64,
     start_ned_m: Vec3,
     start_airspeed_m_s: f64,
     base_dir: &Path,
 ) -> Result<Atmosphere> {
-    let ctx = context(ils, aircraft, sim, start_ned_m, start_airspeed_m_s)?;
-    PreparedAtmosphere::new(config, ctx, base_dir)?.instance(seed)
+    let sc = scenario;
+    let ctx = context(&sc.ils, &sc.aircraft, &sc.sim, start_ned_m, start_airspeed_m_s)?;
+    PreparedAtmosphere::new(&sc.atmosphere, ctx, base_dir)?.instance(seed)
 }

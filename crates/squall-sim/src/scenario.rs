@@ -231,8 +231,7 @@ impl Scenario {
         let task = Task::new(self.task, self.ils, self.sim.approach_speed_m_s)?;
         let (p0, _, v0, _) = task.start();
         let (gains, recovery) = self.pilot.pilot_for_seed(seed)?;
-        let atmosphere =
-            crate::atmosphere::build(&self.atmosphere, &self.ils, &self.aircraft, &self.sim, seed, p0, v0, base_dir)?;
+        let atmosphere = crate::atmosphere::build(self, seed, p0, v0, base_dir)?;
         Ok(Simulation::new(aircraft, atmosphere, gains, recovery, task, self.sim)?
             .with_gear(self.gear)?
             .with_remnant_seed(seed))

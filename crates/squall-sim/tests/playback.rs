@@ -12,9 +12,7 @@ fn vertical_section_playback_reproduces_the_ring_approach() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
     let ring = load(&dir.join("downburst-sr1.toml")).unwrap();
     let start = squall::field::Vec3::new(-9000.0, 0.0, -470.0);
-    let atm =
-        squall_sim::atmosphere::build(&ring.atmosphere, &ring.ils, &ring.aircraft, &ring.sim, 1, start, 77.0, &dir)
-            .unwrap();
+    let atm = squall_sim::atmosphere::build(&ring, 1, start, 77.0, &dir).unwrap();
     let origin = ring.ils.point(-10_000.0, 0.0, 0.0);
     let s: Vec<f64> = (0..=440).map(|i| 25.0 * i as f64).collect();
     let h: Vec<f64> = (0..=80).map(|j| 10.0 * j as f64).collect();

@@ -468,8 +468,19 @@ fn section(a: &DownburstSectionArgs) -> CliResult {
     };
     let title = format!("squall downburst section --model {name}: vertical wind (colour), wind (arrows), glide slope");
     let glide_label = format!("{}° glide slope", a.glide_slope_deg);
-    plot::section_labelled(plot_out.path(), &title, &cells, nx, nz, &arrows, &glide, &glide_label)
-        .map_err(|e| plot_out.named(e))?;
+    plot::section_labelled(
+        plot_out.path(),
+        &plot::Section {
+            title: &title,
+            cells: &cells,
+            nx,
+            nz,
+            arrows: &arrows,
+            glide: &glide,
+            glide_label: &glide_label,
+        },
+    )
+    .map_err(|e| plot_out.named(e))?;
     if let Some(p) = &profile_out {
         let prof = glide_path_profile(field.as_ref(), gs, a.touchdown_x_m, start, PROFILE_STEP_M)
             .map_err(|e| CliError(format!("--profile-out {}: {e}", p.target().display())))?;

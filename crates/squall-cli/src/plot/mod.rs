@@ -13,7 +13,7 @@ mod bars;
 mod section;
 
 pub use bars::{BarPanel, draw_bars};
-pub use section::section_labelled;
+pub use section::{Section, section_labelled};
 
 use crate::error::{CliError, CliResult};
 use plotters::coord::Shift;

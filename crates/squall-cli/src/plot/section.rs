@@ -9,32 +9,29 @@ use std::path::Path;
 
 /// A vertical cross-section: cells `(x, z, u, w)` on an `nx × nz` grid coloured by the
 /// vertical wind w (m/s, positive down: blue down, red up), arrows `(x, z, u, w)`, and a
-/// glide-slope polyline with legend entry `glide_label`; a colour bar right of the field,
-/// the legend below it.
-#[allow(clippy::too_many_arguments)]
-pub fn section_labelled(
-    path: &Path,
-    title: &str,
-    cells: &[(f64, f64, f64, f64)],
-    nx: usize,
-    nz: usize,
-    arrows: &[(f64, f64, f64, f64)],
-    glide: &[(f64, f64)],
-    glide_label: &str,
-) -> CliResult {
-    let size = (1400u32, 640u32);
-    let args = Args { title, cells, nx, nz, arrows, glide, glide_label };
-    render(path, size, |a| section_on(a, &args), |a| section_on(a, &args))
+/// glide-slope polyline with legend entry `glide_label`.
+pub struct Section<'a> {
+    /// Title above the plot.
+    pub title: &'a str,
+    /// The field's cells `(x, z, u, w)`, m and m/s, row by row (`nx` per row, `nz` rows).
+    pub cells: &'a [(f64, f64, f64, f64)],
+    /// Cells along x.
+    pub nx: usize,
+    /// Cells along z.
+    pub nz: usize,
+    /// Wind arrows `(x, z, u, w)`, m and m/s.
+    pub arrows: &'a [(f64, f64, f64, f64)],
+    /// The glide slope `(x, z)`, m.
+    pub glide: &'a [(f64, f64)],
+    /// The glide slope's legend entry.
+    pub glide_label: &'a str,
 }
 
-struct Args<'a> {
-    title: &'a str,
-    cells: &'a [(f64, f64, f64, f64)],
-    nx: usize,
-    nz: usize,
-    arrows: &'a [(f64, f64, f64, f64)],
-    glide: &'a [(f64, f64)],
-    glide_label: &'a str,
+/// Draw `section` to `path` (PNG or SVG by extension): a colour bar right of the field, the
+/// legend below it.
+pub fn section_labelled(path: &Path, section: &Section) -> CliResult {
+    let size = (1400u32, 640u32);
+    render(path, size, |a| section_on(a, section), |a| section_on(a, section))
 }
 
 /// The diverging colour of `s` in [−1, 1]: blue for positive (down), red for negative (up).
@@ -44,7 +41,7 @@ fn diverging(s: f64) -> RGBColor {
     if s >= 0.0 { RGBColor(f(s), f(s), 255) } else { RGBColor(255, f(s), f(s)) }
 }
 
-fn section_on<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, a: &Args) -> Result<(), String>
+fn section_on<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, a: &Section) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {

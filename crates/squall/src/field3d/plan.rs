@@ -545,7 +545,6 @@ impl BoxPlan {
     /// column j of a block is the complex number at float `offset + 2 j`, j < `columns`),
     /// in rounds of at most `batch` columns gathered into `buf`: gather and transform in
     /// parallel over columns, scatter in parallel over blocks (no shared mutable state).
-    #[allow(clippy::too_many_arguments)]
     pub(super) fn fft_columns(
         &self,
         data: &mut [f32],

@@ -39,16 +39,8 @@ pub fn plot(dir: &std::path::Path, seed: u64) -> CliResult {
     {
         let sc = squall_sim::scenario::parse(text, name)?;
         aim = sc.ils.aim_point_m;
-        let atm = squall_sim::atmosphere::build(
-            &sc.atmosphere,
-            &sc.ils,
-            &sc.aircraft,
-            &sc.sim,
-            seed,
-            Vec3::new(-9000.0, 0.0, -470.0),
-            77.0,
-            std::path::Path::new("."),
-        )?;
+        let atm =
+            squall_sim::atmosphere::build(&sc, seed, Vec3::new(-9000.0, 0.0, -470.0), 77.0, std::path::Path::new("."))?;
         let pts: Vec<f64> = (0..=180).map(|i| -9000.0 + 50.0 * i as f64).collect();
         let samples: Vec<Vec3> = pts
             .iter()
