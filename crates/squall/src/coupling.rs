@@ -328,6 +328,7 @@ impl FourPointModel {
         let wind_body = c * cg.wind_ned_m_s;
         let rate_ned = cg.rate_along(&kin.velocity_ned_m_s);
         let rate_in_body = c * rate_ned;
+        // R&R Eq. 5's Ẇ_B, the rate of the body-axis components: C_BE dW_E/dt − ω_B × W_B
         let component_rate = rate_in_body - kin.body_rates_rad_s.cross(&wind_body);
         let grad_body = c * cg.gradient_ned_per_s * c.transpose();
         let from_gradient = GustRates::from_body_gradient(&grad_body);
@@ -425,6 +426,7 @@ pub fn air_velocity_rate_eq5(
     v_air_body_m_s: &Vec3,
     d: &Disturbance,
 ) -> Vec3 {
+    // R&R Eq. 5: V̇_B = A_B/m + g_B − Ẇ_B − ω̃_B (V_B + W_B), Ẇ_B = d(W_B)/dt
     specific_force_body_m_s2 + gravity_body_m_s2
         - d.wind_component_rate_body_m_s2
         - body_rates_rad_s.cross(&(v_air_body_m_s + d.wind_body_m_s))

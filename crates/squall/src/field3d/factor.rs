@@ -123,11 +123,13 @@ impl FactorConstants {
             return g;
         }
         match self.components {
+            // R&R Eq. 14: M3, the diagonal factor √Φ_ii
             BoxComponents::Uncorrelated => {
                 for i in 0..3 {
                     g[i][i] = s * r[3 + i];
                 }
             }
+            // R&R Eq. 13: M4, the lower-triangular (Cholesky) factor of Φ in closed form
             BoxComponents::Correlated => {
                 let (kk, q) = (r[1], r[2]);
                 if q == 0.0 {

@@ -529,7 +529,7 @@ impl BoxPlan {
                     *zd = Complex::new(a, b);
                 }
                 debug_assert!(draws == 3 || (g[0][2] == 0.0 && g[1][2] == 0.0 && g[2][2] == 0.0));
-                // lower-triangular G
+                // R&R Eq. 11: U(k) = G(k) N(k), G lower-triangular
                 let u =
                     [z[0] * g[0][0], z[0] * g[1][0] + z[1] * g[1][1], z[0] * g[2][0] + z[1] * g[2][1] + z[2] * g[2][2]];
                 let f = 2 * ((i3 - 1) * n2 + i2);
