@@ -414,9 +414,17 @@ impl Dynamics<'_> {
         dx[ACT] = (de_c - surf[0]) / tau;
         dx[ACT + 1] = (da_c - surf[1]) / tau;
         dx[ACT + 2] = (dr_c - surf[2]) / tau;
+        // One demand for all four engines, so engines at the same thrust (all of them, unless
+        // their thrusts were set apart) have the same rate: the lag's `tanh` once per
+        // distinct thrust, the same bits as once per engine.
         let thrust = s.thrust_n();
-        for e in 0..4 {
-            dx[THRUST + e] = ac.thrust_rate_n_s(thrust[e], demand);
+        dx[THRUST] = ac.thrust_rate_n_s(thrust[0], demand);
+        for e in 1..4 {
+            dx[THRUST + e] = if thrust[e].to_bits() == thrust[e - 1].to_bits() {
+                dx[THRUST + e - 1]
+            } else {
+                ac.thrust_rate_n_s(thrust[e], demand)
+            };
         }
     }
 
@@ -478,6 +486,38 @@ mod tests {
         let s = State::new(Vec3::zeros(), Vec3::zeros(), q, Vec3::zeros(), [0.0; 3], [0.0; 4]);
         let c = squall::frames::dcm_ned_to_body(psi, th, ph);
         assert!((s.dcm_ned_to_body() - c).abs().max() < 1e-12);
+    }
+
+    /// The engine rates, computed once per distinct thrust, are each engine's own rate.
+    #[test]
+    fn each_engine_gets_the_rate_of_its_own_thrust() {
+        use squall::coupling::{FourPointGeometry, FourPointModel, GustRateMethod};
+        let ac = Aircraft::new(crate::aircraft::AircraftData::default()).unwrap();
+        let field = std::sync::Arc::new(squall::field::TestField);
+        let atmosphere =
+            Atmosphere::new(field, FourPointModel::new(FourPointGeometry::boeing_747(), GustRateMethod::FourPoint));
+        let dynamics = Dynamics { aircraft: &ac, atmosphere: &atmosphere, form: EomForm::Inertial, gear: None };
+        let cmd = Commands { throttle: 0.4, ..Default::default() };
+        let demand = ac.thrust_demand_n(cmd.throttle);
+        for thrust in [[50e3; 4], [50e3, 50e3, 60e3, 60e3], [40e3, 50e3, 50e3, 70e3], [1e3, 2e3, 3e3, 1e3]] {
+            let s = State::new(
+                Vec3::zeros(),
+                Vec3::new(76.0, 0.0, 0.0),
+                UnitQuaternion::identity(),
+                Vec3::zeros(),
+                [0.0; 3],
+                thrust,
+            );
+            let mut dx = [0.0; N_STATE];
+            dynamics.command_rates(&s, &cmd, &mut dx);
+            for e in 0..4 {
+                assert_eq!(
+                    dx[THRUST + e].to_bits(),
+                    ac.thrust_rate_n_s(thrust[e], demand).to_bits(),
+                    "{thrust:?} engine {e}"
+                );
+            }
+        }
     }
 
     /// An integrator stage's derivative is the first part of `derivative` bit for bit, in
