@@ -434,7 +434,9 @@ impl Aircraft {
     pub fn basic_coefficients(&self, alpha_rad: f64) -> (f64, f64, f64) {
         let a = alpha_rad.to_degrees();
         let [cl, cd, cm] = &BASIC[self.flap_row];
-        (cl.eval(a), cd.eval(a), cm.eval(a))
+        // the three tables share the α grid (tables.rs): one interval search and basis
+        let b = cl.basis(a);
+        (cl.eval_basis(&b), cd.eval_basis(&b), cm.eval_basis(&b))
     }
 
     /// Thrust demand per engine for throttle `throttle` (clamped to 0…1), N.
@@ -477,7 +479,8 @@ impl Aircraft {
         let (ka, kb) = if d.ground_effect { ground_effect_factors(air.gear_height_m) } else { (0.0, 0.0) };
         let a_deg = alpha.to_degrees();
         let (gcl, gcd, gcm) = if ka > 0.0 || kb > 0.0 {
-            (GE_CL.eval(a_deg), GE_CD.eval(a_deg), GE_CM.eval(a_deg))
+            let b = GE_CL.basis(a_deg);
+            (GE_CL.eval_basis(&b), GE_CD.eval_basis(&b), GE_CM.eval_basis(&b))
         } else {
             (0.0, 0.0, 0.0)
         };
@@ -592,6 +595,16 @@ mod tests {
         // CLmax ≈ 2.46 near 19°
         let max = (0..=220).map(|i| ac.basic_coefficients((i as f64 * 0.1).to_radians()).0).fold(0.0, f64::max);
         assert!((max - 2.454).abs() < 1e-9, "CLmax {max}");
+    }
+
+    /// The coefficient tables of one flap row (and the ground-effect increments) share their
+    /// α nodes, so [`Aircraft::basic_coefficients`] and the loads find the basis once.
+    #[test]
+    fn the_tables_of_one_basis_share_their_nodes() {
+        for [cl, cd, cm] in &BASIC {
+            assert!(cl.nodes() == cd.nodes() && cl.nodes() == cm.nodes());
+        }
+        assert!(GE_CL.nodes() == GE_CD.nodes() && GE_CL.nodes() == GE_CM.nodes());
     }
 
     #[test]

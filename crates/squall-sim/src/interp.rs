@@ -59,11 +59,19 @@ impl<const N: usize> Pchip<N> {
     /// The value at `x` (end values held outside the grid).
     #[inline]
     pub fn eval(&self, x: f64) -> f64 {
+        self.eval_basis(&self.basis(x))
+    }
+
+    /// Where `x` falls on the grid and the cubic Hermite basis there: everything of
+    /// [`Pchip::eval`] that depends on the nodes `x` alone, so one basis serves every table
+    /// on the same grid ([`Pchip::eval_basis`], the same bits as `eval`).
+    #[inline]
+    pub fn basis(&self, x: f64) -> Basis {
         if !(x > self.x[0]) {
-            return self.y[0];
+            return Basis::First;
         }
         if x >= self.x[N - 1] {
-            return self.y[N - 1];
+            return Basis::Last;
         }
         let mut i = 0;
         while x > self.x[i + 1] {
@@ -72,17 +80,50 @@ impl<const N: usize> Pchip<N> {
         let h = self.x[i + 1] - self.x[i];
         let t = (x - self.x[i]) / h;
         let (t2, t3) = (t * t, t * t * t);
-        let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
-        let h10 = t3 - 2.0 * t2 + t;
-        let h01 = -2.0 * t3 + 3.0 * t2;
-        let h11 = t3 - t2;
-        h00 * self.y[i] + h * (h10 * self.m[i] + h11 * self.m[i + 1]) + h01 * self.y[i + 1]
+        Basis::Inside {
+            i,
+            h,
+            h00: 2.0 * t3 - 3.0 * t2 + 1.0,
+            h10: t3 - 2.0 * t2 + t,
+            h01: -2.0 * t3 + 3.0 * t2,
+            h11: t3 - t2,
+        }
+    }
+
+    /// The value for a basis from [`Pchip::basis`] of an interpolant on the same nodes.
+    #[inline]
+    pub fn eval_basis(&self, b: &Basis) -> f64 {
+        match *b {
+            Basis::First => self.y[0],
+            Basis::Last => self.y[N - 1],
+            Basis::Inside { i, h, h00, h10, h01, h11 } => {
+                h00 * self.y[i] + h * (h10 * self.m[i] + h11 * self.m[i + 1]) + h01 * self.y[i + 1]
+            }
+        }
+    }
+
+    /// The nodes.
+    pub fn nodes(&self) -> &[f64; N] {
+        &self.x
     }
 
     /// The node slopes (per unit of x).
     pub fn slopes(&self) -> &[f64; N] {
         &self.m
     }
+}
+
+/// A point's place on a [`Pchip`] grid: held at an end, or inside interval `i` (width `h`)
+/// with the cubic Hermite basis values h00, h10, h01, h11 at its unit coordinate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[allow(missing_docs)]
+pub enum Basis {
+    /// At or below the first node (and NaN): the first value.
+    First,
+    /// At or above the last node: the last value.
+    Last,
+    /// Inside interval `i`.
+    Inside { i: usize, h: f64, h00: f64, h10: f64, h01: f64, h11: f64 },
 }
 
 /// √s for `const` evaluation (Newton's iteration from s, exact to rounding for s > 9 here).
@@ -130,6 +171,22 @@ mod tests {
             prev = v;
         }
         assert!((sqrt(10.0) - 10f64.sqrt()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn one_basis_serves_every_table_on_the_grid_bit_for_bit() {
+        let x = [-4.0, -2.0, 0.0, 2.0, 4.0, 6.0];
+        let (p, q) = (Pchip::new(x, [0.0, 1.0, 1.5, 1.4, 3.0, -0.0]), Pchip::new(x, [-0.0, 2.0, -1.0, 0.3, 0.3, 7.0]));
+        assert_eq!(p.nodes(), q.nodes());
+        for i in 0..=1300 {
+            let a = -5.0 + i as f64 * 0.01;
+            for a in [a, a.next_up(), a.next_down()] {
+                let b = p.basis(a);
+                assert_eq!(q.eval_basis(&b).to_bits(), q.eval(a).to_bits(), "{a}");
+                assert_eq!(p.eval_basis(&b).to_bits(), p.eval(a).to_bits(), "{a}");
+            }
+        }
+        assert_eq!(q.eval(f64::NAN).to_bits(), (-0.0f64).to_bits());
     }
 
     #[test]
