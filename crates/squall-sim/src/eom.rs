@@ -281,6 +281,45 @@ impl Dynamics<'_> {
         stabilizer_rad: f64,
         alpha_dot_rad_s: f64,
     ) -> ([f64; N_STATE], Outputs) {
+        let mut dx = [0.0; N_STATE];
+        let out = self.outputs_into(s, kin, dist, cmd, stabilizer_rad, alpha_dot_rad_s, &mut dx, true);
+        (dx, out)
+    }
+
+    /// [`Dynamics::derivative_with`] for an executive that senses with one command and flies
+    /// another: the same outputs and the same derivative bits in `dx`, except the actuator
+    /// and engine entries, left zero for [`Dynamics::command_rates`] with the command flown
+    /// (`cmd` serves the wheel brakes alone).
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn sense(
+        &self,
+        s: &State,
+        kin: &AircraftKinematics,
+        dist: &Disturbance,
+        cmd: &Commands,
+        stabilizer_rad: f64,
+        alpha_dot_rad_s: f64,
+        dx: &mut [f64; N_STATE],
+    ) -> Outputs {
+        *dx = [0.0; N_STATE];
+        self.outputs_into(s, kin, dist, cmd, stabilizer_rad, alpha_dot_rad_s, dx, false)
+    }
+
+    /// The body of [`Dynamics::derivative_with`] and [`Dynamics::sense`].
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn outputs_into(
+        &self,
+        s: &State,
+        kin: &AircraftKinematics,
+        dist: &Disturbance,
+        cmd: &Commands,
+        stabilizer_rad: f64,
+        alpha_dot_rad_s: f64,
+        dx: &mut [f64; N_STATE],
+        with_commands: bool,
+    ) -> Outputs {
         let wind_rate = match self.form {
             EomForm::Inertial => Vec3::zeros(),
             EomForm::Eq5 => dist.wind_component_rate_body_m_s2,
@@ -288,8 +327,8 @@ impl Dynamics<'_> {
         };
         let wind =
             StageWind { wind_body_m_s: dist.wind_body_m_s, gust_rates: dist.gust_rates, wind_rate_m_s2: wind_rate };
-        let (dx, loads, v_air, gear_h) = self.rates(s, kin, &wind, cmd, stabilizer_rad, alpha_dot_rad_s);
-        let out = Outputs {
+        let (loads, v_air, gear_h) = self.rates(s, kin, &wind, cmd, stabilizer_rad, alpha_dot_rad_s, dx, with_commands);
+        Outputs {
             disturbance: *dist,
             wind_body_m_s: dist.wind_body_m_s,
             wind_ned_m_s: kin.dcm_ned_to_body.transpose() * dist.wind_body_m_s,
@@ -300,8 +339,7 @@ impl Dynamics<'_> {
             beta_rad: loads.beta_rad,
             loads,
             gear_height_m: gear_h,
-        };
-        (dx, out)
+        }
     }
 
     /// The state derivative alone at an integrator stage (state `s` at `t_s`): what
@@ -316,19 +354,41 @@ impl Dynamics<'_> {
         stabilizer_rad: f64,
         alpha_dot_rad_s: f64,
     ) -> [f64; N_STATE] {
+        let mut dx = [0.0; N_STATE];
+        self.stage_derivative_into(s, t_s, cmd, stabilizer_rad, alpha_dot_rad_s, &mut dx);
+        dx
+    }
+
+    /// [`Dynamics::stage_derivative`] written into `dx` (the integrator's own stage arrays).
+    #[inline]
+    fn stage_derivative_into(
+        &self,
+        s: &State,
+        t_s: f64,
+        cmd: &Commands,
+        stabilizer_rad: f64,
+        alpha_dot_rad_s: f64,
+        dx: &mut [f64; N_STATE],
+    ) {
         let kin = self.kinematics(s, t_s);
         let wind = match self.form {
             EomForm::Inertial => {
                 let (wind_body_m_s, gust_rates) = self.atmosphere.wind_body_and_rates(&kin, t_s);
                 StageWind { wind_body_m_s, gust_rates, wind_rate_m_s2: Vec3::zeros() }
             }
-            _ => return self.derivative(s, t_s, cmd, stabilizer_rad, alpha_dot_rad_s).0,
+            _ => {
+                *dx = self.derivative(s, t_s, cmd, stabilizer_rad, alpha_dot_rad_s).0;
+                return;
+            }
         };
-        self.rates(s, &kin, &wind, cmd, stabilizer_rad, alpha_dot_rad_s).0
+        self.rates(s, &kin, &wind, cmd, stabilizer_rad, alpha_dot_rad_s, dx, true);
     }
 
     /// The one function where wind enters the equations of motion: the derivative, the
-    /// loads, the air-relative velocity and the main-gear height for the wind terms `wind`.
+    /// loads, the air-relative velocity and the main-gear height for the wind terms `wind`,
+    /// the derivative written into `dx` (its actuator and engine entries only
+    /// `with_commands`).
+    #[allow(clippy::too_many_arguments)]
     fn rates(
         &self,
         s: &State,
@@ -337,7 +397,9 @@ impl Dynamics<'_> {
         cmd: &Commands,
         stabilizer_rad: f64,
         alpha_dot_rad_s: f64,
-    ) -> ([f64; N_STATE], Loads, Vec3, f64) {
+        dx: &mut [f64; N_STATE],
+        with_commands: bool,
+    ) -> (Loads, Vec3, f64) {
         let ac = self.aircraft;
         let data = ac.data();
         let c = kin.dcm_ned_to_body;
@@ -388,13 +450,14 @@ impl Dynamics<'_> {
             0.5 * (qw * q + qk * p - qi * r),
             0.5 * (qw * r + qi * q - qj * p),
         ];
-        let mut dx = [0.0; N_STATE];
         dx[POS..POS + 3].copy_from_slice(v_ned.as_slice());
         dx[VEL..VEL + 3].copy_from_slice(vdot.as_slice());
         dx[QUAT..QUAT + 4].copy_from_slice(&qdot);
         dx[RATES..RATES + 3].copy_from_slice(wdot.as_slice());
-        self.command_rates(s, cmd, &mut dx);
-        (dx, loads, v_air, gear_h)
+        if with_commands {
+            self.command_rates(s, cmd, dx);
+        }
+        (loads, v_air, gear_h)
     }
 
     /// The actuator and engine rates for commands `cmd` (the only part of the derivative
@@ -440,17 +503,14 @@ impl Dynamics<'_> {
         stabilizer_rad: f64,
         alpha_dot_rad_s: f64,
     ) {
-        let f = |st: &State, t: f64| self.stage_derivative(st, t, cmd, stabilizer_rad, alpha_dot_rad_s);
-        let add = |a: &State, k: &[f64; N_STATE], h: f64| {
-            let mut o = *a;
-            for i in 0..N_STATE {
-                o.x[i] += h * k[i];
-            }
-            o
+        let f = |st: &State, t: f64, k: &mut [f64; N_STATE]| {
+            self.stage_derivative_into(st, t, cmd, stabilizer_rad, alpha_dot_rad_s, k)
         };
-        let k2 = f(&add(s, k1, 0.5 * dt_s), t_s + 0.5 * dt_s);
-        let k3 = f(&add(s, &k2, 0.5 * dt_s), t_s + 0.5 * dt_s);
-        let k4 = f(&add(s, &k3, dt_s), t_s + dt_s);
+        let add = |a: &State, k: &[f64; N_STATE], h: f64| State { x: std::array::from_fn(|i| a.x[i] + h * k[i]) };
+        let (mut k2, mut k3, mut k4) = ([0.0; N_STATE], [0.0; N_STATE], [0.0; N_STATE]);
+        f(&add(s, k1, 0.5 * dt_s), t_s + 0.5 * dt_s, &mut k2);
+        f(&add(s, &k2, 0.5 * dt_s), t_s + 0.5 * dt_s, &mut k3);
+        f(&add(s, &k3, dt_s), t_s + dt_s, &mut k4);
         for i in 0..N_STATE {
             s.x[i] += dt_s / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
@@ -547,6 +607,16 @@ mod tests {
                 let full = dynamics.derivative(&s, t, &cmd, 0.01, 0.002).0;
                 let stage = dynamics.stage_derivative(&s, t, &cmd, 0.01, 0.002);
                 assert_eq!(full.map(f64::to_bits), stage.map(f64::to_bits), "{form:?}, k = {k}");
+                // sensing leaves the command entries to `command_rates`, the rest bit for bit
+                let kin = dynamics.kinematics(&s, t);
+                let dist = atmosphere.at(&kin, t);
+                let (with, out_with) = dynamics.derivative_with(&s, &kin, &dist, &cmd, 0.01, 0.002);
+                let mut sensed = [f64::NAN; N_STATE];
+                let out = dynamics.sense(&s, &kin, &dist, &cmd, 0.01, 0.002, &mut sensed);
+                assert_eq!(out, out_with);
+                assert!(sensed[ACT..].iter().all(|&v| v == 0.0), "{sensed:?}");
+                dynamics.command_rates(&s, &cmd, &mut sensed);
+                assert_eq!(with.map(f64::to_bits), sensed.map(f64::to_bits), "{form:?}, k = {k}");
             }
         }
     }

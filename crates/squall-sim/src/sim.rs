@@ -375,6 +375,7 @@ impl Simulation {
     /// sources advance at the start-of-frame state (`t_s`, step `dt_s`, s) and its
     /// disturbance there; with the Eq. 5 form the held gusts' jump moves the air-relative
     /// velocity state (the inertial one does not).
+    #[inline]
     pub(crate) fn step_atmosphere(
         &mut self,
         t_s: f64,
@@ -425,7 +426,8 @@ impl Simulation {
             let dynamics =
                 Dynamics { aircraft: &self.aircraft, atmosphere: &self.atmosphere, form: st.eom_form, gear: None };
             // 2. sensing (first RK stage)
-            let (mut k1, out) = dynamics.derivative_with(&self.state, &kin, &dist, &cmd, stab, alpha_dot);
+            let mut k1 = [0.0; crate::eom::N_STATE];
+            let out = dynamics.sense(&self.state, &kin, &dist, &cmd, stab, alpha_dot, &mut k1);
             if frame > 0 {
                 alpha_dot = (out.alpha_rad - prev_alpha) / dt;
             }

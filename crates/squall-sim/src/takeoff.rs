@@ -175,7 +175,8 @@ pub(crate) fn run(mut sim: Simulation) -> Result<RunResult, SimError> {
         let (kin, dist) = sim.step_atmosphere(t, dt, Some(&gear))?;
         let dynamics =
             Dynamics { aircraft: &sim.aircraft, atmosphere: &sim.atmosphere, form: st.eom_form, gear: Some(&gear) };
-        let (mut k1, out) = dynamics.derivative_with(&sim.state, &kin, &dist, &cmd, stab, alpha_dot);
+        let mut k1 = [0.0; crate::eom::N_STATE];
+        let out = dynamics.sense(&sim.state, &kin, &dist, &cmd, stab, alpha_dot, &mut k1);
         if frame > 0 {
             alpha_dot = (out.alpha_rad - prev_alpha) / dt;
         }
@@ -410,7 +411,8 @@ pub(crate) fn rollout(sim: &mut Simulation, t0_s: f64, touchdown_along_m: f64) -
         let (kin, dist) = sim.step_atmosphere(t, dt, Some(&gear))?;
         let dynamics =
             Dynamics { aircraft: &sim.aircraft, atmosphere: &sim.atmosphere, form: st.eom_form, gear: Some(&gear) };
-        let (mut k1, o) = dynamics.derivative_with(&sim.state, &kin, &dist, &cmd, stab, alpha_dot);
+        let mut k1 = [0.0; crate::eom::N_STATE];
+        let o = dynamics.sense(&sim.state, &kin, &dist, &cmd, stab, alpha_dot, &mut k1);
         if prev_alpha.is_finite() {
             alpha_dot = (o.alpha_rad - prev_alpha) / dt;
         }
