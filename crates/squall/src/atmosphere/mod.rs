@@ -344,6 +344,7 @@ fn kinematics_finite(k: &AircraftKinematics) -> bool {
 }
 
 /// The field's disturbance plus the held gusts, with the F-factor at the total airspeed.
+#[inline]
 fn with_gusts(
     mut d: Disturbance,
     cg: &crate::field::WindSample,

@@ -33,6 +33,9 @@ pub struct CellTable {
     dr: f64,
     inv_dr: f64,
     inv_dz: f64,
+    /// The last cell's indices, `(nr − 2, nz − 2)`, as floats (the cell search clamps
+    /// before converting).
+    last_cell: (f64, f64),
     /// The strength never changes (skip the profile per sample).
     steady: bool,
     r_max: f64,
@@ -160,6 +163,7 @@ impl CellTable {
             dr,
             inv_dr: 1.0 / dr,
             inv_dz: 1.0 / dz,
+            last_cell: ((nr - 2) as f64, (nz - 2) as f64),
             steady,
             r_max: r_max_m,
             z_max: z_max_m,
@@ -246,6 +250,15 @@ impl CellTable {
         (self.nr, self.nz)
     }
 
+    /// The cell of unit coordinates `(fi, fj) = (r/Δr, z/Δz)` (both ≥ 0 inside the table),
+    /// the last one at the far edges: `min(⌊fi⌋, nr − 2)` and `min(⌊fj⌋, nz − 2)`, clamped
+    /// as floats (the same indices for every finite input, two compares instead of a
+    /// 64-bit unsigned minimum that baseline x86-64 has no instruction for).
+    #[inline(always)]
+    fn cell_indices(&self, fi: f64, fj: f64) -> (usize, usize) {
+        ((fi.min(self.last_cell.0) as u32) as usize, (fj.min(self.last_cell.1) as u32) as usize)
+    }
+
     /// `(u_r, w_up, [∂u/∂r, ∂u/∂z, ∂w/∂r, ∂w/∂z])` at unit strength inside the table:
     /// Horner in s for each power of t (with the s-derivative), then Horner in t, the two
     /// components side by side.
@@ -253,8 +266,7 @@ impl CellTable {
     fn interpolate(&self, r: f64, z: f64) -> (f64, f64, [f64; 4]) {
         // callers guarantee 0 ≤ r ≤ r_max, 0 ≤ z ≤ z_max; the last cell takes t = 1 at the edge
         let (fi, fj) = (r * self.inv_dr, z * self.inv_dz);
-        let i = (fi as usize).min(self.nr - 2);
-        let j = (fj as usize).min(self.nz - 2);
+        let (i, j) = self.cell_indices(fi, fj);
         let (t, s) = (fi - i as f64, fj - j as f64);
         let c = &self.cells[j * (self.nr - 1) + i];
         // b_a(s) = Σ_b c_ab s^b and b_a'(s), for a = 0..3, both components
@@ -285,8 +297,7 @@ impl CellTable {
     #[inline(always)]
     fn interpolate_value(&self, r: f64, z: f64) -> (f64, f64) {
         let (fi, fj) = (r * self.inv_dr, z * self.inv_dz);
-        let i = (fi as usize).min(self.nr - 2);
-        let j = (fj as usize).min(self.nz - 2);
+        let (i, j) = self.cell_indices(fi, fj);
         let (t, s) = (fi - i as f64, fj - j as f64);
         let c = &self.cells[j * (self.nr - 1) + i];
         let mut b = [[0.0; 2]; 4];
