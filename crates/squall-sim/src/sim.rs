@@ -419,10 +419,11 @@ impl Simulation {
         let mut touchdown = None;
         let mut rollout = None;
         loop {
-            let c = self.state.dcm_ned_to_body();
-            let pos = self.state.position_ned_m();
             // 1. atmosphere: the frame sources advance, the disturbance at the frame start
             let (kin, dist) = self.step_atmosphere(t, dt, None)?;
+            // the frame-start attitude and position (kinematics of the state, which the
+            // atmosphere step leaves as they were)
+            let (c, pos) = (kin.dcm_ned_to_body, kin.position_ned_m);
             let dynamics =
                 Dynamics { aircraft: &self.aircraft, atmosphere: &self.atmosphere, form: st.eom_form, gear: None };
             // 2. sensing (first RK stage)
