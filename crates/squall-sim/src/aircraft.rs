@@ -431,6 +431,7 @@ impl Aircraft {
     }
 
     /// Basic (Hanke) CL, CD, Cm at body α (rad), out of ground effect, without gear.
+    #[inline]
     pub fn basic_coefficients(&self, alpha_rad: f64) -> (f64, f64, f64) {
         let a = alpha_rad.to_degrees();
         let [cl, cd, cm] = &BASIC[self.flap_row];
