@@ -482,10 +482,7 @@ impl Simulation {
             // against the commanded track (intercepts and the sidestep included); zone 1 holds
             // a heading and commands no track
             let cross_err = self.task.track().map_or(0.0, |l| l.error_m(along, cross));
-            let intended = match self.atmosphere.turbulence_profile() {
-                Some(p) => squall::profile::TurbulenceProfile::sigmas_at_height(p, height.max(0.0)),
-                None => [0.0; 3],
-            };
+            let intended = self.atmosphere.intended_sigmas(height.max(0.0)).unwrap_or([0.0; 3]);
             let held = self.atmosphere.frame_gusts();
             let vals = [
                 surf[0].to_degrees(),

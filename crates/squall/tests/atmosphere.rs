@@ -310,3 +310,27 @@ fn downburst_tables_are_checked_against_memory_before_they_are_built() {
     }
     assert!(Atmosphere::from_scenario_toml(&text(false), "many.toml", Path::new("."), 1).is_ok());
 }
+
+/// The intended σ, handed on from the model's last step where that step was at the height
+/// asked for, are the profile's own σ there bit for bit (and formed from the profile
+/// elsewhere, or for a source that keeps none).
+#[test]
+fn the_intended_sigmas_are_the_profiles_bit_for_bit() {
+    use squall::profile::TurbulenceProfile;
+    let m2 =
+        "[atmosphere.mean_wind]\nspeed_m_s = 8.0\nreference_height_m = 10.0\n[atmosphere.turbulence]\nmodel = \"m2\"\n";
+    for section in [M1, m2] {
+        let mut atm = atmosphere(section, 3);
+        let profile = *atm.turbulence_profile().unwrap();
+        for k in 0..300 {
+            let p = point(k as f64 * 0.01);
+            atm.step_point(&p, if k == 0 { 0.0 } else { 0.01 }).unwrap();
+            let h = -p.position_ned_m[2];
+            for h in [h, h + 1.0, 0.0] {
+                let bits = |s: [f64; 3]| s.map(f64::to_bits);
+                assert_eq!(bits(atm.intended_sigmas(h).unwrap()), bits(profile.sigmas_at_height(h)), "h = {h} m");
+            }
+        }
+    }
+    assert_eq!(atmosphere("", 1).intended_sigmas(100.0), None);
+}

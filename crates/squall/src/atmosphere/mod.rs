@@ -110,6 +110,14 @@ pub trait FrameGustSource: Send {
     fn dropped_gusts(&self) -> u64 {
         0
     }
+
+    /// σ_u, σ_v, σ_w (m/s) of the source's own intensity profile at `height_m` when its
+    /// last step was taken at exactly that height (a time-domain model that keeps them:
+    /// [`TurbulenceModel::last_sigmas`]); `None` otherwise.
+    fn sigmas_at_last_height(&self, height_m: f64) -> Option<[f64; 3]> {
+        let _ = height_m;
+        None
+    }
 }
 
 /// A time-domain model (M1, M2, MIL Dryden / von Kármán) as a frame source: u, v, w are
@@ -156,6 +164,10 @@ impl FrameGustSource for TimeDomainGusts {
     fn dropped_gusts(&self) -> u64 {
         self.model.dropped_gusts()
     }
+
+    fn sigmas_at_last_height(&self, height_m: f64) -> Option<[f64; 3]> {
+        self.model.last_sigmas().filter(|(h, _)| h.to_bits() == height_m.to_bits()).map(|(_, s)| s)
+    }
 }
 
 impl<F: WindField> FrameGustSource for crate::field3d::BoxGusts<F> {
@@ -188,12 +200,21 @@ pub struct Atmosphere {
     sources: Vec<Box<dyn FrameGustSource>>,
     held: FrameGusts,
     turbulence_profile: Option<Intensity>,
+    /// The profile is the one the frame sources were built from ([`Atmosphere::intended_sigmas`]).
+    profile_drives_source: bool,
 }
 
 impl Atmosphere {
     /// An atmosphere of the continuous `field` alone, evaluated through `four_point`.
     pub fn new(field: Arc<dyn WindField>, four_point: FourPointModel) -> Self {
-        Self { field, four_point, sources: Vec::new(), held: FrameGusts::default(), turbulence_profile: None }
+        Self {
+            field,
+            four_point,
+            sources: Vec::new(),
+            held: FrameGusts::default(),
+            turbulence_profile: None,
+            profile_drives_source: false,
+        }
     }
 
     /// Add a per-frame gust source.
@@ -206,7 +227,31 @@ impl Atmosphere {
     /// height), for statistics of the turbulence flown against the intended one.
     pub fn with_turbulence_profile(mut self, profile: Intensity) -> Self {
         self.turbulence_profile = Some(profile);
+        self.profile_drives_source = false;
         self
+    }
+
+    /// [`Atmosphere::with_turbulence_profile`] for the profile the frame source was built
+    /// from, whose σ it may then hand on ([`Atmosphere::intended_sigmas`]).
+    pub(crate) fn with_source_profile(mut self, profile: Intensity) -> Self {
+        self.turbulence_profile = Some(profile);
+        self.profile_drives_source = true;
+        self
+    }
+
+    /// σ_u, σ_v, σ_w (m/s) of the recorded turbulence profile at `height_m`
+    /// (`sigmas_at_height`), `None` without a profile. When the profile is the one the only
+    /// frame source was built from and that source's last step was at this height, the σ
+    /// its filters were scaled by are returned as they are: the same bits, not formed again.
+    pub fn intended_sigmas(&self, height_m: f64) -> Option<[f64; 3]> {
+        let p = self.turbulence_profile.as_ref()?;
+        if self.profile_drives_source
+            && let [s] = self.sources.as_slice()
+            && let Some(sigmas) = s.sigmas_at_last_height(height_m)
+        {
+            return Some(sigmas);
+        }
+        Some(crate::profile::TurbulenceProfile::sigmas_at_height(p, height_m))
     }
 
     /// Build the `[atmosphere]` section of the scenario file `text` (other sections are

@@ -309,7 +309,7 @@ impl PreparedAtmosphere {
                 }
                 _ => source,
             };
-            atm = atm.with_source(source).with_turbulence_profile(intensity);
+            atm = atm.with_source(source).with_source_profile(intensity);
         }
         if !self.gusts.is_empty() {
             let g =

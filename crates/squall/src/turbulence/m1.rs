@@ -11,6 +11,8 @@ pub struct M1<P: TurbulenceProfile> {
     pub(super) bank: FilterBank,
     pub(super) delay: DelayLine,
     pub(super) settings: TimeDomainSettings,
+    /// The last step's height and σ ([`TurbulenceModel::last_sigmas`]).
+    pub(super) last_sigmas: Option<(f64, [f64; 3])>,
 }
 
 impl<P: TurbulenceProfile> M1<P> {
@@ -37,7 +39,7 @@ impl<P: TurbulenceProfile> M1<P> {
             ("m1/v", vec![Out::DrydenV], false),
         ];
         let bank = FilterBank::new(&layout, &scales, airspeed_m_s, dt_s, settings, seed, "m1")?;
-        Ok(Self { profile, bank, delay: DelayLine::new(), settings })
+        Ok(Self { profile, bank, delay: DelayLine::new(), settings, last_sigmas: None })
     }
 }
 
@@ -45,6 +47,7 @@ impl<P: TurbulenceProfile> TurbulenceModel for M1<P> {
     fn step(&mut self, airspeed_m_s: f64, height_m: f64, dt_s: f64) -> GustSample {
         let (v, dt) = sanitise(airspeed_m_s, dt_s);
         let scales = self.profile.at_height(height_m);
+        self.last_sigmas = Some((height_m, scales.sigmas_m_s()));
         let mut g = self.bank.step(v, &scales, dt);
         if self.settings.pitch_gust == PitchGust::TailDelay {
             if dt > 0.0 {
@@ -57,5 +60,9 @@ impl<P: TurbulenceProfile> TurbulenceModel for M1<P> {
 
     fn error(&self) -> Option<&Error> {
         self.bank.error.as_ref()
+    }
+
+    fn last_sigmas(&self) -> Option<(f64, [f64; 3])> {
+        self.last_sigmas
     }
 }

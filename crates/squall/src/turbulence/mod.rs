@@ -109,6 +109,14 @@ pub trait TurbulenceModel: Send {
     fn dropped_gusts(&self) -> u64 {
         0
     }
+
+    /// The height given to the last step (m) and the σ_u, σ_v, σ_w (m/s) of the model's
+    /// profile there, which that step's filters were scaled by (`profile.at_height(h)`'s
+    /// σ): for models that keep them, so that a caller needing the same σ need not form
+    /// them again. `None` by default and before the first step.
+    fn last_sigmas(&self) -> Option<(f64, [f64; 3])> {
+        None
+    }
 }
 
 /// Below this airspeed (m/s) a frozen turbulence field is not traversed: filter states,
