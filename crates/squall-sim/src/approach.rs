@@ -83,15 +83,17 @@ impl Approach {
     /// follows.
     pub fn sense(&mut self, sim: &mut Simulation) -> Result<Sensed, SimError> {
         let dt = sim.settings.dt_s;
-        let c = sim.state.dcm_ned_to_body();
-        let pos = sim.state.position_ned_m();
         // 1. atmosphere: the frame sources advance, the disturbance at the frame start
         let (kin, dist) = sim.step_atmosphere(self.t, dt, None)?;
+        // the frame-start attitude and position (kinematics of the state, which the
+        // atmosphere step leaves as they were)
+        let (c, pos) = (kin.dcm_ned_to_body, kin.position_ned_m);
         let dynamics =
             Dynamics { aircraft: &sim.aircraft, atmosphere: &sim.atmosphere, form: sim.settings.eom_form, gear: None };
         // 2. sensing (first RK stage)
         let stab = sim.trim.stabilizer_rad;
-        let (k1, out) = dynamics.derivative_with(&sim.state, &kin, &dist, &self.cmd, stab, self.alpha_dot);
+        let mut k1 = [0.0; N_STATE];
+        let out = dynamics.sense(&sim.state, &kin, &dist, &self.cmd, stab, self.alpha_dot, &mut k1);
         if self.frame > 0 {
             self.alpha_dot = (out.alpha_rad - self.prev_alpha) / dt;
         }
@@ -166,10 +168,7 @@ impl Approach {
         // against the commanded track (intercepts and the sidestep included); zone 1 holds
         // a heading and commands no track
         let cross_err = sim.task.track().map_or(0.0, |l| l.error_m(s.along_m, s.cross_m));
-        let intended = match sim.atmosphere.turbulence_profile() {
-            Some(p) => squall::profile::TurbulenceProfile::sigmas_at_height(p, height.max(0.0)),
-            None => [0.0; 3],
-        };
+        let intended = sim.atmosphere.intended_sigmas(height.max(0.0)).unwrap_or([0.0; 3]);
         let held = sim.atmosphere.frame_gusts();
         let vals = [
             surf[0].to_degrees(),

@@ -374,6 +374,7 @@ impl Simulation {
     /// sources advance at the start-of-frame state (`t_s`, step `dt_s`, s) and its
     /// disturbance there; with the Eq. 5 form the held gusts' jump moves the air-relative
     /// velocity state (the inertial one does not).
+    #[inline]
     pub(crate) fn step_atmosphere(
         &mut self,
         t_s: f64,
