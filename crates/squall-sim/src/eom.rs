@@ -554,7 +554,7 @@ mod tests {
     fn each_engine_gets_the_rate_of_its_own_thrust() {
         use squall::coupling::{FourPointGeometry, FourPointModel, GustRateMethod};
         let ac = Aircraft::new(crate::aircraft::AircraftData::default()).unwrap();
-        let field = std::sync::Arc::new(squall::field::TestField);
+        let field = std::sync::Arc::new(crate::eom_test_field::TestField);
         let atmosphere =
             Atmosphere::new(field, FourPointModel::new(FourPointGeometry::boeing_747(), GustRateMethod::FourPoint));
         let dynamics = Dynamics { aircraft: &ac, atmosphere: &atmosphere, form: EomForm::Inertial, gear: None };
