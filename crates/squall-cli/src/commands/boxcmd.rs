@@ -194,14 +194,19 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
     // .npy and HAWC2 files are written component by component while the next component is
     // transformed (each component's values are contiguous in both); the TurbSim file
     // interleaves the components, so it waits for the box.
-    let (b, var, frac) = match a.format {
+    let (b, var, frac, made) = match a.format {
         BoxFormatArg::Npy | BoxFormatArg::Hawc2 => {
             let mut writers = files.iter().map(|f| f.writer()).collect::<CliResult<Vec<_>>>()?;
             if a.format == BoxFormatArg::Npy {
                 TurbulenceBox::write_npy_header(n, &mut writers[0]).map_err(|e| werr(files[0].target(), e))?;
             }
             let (mut var, mut frac) = ([0.0; 3], [0.0; 3]);
+            let mut made = None;
             let b = plan.realise_streaming(seed, &progress, |c, values| -> CliResult {
+                if c == 2 {
+                    // the last component is final: the box is made
+                    made = Some(clock.elapsed().as_secs_f64() - plan_s);
+                }
                 let i = if writers.len() == 1 { 0 } else { c };
                 write_f32_le(values, &mut writers[i]).map_err(|e| werr(files[i].target(), e))?;
                 var[c] = mean_square(values);
@@ -213,7 +218,7 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
             for (w, f) in writers.iter_mut().zip(&files) {
                 w.flush().map_err(|e| werr(f.target(), e))?;
             }
-            (b, var.to_vec(), frac)
+            (b, var.to_vec(), frac, made)
         }
         BoxFormatArg::Turbsim => {
             let b = plan.realise_with_progress(seed, &progress);
@@ -241,7 +246,7 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
                 o.hub_height_m,
                 o.mean_speed_m_s
             );
-            (b, var, frac)
+            (b, var, frac, None)
         }
     };
     bar.finish_and_clear();
@@ -280,14 +285,17 @@ pub fn run(a: &BoxArgs, seed: u64) -> CliResult {
             a.length_scale_m
         );
     }
-    eprintln!(
-        "time: plan {plan_s:.2} s, generation and writing {total_s:.2} s ({}; the statistics alongside)",
-        if a.format == BoxFormatArg::Turbsim {
-            "the TurbSim file after the box"
-        } else {
-            "each component written while the next is made"
-        }
-    );
+    match made {
+        Some(g) => eprintln!(
+            "time: plan {plan_s:.2} s, generation {g:.2} s (u and v written meanwhile), the rest written {:.2} s \
+             after it (the statistics alongside): {total_s:.2} s in all",
+            total_s - g
+        ),
+        None => eprintln!(
+            "time: plan {plan_s:.2} s, generation and writing {total_s:.2} s (the TurbSim file after the box; the \
+             statistics alongside)"
+        ),
+    }
     if let Some(p) = &plot_out {
         let (k, s) = b.spectra_along_x();
         let title = format!(
