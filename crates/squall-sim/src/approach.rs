@@ -93,7 +93,13 @@ impl Approach {
         // 2. sensing (first RK stage)
         let stab = sim.trim.stabilizer_rad;
         let mut k1 = [0.0; N_STATE];
-        let out = dynamics.sense(&sim.state, &kin, &dist, &self.cmd, stab, self.alpha_dot, &mut k1);
+        let out = dynamics.sense(
+            &sim.state,
+            &kin,
+            &dist,
+            crate::eom::FrameControls::new(&self.cmd, stab, self.alpha_dot),
+            &mut k1,
+        );
         if self.frame > 0 {
             self.alpha_dot = (out.alpha_rad - self.prev_alpha) / dt;
         }
@@ -247,7 +253,13 @@ impl Approach {
         let dynamics =
             Dynamics { aircraft: &sim.aircraft, atmosphere: &sim.atmosphere, form: sim.settings.eom_form, gear: None };
         let stab = sim.trim.stabilizer_rad;
-        dynamics.rk4_step_from(&mut sim.state, &s.k1, self.t, dt, &self.cmd, stab, self.alpha_dot);
+        dynamics.rk4_step_from(
+            &mut sim.state,
+            &s.k1,
+            self.t,
+            dt,
+            crate::eom::FrameControls::new(&self.cmd, stab, self.alpha_dot),
+        );
         self.t += dt;
         self.frame += 1;
         let state = &sim.state;

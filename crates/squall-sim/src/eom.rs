@@ -165,6 +165,27 @@ impl State {
 
 pub use squall::atmosphere::FrameGusts;
 
+/// What the equations of motion take from the executive in one frame: the commands flown,
+/// the stabilizer setting (rad) and the α̇ estimate (rad/s) of the pitch-damping term.
+#[derive(Debug, Clone, Copy)]
+pub struct FrameControls<'a> {
+    /// The commands held over the frame.
+    pub cmd: &'a Commands,
+    /// Stabilizer setting, rad.
+    pub stabilizer_rad: f64,
+    /// α̇ estimate, rad/s.
+    pub alpha_dot_rad_s: f64,
+}
+
+impl<'a> FrameControls<'a> {
+    /// The controls of commands `cmd`, stabilizer `stabilizer_rad` (rad), α̇ estimate
+    /// `alpha_dot_rad_s` (rad/s).
+    #[inline]
+    pub fn new(cmd: &'a Commands, stabilizer_rad: f64, alpha_dot_rad_s: f64) -> Self {
+        Self { cmd, stabilizer_rad, alpha_dot_rad_s }
+    }
+}
+
 /// Commands held over one frame.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct Commands {
@@ -283,7 +304,8 @@ impl Dynamics<'_> {
         alpha_dot_rad_s: f64,
     ) -> ([f64; N_STATE], Outputs) {
         let mut dx = [0.0; N_STATE];
-        let out = self.outputs_into(s, kin, dist, cmd, stabilizer_rad, alpha_dot_rad_s, &mut dx, true);
+        let ctl = FrameControls::new(cmd, stabilizer_rad, alpha_dot_rad_s);
+        let out = self.outputs_into(s, kin, dist, ctl, &mut dx, true);
         (dx, out)
     }
 
@@ -291,33 +313,27 @@ impl Dynamics<'_> {
     /// another: the same outputs and the same derivative bits in `dx`, except the actuator
     /// and engine entries, left zero for [`Dynamics::command_rates`] with the command flown
     /// (`cmd` serves the wheel brakes alone).
-    #[allow(clippy::too_many_arguments)]
     #[inline]
     pub fn sense(
         &self,
         s: &State,
         kin: &AircraftKinematics,
         dist: &Disturbance,
-        cmd: &Commands,
-        stabilizer_rad: f64,
-        alpha_dot_rad_s: f64,
+        ctl: FrameControls,
         dx: &mut [f64; N_STATE],
     ) -> Outputs {
         *dx = [0.0; N_STATE];
-        self.outputs_into(s, kin, dist, cmd, stabilizer_rad, alpha_dot_rad_s, dx, false)
+        self.outputs_into(s, kin, dist, ctl, dx, false)
     }
 
     /// The body of [`Dynamics::derivative_with`] and [`Dynamics::sense`].
-    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn outputs_into(
         &self,
         s: &State,
         kin: &AircraftKinematics,
         dist: &Disturbance,
-        cmd: &Commands,
-        stabilizer_rad: f64,
-        alpha_dot_rad_s: f64,
+        ctl: FrameControls,
         dx: &mut [f64; N_STATE],
         with_commands: bool,
     ) -> Outputs {
@@ -328,7 +344,7 @@ impl Dynamics<'_> {
         };
         let wind =
             StageWind { wind_body_m_s: dist.wind_body_m_s, gust_rates: dist.gust_rates, wind_rate_m_s2: wind_rate };
-        let (loads, v_air, gear_h) = self.rates(s, kin, &wind, cmd, stabilizer_rad, alpha_dot_rad_s, dx, with_commands);
+        let (loads, v_air, gear_h) = self.rates(s, kin, &wind, ctl, dx, with_commands);
         Outputs {
             disturbance: *dist,
             wind_body_m_s: dist.wind_body_m_s,
@@ -356,21 +372,13 @@ impl Dynamics<'_> {
         alpha_dot_rad_s: f64,
     ) -> [f64; N_STATE] {
         let mut dx = [0.0; N_STATE];
-        self.stage_derivative_into(s, t_s, cmd, stabilizer_rad, alpha_dot_rad_s, &mut dx);
+        self.stage_derivative_into(s, t_s, FrameControls::new(cmd, stabilizer_rad, alpha_dot_rad_s), &mut dx);
         dx
     }
 
     /// [`Dynamics::stage_derivative`] written into `dx` (the integrator's own stage arrays).
     #[inline]
-    fn stage_derivative_into(
-        &self,
-        s: &State,
-        t_s: f64,
-        cmd: &Commands,
-        stabilizer_rad: f64,
-        alpha_dot_rad_s: f64,
-        dx: &mut [f64; N_STATE],
-    ) {
+    fn stage_derivative_into(&self, s: &State, t_s: f64, ctl: FrameControls, dx: &mut [f64; N_STATE]) {
         let kin = self.kinematics(s, t_s);
         let wind = match self.form {
             EomForm::Inertial => {
@@ -378,29 +386,27 @@ impl Dynamics<'_> {
                 StageWind { wind_body_m_s, gust_rates, wind_rate_m_s2: Vec3::zeros() }
             }
             _ => {
-                *dx = self.derivative(s, t_s, cmd, stabilizer_rad, alpha_dot_rad_s).0;
+                *dx = self.derivative(s, t_s, ctl.cmd, ctl.stabilizer_rad, ctl.alpha_dot_rad_s).0;
                 return;
             }
         };
-        self.rates(s, &kin, &wind, cmd, stabilizer_rad, alpha_dot_rad_s, dx, true);
+        self.rates(s, &kin, &wind, ctl, dx, true);
     }
 
     /// The one function where wind enters the equations of motion: the derivative, the
     /// loads, the air-relative velocity and the main-gear height for the wind terms `wind`,
     /// the derivative written into `dx` (its actuator and engine entries only
     /// `with_commands`).
-    #[allow(clippy::too_many_arguments)]
     fn rates(
         &self,
         s: &State,
         kin: &AircraftKinematics,
         wind: &StageWind,
-        cmd: &Commands,
-        stabilizer_rad: f64,
-        alpha_dot_rad_s: f64,
+        ctl: FrameControls,
         dx: &mut [f64; N_STATE],
         with_commands: bool,
     ) -> (Loads, Vec3, f64) {
+        let FrameControls { cmd, stabilizer_rad, alpha_dot_rad_s } = ctl;
         let ac = self.aircraft;
         let data = ac.data();
         let c = kin.dcm_ned_to_body;
@@ -493,20 +499,8 @@ impl Dynamics<'_> {
     }
 
     /// The rest of an RK4 step whose first stage `k1` (with `cmd`'s rates) is already known.
-    #[allow(clippy::too_many_arguments)]
-    pub fn rk4_step_from(
-        &self,
-        s: &mut State,
-        k1: &[f64; N_STATE],
-        t_s: f64,
-        dt_s: f64,
-        cmd: &Commands,
-        stabilizer_rad: f64,
-        alpha_dot_rad_s: f64,
-    ) {
-        let f = |st: &State, t: f64, k: &mut [f64; N_STATE]| {
-            self.stage_derivative_into(st, t, cmd, stabilizer_rad, alpha_dot_rad_s, k)
-        };
+    pub fn rk4_step_from(&self, s: &mut State, k1: &[f64; N_STATE], t_s: f64, dt_s: f64, ctl: FrameControls) {
+        let f = |st: &State, t: f64, k: &mut [f64; N_STATE]| self.stage_derivative_into(st, t, ctl, k);
         let add = |a: &State, k: &[f64; N_STATE], h: f64| State { x: std::array::from_fn(|i| a.x[i] + h * k[i]) };
         let (mut k2, mut k3, mut k4) = ([0.0; N_STATE], [0.0; N_STATE], [0.0; N_STATE]);
         f(&add(s, k1, 0.5 * dt_s), t_s + 0.5 * dt_s, &mut k2);
@@ -520,7 +514,6 @@ impl Dynamics<'_> {
 
     /// One classical fourth-order Runge–Kutta step of `dt_s` from `s` at `t_s`; returns the
     /// outputs at the start of the step (the k1 evaluation). Allocates nothing.
-    #[allow(clippy::too_many_arguments)]
     pub fn rk4_step(
         &self,
         s: &mut State,
@@ -531,7 +524,7 @@ impl Dynamics<'_> {
         alpha_dot_rad_s: f64,
     ) -> Outputs {
         let (k1, out) = self.derivative(s, t_s, cmd, stabilizer_rad, alpha_dot_rad_s);
-        self.rk4_step_from(s, &k1, t_s, dt_s, cmd, stabilizer_rad, alpha_dot_rad_s);
+        self.rk4_step_from(s, &k1, t_s, dt_s, FrameControls::new(cmd, stabilizer_rad, alpha_dot_rad_s));
         out
     }
 }
@@ -613,7 +606,7 @@ mod tests {
                 let dist = atmosphere.at(&kin, t);
                 let (with, out_with) = dynamics.derivative_with(&s, &kin, &dist, &cmd, 0.01, 0.002);
                 let mut sensed = [f64::NAN; N_STATE];
-                let out = dynamics.sense(&s, &kin, &dist, &cmd, 0.01, 0.002, &mut sensed);
+                let out = dynamics.sense(&s, &kin, &dist, FrameControls::new(&cmd, 0.01, 0.002), &mut sensed);
                 assert_eq!(out, out_with);
                 assert!(sensed[ACT..].iter().all(|&v| v == 0.0), "{sensed:?}");
                 dynamics.command_rates(&s, &cmd, &mut sensed);

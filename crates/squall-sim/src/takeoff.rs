@@ -176,7 +176,8 @@ pub(crate) fn run(mut sim: Simulation) -> Result<RunResult, SimError> {
         let dynamics =
             Dynamics { aircraft: &sim.aircraft, atmosphere: &sim.atmosphere, form: st.eom_form, gear: Some(&gear) };
         let mut k1 = [0.0; crate::eom::N_STATE];
-        let out = dynamics.sense(&sim.state, &kin, &dist, &cmd, stab, alpha_dot, &mut k1);
+        let out =
+            dynamics.sense(&sim.state, &kin, &dist, crate::eom::FrameControls::new(&cmd, stab, alpha_dot), &mut k1);
         if frame > 0 {
             alpha_dot = (out.alpha_rad - prev_alpha) / dt;
         }
@@ -291,7 +292,7 @@ pub(crate) fn run(mut sim: Simulation) -> Result<RunResult, SimError> {
         if frame >= max_frames {
             break;
         }
-        dynamics.rk4_step_from(&mut sim.state, &k1, t, dt, &cmd, stab, alpha_dot);
+        dynamics.rk4_step_from(&mut sim.state, &k1, t, dt, crate::eom::FrameControls::new(&cmd, stab, alpha_dot));
         t = crate::sim::frame_time_s(frame + 1, dt);
         frame += 1;
         check_finite(&sim.state, t)?;
@@ -412,7 +413,7 @@ pub(crate) fn rollout(sim: &mut Simulation, t0_s: f64, touchdown_along_m: f64) -
         let dynamics =
             Dynamics { aircraft: &sim.aircraft, atmosphere: &sim.atmosphere, form: st.eom_form, gear: Some(&gear) };
         let mut k1 = [0.0; crate::eom::N_STATE];
-        let o = dynamics.sense(&sim.state, &kin, &dist, &cmd, stab, alpha_dot, &mut k1);
+        let o = dynamics.sense(&sim.state, &kin, &dist, crate::eom::FrameControls::new(&cmd, stab, alpha_dot), &mut k1);
         if prev_alpha.is_finite() {
             alpha_dot = (o.alpha_rad - prev_alpha) / dt;
         }
@@ -447,7 +448,7 @@ pub(crate) fn rollout(sim: &mut Simulation, t0_s: f64, touchdown_along_m: f64) -
             brake: if out.nose_gear_down_s.is_some() { ROLLOUT_BRAKE } else { 0.0 },
         };
         dynamics.command_rates(&sim.state, &cmd, &mut k1);
-        dynamics.rk4_step_from(&mut sim.state, &k1, t, dt, &cmd, stab, alpha_dot);
+        dynamics.rk4_step_from(&mut sim.state, &k1, t, dt, crate::eom::FrameControls::new(&cmd, stab, alpha_dot));
         t += dt;
         check_finite(&sim.state, t)?;
     }
