@@ -143,6 +143,7 @@ def main():
     names = {"u": "LONGITUDINAL", "vw": "LATERAL", "fo": "FIRST_ORDER"}
     for family, rows in out:
         print(f"/// `[ln p_1..p_{N}, ln z_1..z_{N}, ln(K/√(2/β))]` per grid point, family {family}.")
+        print("#[rustfmt::skip] // one grid point a line")
         print(f"pub(crate) static {names[family]}: [[f64; {2 * N + 1}]; {len(LOG_BETA)}] = [")
         for r in rows:
             print("    [" + ", ".join(f"{v:.17e}" for v in r) + "],")
