@@ -129,6 +129,7 @@ pub mod gust;
 pub mod ladder;
 mod ladder_table;
 pub mod limits;
+mod par;
 pub mod profile;
 pub mod rng;
 pub mod spectra;

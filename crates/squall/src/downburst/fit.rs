@@ -343,7 +343,7 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
             + usize::from(self.options.max_speed_m_s.is_finite());
         // central differences, one column per parameter, the columns in parallel (each is
         // computed alone, so the matrix is the same whatever the thread count)
-        use rayon::prelude::*;
+        use crate::par::*;
         let cols: Vec<Option<DVector<f64>>> = (0..self.x.len())
             .into_par_iter()
             .map(|k| {

@@ -61,8 +61,8 @@
 
 use crate::error::{Error, Result, require_positive};
 use crate::field::{Mat3, Vec3, WindField, WindSample};
+use crate::par::*;
 use crate::spectra::von_karman_energy;
-use rayon::prelude::*;
 use realfft::RealFftPlanner;
 use realfft::num_complex::Complex;
 use rustfft::FftPlanner;
