@@ -542,14 +542,19 @@ mod tests {
         assert!((s.dcm_ned_to_body() - c).abs().max() < 1e-12);
     }
 
-    /// The engine rates, computed once per distinct thrust, are each engine's own rate.
-    #[test]
-    fn each_engine_gets_the_rate_of_its_own_thrust() {
+    /// The default 747 and an atmosphere of the test wind field (four-point rates).
+    fn aircraft_in_the_test_field() -> (Aircraft, Atmosphere) {
         use squall::coupling::{FourPointGeometry, FourPointModel, GustRateMethod};
         let ac = Aircraft::new(crate::aircraft::AircraftData::default()).unwrap();
         let field = std::sync::Arc::new(crate::eom_test_field::TestField);
-        let atmosphere =
-            Atmosphere::new(field, FourPointModel::new(FourPointGeometry::boeing_747(), GustRateMethod::FourPoint));
+        let four_point = FourPointModel::new(FourPointGeometry::boeing_747(), GustRateMethod::FourPoint);
+        (ac, Atmosphere::new(field, four_point))
+    }
+
+    /// The engine rates, computed once per distinct thrust, are each engine's own rate.
+    #[test]
+    fn each_engine_gets_the_rate_of_its_own_thrust() {
+        let (ac, atmosphere) = aircraft_in_the_test_field();
         let dynamics = Dynamics { aircraft: &ac, atmosphere: &atmosphere, form: EomForm::Inertial, gear: None };
         let cmd = Commands { throttle: 0.4, ..Default::default() };
         let demand = ac.thrust_demand_n(cmd.throttle);
@@ -578,11 +583,7 @@ mod tests {
     /// every translational form (the inertial one takes the stage wind alone).
     #[test]
     fn the_stage_derivative_is_the_derivative_bit_for_bit() {
-        use squall::coupling::{FourPointGeometry, FourPointModel, GustRateMethod};
-        let ac = Aircraft::new(crate::aircraft::AircraftData::default()).unwrap();
-        let field = std::sync::Arc::new(crate::eom_test_field::TestField);
-        let atmosphere =
-            Atmosphere::new(field, FourPointModel::new(FourPointGeometry::boeing_747(), GustRateMethod::FourPoint));
+        let (ac, atmosphere) = aircraft_in_the_test_field();
         let q = UnitQuaternion::from_euler_angles(0.05, 0.04, 0.3);
         let cmd = Commands { elevator_rad: -0.02, aileron_rad: 0.01, rudder_rad: 0.003, throttle: 0.4, brake: 0.0 };
         for form in [EomForm::Inertial, EomForm::Eq5, EomForm::Eq5MisusedEarthRate] {
