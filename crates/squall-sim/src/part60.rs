@@ -128,6 +128,14 @@ pub fn against_calm(shear: &[&Row], calm: &[Row]) -> Vec<Row> {
 /// A channel of a row.
 type Channel = fn(&Row) -> f64;
 
+/// The rapid-change cues in the order ties are broken: each cue, its threshold (in the
+/// channel's unit) and its channel.
+const CUES: [(CueKind, f64, Channel); 3] = [
+    (CueKind::Airspeed, PART60_AIRSPEED_CHANGE_M_S, |r| r.airspeed_m_s),
+    (CueKind::VerticalSpeed, PART60_VERTICAL_SPEED_CHANGE_M_S, |r| r.vertical_speed_m_s),
+    (CueKind::Pitch, PART60_PITCH_CHANGE_RAD.to_degrees(), |r| r.theta_deg),
+];
+
 /// The first sample at which any rapid-change cue is reached (some earlier sample within
 /// [`CUE_WINDOW_S`] differs by at least the threshold): its index and the cue. The sample
 /// is found in one pass per channel with the window's running maximum and minimum
@@ -135,11 +143,7 @@ type Channel = fn(&Row) -> f64;
 /// is the one the nearest earlier sample reaches (ties in the order airspeed, vertical
 /// speed, pitch), from a scan of that one window.
 pub fn first_cue(rows: &[&Row]) -> Option<(usize, CueKind)> {
-    let thresholds: [(CueKind, f64, Channel); 3] = [
-        (CueKind::Airspeed, PART60_AIRSPEED_CHANGE_M_S, |r| r.airspeed_m_s),
-        (CueKind::VerticalSpeed, PART60_VERTICAL_SPEED_CHANGE_M_S, |r| r.vertical_speed_m_s),
-        (CueKind::Pitch, PART60_PITCH_CHANGE_RAD.to_degrees(), |r| r.theta_deg),
-    ];
+    let thresholds = CUES;
     let j = thresholds.iter().filter_map(|(_, thr, f)| first_exceedance(rows, *thr, *f)).min()?;
     for i in (0..j).rev() {
         if rows[j].t_s - rows[i].t_s > CUE_WINDOW_S {
@@ -337,11 +341,7 @@ mod tests {
     /// The pairwise scan the one-pass search replaces: the first (j, cue) with an earlier
     /// sample in the window differing by the threshold.
     fn first_cue_pairwise(rows: &[&Row]) -> Option<(usize, CueKind)> {
-        let thresholds: [(CueKind, f64, Channel); 3] = [
-            (CueKind::Airspeed, PART60_AIRSPEED_CHANGE_M_S, |r| r.airspeed_m_s),
-            (CueKind::VerticalSpeed, PART60_VERTICAL_SPEED_CHANGE_M_S, |r| r.vertical_speed_m_s),
-            (CueKind::Pitch, PART60_PITCH_CHANGE_RAD.to_degrees(), |r| r.theta_deg),
-        ];
+        let thresholds = CUES;
         for j in 0..rows.len() {
             for i in (0..j).rev() {
                 if rows[j].t_s - rows[i].t_s > CUE_WINDOW_S {
