@@ -256,6 +256,7 @@ impl Approach {
         dynamics.rk4_step_from(
             &mut sim.state,
             &s.k1,
+            &s.out.disturbance.gust_rates,
             self.t,
             dt,
             crate::eom::FrameControls::new(&self.cmd, stab, self.alpha_dot),

@@ -20,15 +20,16 @@
 //!
 //! The two correct forms agree to integration error (tested along a downburst approach).
 //! Per-frame gusts from time-domain models (M1, M2, MIL, or a box sampled once per frame)
-//! are held constant over a frame; with the Eq. 5 form their frame-to-frame change is
-//! applied to the air-velocity state as a jump (`V_B ← V_B − ΔW_B`), which is what the
-//! inertial form does implicitly.
+//! and Eq. 7's gust rates (formed at the frame start) are held constant over a frame, and
+//! the field's wind at the c.g. is sampled at every RK stage (docs/models.md §1.4). With the
+//! Eq. 5 form the gusts' frame-to-frame change is applied to the air-velocity state as a
+//! jump (`V_B ← V_B − ΔW_B`), which is what the inertial form does implicitly.
 
 use crate::aircraft::{AirState, Aircraft, Controls, G_M_S2, Loads, density_kg_m3};
 use nalgebra::{Quaternion, UnitQuaternion};
 use serde::{Deserialize, Serialize};
 use squall::atmosphere::Atmosphere;
-use squall::coupling::{AircraftKinematics, Disturbance};
+use squall::coupling::{AircraftKinematics, Disturbance, GustRates};
 use squall::field::{Mat3, Vec3};
 
 /// Number of state variables.
@@ -240,8 +241,8 @@ struct StageWind {
 pub struct Dynamics<'a> {
     /// The aircraft.
     pub aircraft: &'a Aircraft,
-    /// The atmosphere: its continuous field is evaluated at every integrator stage, its
-    /// frame gusts are those held over the frame ([`Atmosphere::at`]).
+    /// The atmosphere: its continuous field's wind at the c.g. is evaluated at every
+    /// integrator stage, its frame gusts and the gust rates are those held over the frame.
     pub atmosphere: &'a Atmosphere,
     /// The translational form.
     pub form: EomForm,
@@ -359,38 +360,50 @@ impl Dynamics<'_> {
         }
     }
 
-    /// The state derivative alone at an integrator stage (state `s` at `t_s`): what
-    /// [`Dynamics::derivative`] returns first, with the same bits. The inertial form takes
-    /// only `W_B` and the gust rates from the atmosphere ([`Atmosphere::wind_body_and_rates`]);
-    /// the air-relative forms take the whole disturbance for their wind rates.
+    /// The state derivative alone at an integrator stage (state `s` at `t_s`) with the gust
+    /// rates `gust_rates` held over the frame (rad/s; the frame-start disturbance's, which
+    /// [`Atmosphere::step`] formed): what [`Dynamics::derivative`] returns first, with the
+    /// same bits when `gust_rates` are the derivative's own. The wind at the c.g. is the
+    /// field's at the stage ([`Atmosphere::wind_body_m_s`]; the air-relative forms take the
+    /// whole disturbance there for their wind rates). Holding Eq. 7's rates over a frame, as
+    /// the time-domain gusts are held, costs one field sample a stage instead of four (docs/models.md §1.4).
     pub fn stage_derivative(
         &self,
         s: &State,
         t_s: f64,
+        gust_rates: &GustRates,
         cmd: &Commands,
         stabilizer_rad: f64,
         alpha_dot_rad_s: f64,
     ) -> [f64; N_STATE] {
         let mut dx = [0.0; N_STATE];
-        self.stage_derivative_into(s, t_s, FrameControls::new(cmd, stabilizer_rad, alpha_dot_rad_s), &mut dx);
+        let ctl = FrameControls::new(cmd, stabilizer_rad, alpha_dot_rad_s);
+        self.stage_derivative_into(s, t_s, gust_rates, ctl, &mut dx);
         dx
     }
 
     /// [`Dynamics::stage_derivative`] written into `dx` (the integrator's own stage arrays).
     #[inline]
-    fn stage_derivative_into(&self, s: &State, t_s: f64, ctl: FrameControls, dx: &mut [f64; N_STATE]) {
+    fn stage_derivative_into(
+        &self,
+        s: &State,
+        t_s: f64,
+        gust_rates: &GustRates,
+        ctl: FrameControls,
+        dx: &mut [f64; N_STATE],
+    ) {
         let kin = self.kinematics(s, t_s);
-        let wind = match self.form {
+        match self.form {
             EomForm::Inertial => {
-                let (wind_body_m_s, gust_rates) = self.atmosphere.wind_body_and_rates(&kin, t_s);
-                StageWind { wind_body_m_s, gust_rates, wind_rate_m_s2: Vec3::zeros() }
+                let wind_body_m_s = self.atmosphere.wind_body_m_s(&kin, t_s);
+                let wind = StageWind { wind_body_m_s, gust_rates: *gust_rates, wind_rate_m_s2: Vec3::zeros() };
+                self.rates(s, &kin, &wind, ctl, dx, true);
             }
             _ => {
-                *dx = self.derivative(s, t_s, ctl.cmd, ctl.stabilizer_rad, ctl.alpha_dot_rad_s).0;
-                return;
+                let dist = Disturbance { gust_rates: *gust_rates, ..self.atmosphere.at(&kin, t_s) };
+                self.outputs_into(s, &kin, &dist, ctl, dx, true);
             }
-        };
-        self.rates(s, &kin, &wind, ctl, dx, true);
+        }
     }
 
     /// The one function where wind enters the equations of motion: the derivative, the
@@ -498,9 +511,19 @@ impl Dynamics<'_> {
         }
     }
 
-    /// The rest of an RK4 step whose first stage `k1` (with `cmd`'s rates) is already known.
-    pub fn rk4_step_from(&self, s: &mut State, k1: &[f64; N_STATE], t_s: f64, dt_s: f64, ctl: FrameControls) {
-        let f = |st: &State, t: f64, k: &mut [f64; N_STATE]| self.stage_derivative_into(st, t, ctl, k);
+    /// The rest of an RK4 step whose first stage `k1` (with `cmd`'s rates) is already known,
+    /// with Eq. 7's gust rates `gust_rates` (rad/s, those of `k1`'s disturbance) held over the
+    /// frame.
+    pub fn rk4_step_from(
+        &self,
+        s: &mut State,
+        k1: &[f64; N_STATE],
+        gust_rates: &GustRates,
+        t_s: f64,
+        dt_s: f64,
+        ctl: FrameControls,
+    ) {
+        let f = |st: &State, t: f64, k: &mut [f64; N_STATE]| self.stage_derivative_into(st, t, gust_rates, ctl, k);
         let add = |a: &State, k: &[f64; N_STATE], h: f64| State { x: std::array::from_fn(|i| a.x[i] + h * k[i]) };
         let (mut k2, mut k3, mut k4) = ([0.0; N_STATE], [0.0; N_STATE], [0.0; N_STATE]);
         f(&add(s, k1, 0.5 * dt_s), t_s + 0.5 * dt_s, &mut k2);
@@ -524,7 +547,8 @@ impl Dynamics<'_> {
         alpha_dot_rad_s: f64,
     ) -> Outputs {
         let (k1, out) = self.derivative(s, t_s, cmd, stabilizer_rad, alpha_dot_rad_s);
-        self.rk4_step_from(s, &k1, t_s, dt_s, FrameControls::new(cmd, stabilizer_rad, alpha_dot_rad_s));
+        let ctl = FrameControls::new(cmd, stabilizer_rad, alpha_dot_rad_s);
+        self.rk4_step_from(s, &k1, &out.disturbance.gust_rates, t_s, dt_s, ctl);
         out
     }
 }
@@ -579,8 +603,9 @@ mod tests {
         }
     }
 
-    /// An integrator stage's derivative is the first part of `derivative` bit for bit, in
-    /// every translational form (the inertial one takes the stage wind alone).
+    /// An integrator stage's derivative, given the gust rates of `derivative`'s own
+    /// disturbance, is the first part of `derivative` bit for bit, in every translational
+    /// form (the inertial one takes the c.g.'s wind alone from the atmosphere).
     #[test]
     fn the_stage_derivative_is_the_derivative_bit_for_bit() {
         let (ac, atmosphere) = aircraft_in_the_test_field();
@@ -599,8 +624,9 @@ mod tests {
                     [50e3; 4],
                 );
                 let t = 0.37 * x;
-                let full = dynamics.derivative(&s, t, &cmd, 0.01, 0.002).0;
-                let stage = dynamics.stage_derivative(&s, t, &cmd, 0.01, 0.002);
+                let (full, full_out) = dynamics.derivative(&s, t, &cmd, 0.01, 0.002);
+                let rates = full_out.disturbance.gust_rates;
+                let stage = dynamics.stage_derivative(&s, t, &rates, &cmd, 0.01, 0.002);
                 assert_eq!(full.map(f64::to_bits), stage.map(f64::to_bits), "{form:?}, k = {k}");
                 // sensing leaves the command entries to `command_rates`, the rest bit for bit
                 let kin = dynamics.kinematics(&s, t);

@@ -292,7 +292,8 @@ pub(crate) fn run(mut sim: Simulation) -> Result<RunResult, SimError> {
         if frame >= max_frames {
             break;
         }
-        dynamics.rk4_step_from(&mut sim.state, &k1, t, dt, crate::eom::FrameControls::new(&cmd, stab, alpha_dot));
+        let ctl = crate::eom::FrameControls::new(&cmd, stab, alpha_dot);
+        dynamics.rk4_step_from(&mut sim.state, &k1, &out.disturbance.gust_rates, t, dt, ctl);
         t = crate::sim::frame_time_s(frame + 1, dt);
         frame += 1;
         check_finite(&sim.state, t)?;
@@ -448,7 +449,8 @@ pub(crate) fn rollout(sim: &mut Simulation, t0_s: f64, touchdown_along_m: f64) -
             brake: if out.nose_gear_down_s.is_some() { ROLLOUT_BRAKE } else { 0.0 },
         };
         dynamics.command_rates(&sim.state, &cmd, &mut k1);
-        dynamics.rk4_step_from(&mut sim.state, &k1, t, dt, crate::eom::FrameControls::new(&cmd, stab, alpha_dot));
+        let ctl = crate::eom::FrameControls::new(&cmd, stab, alpha_dot);
+        dynamics.rk4_step_from(&mut sim.state, &k1, &o.disturbance.gust_rates, t, dt, ctl);
         t += dt;
         check_finite(&sim.state, t)?;
     }

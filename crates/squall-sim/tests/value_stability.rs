@@ -50,16 +50,19 @@ fn campaign_summary_is_pinned_and_thread_count_free() {
     // 5.211/4.883°, seed 1/seed 2), together with the frame sources' airspeed relative to the
     // field's air alone (Taylor's hypothesis, docs/models.md): min and max airspeed move by
     // under 0.004 m/s, max α by under 0.004°, the height below the glide slope by under
-    // 0.006 m from the first re-pin. CHANGELOG.md names both.
+    // 0.006 m from the first re-pin. Re-pinned again when the RK4 stages began to hold Eq. 7's
+    // gust rates over the frame (docs/models.md §1.4) and the exact filters to draw one
+    // normal per state every step: max α moved by 1.5e-7°, the height below the glide slope
+    // by 8e-8 m, the airspeeds by under 7e-9 m/s. CHANGELOG.md names all three.
     let pinned: &[u64] = &[
-        0x4052dc2b4cb70818,
-        0x40539af619c981b6,
-        0x4014db90569d9620,
-        0x3ff80134e40a0b00,
-        0x405318e1c5107320,
-        0x40538bdbe135fdaa,
-        0x401386edad1187b7,
-        0x3ff8d42c7a67d000,
+        0x4052dc2b4cbe549d,
+        0x40539af619c9d787,
+        0x4014db904c778fde,
+        0x3ff80134f89edf00,
+        0x405318e1c510f1b2,
+        0x40538bdbe135fdac,
+        0x401386eda60d208b,
+        0x3ff8d42c84fa8300,
     ];
     assert_eq!(
         one,

@@ -392,28 +392,6 @@ impl FourPointModel {
         let usable = |d: f64| d.is_finite() && d != 0.0;
         (usable(2.0 * g.wing_point_offset_m) && g.wing_station_x_m.is_finite(), usable(g.tail_arm_m))
     }
-
-    /// Only the wind at the c.g. in body axes (`W_B`) and the gust rates of
-    /// [`FourPointModel::evaluate`], with the same bits: what an integrator stage of the
-    /// inertial-velocity form needs. With [`GustRateMethod::FourPoint`] and a geometry whose
-    /// four points are all usable, every point takes the field's wind alone
-    /// ([`WindField::wind_ned_m_s`]: no gradient, no rates along the path); otherwise the
-    /// full evaluation.
-    pub(crate) fn wind_body_and_rates<F: WindField + ?Sized>(
-        &self,
-        field: &F,
-        kin: &AircraftKinematics,
-        t_s: f64,
-    ) -> (Vec3, GustRates) {
-        if self.method == GustRateMethod::FourPoint && self.usable_arms() == (true, true) {
-            let wind_body = kin.dcm_ned_to_body * field.wind_ned_m_s(kin.position_ned_m, t_s);
-            let rates = self.point_rates(field, kin, t_s, &wind_body, GustRates::default());
-            (wind_body, rates)
-        } else {
-            let (d, _) = self.evaluate_with_sample(field, kin, t_s);
-            (d.wind_body_m_s, d.gust_rates)
-        }
-    }
 }
 
 /// Eq. 5 as the paper writes it: `V̇_B = A_B/m + g_B − Ẇ_B − ω̃_B (V_B + W_B)` with `Ẇ_B`

@@ -239,13 +239,12 @@ fn the_shear_scaling_follows_the_k_epsilon_law() {
     assert!(largest > 1.3, "the cell should matter somewhere on these points: largest factor {largest}");
 }
 
-/// `wind_body_and_rates` (an integrator stage's wind) is `at`'s `W_B` and gust rates bit
-/// for bit, with the four-point model (wind-only samples at the four points) and with the
-/// gradient method (the full evaluation), for a tabulated triple ring, a mean wind and
-/// held M1 gusts, at states with body rates (a 300 m core keeps the table small: the
+/// `wind_body_m_s` (an integrator stage's wind) is `at`'s `W_B` bit for bit, with the
+/// four-point model and with the gradient method, for a tabulated triple ring, a mean wind
+/// and held M1 gusts, at states with body rates (a 300 m core keeps the table small: the
 /// identity does not depend on the table's resolution).
 #[test]
-fn the_stage_wind_is_the_disturbances_wind_and_rates_bit_for_bit() {
+fn the_stage_wind_is_the_disturbances_wind_bit_for_bit() {
     use squall::coupling::GustRateMethod;
     let section = "[atmosphere.mean_wind]\nspeed_m_s = 8.0\nreference_height_m = 10.0\n\
                    [atmosphere.turbulence]\nmodel = \"m1\"\nkurtosis = 5.0\n\
@@ -257,21 +256,18 @@ fn the_stage_wind_is_the_disturbances_wind_and_rates_bit_for_bit() {
         let context = AtmosphereContext { gust_rate_method: method, ..AtmosphereContext::default() };
         let mut atm = PreparedAtmosphere::new(&config, context, Path::new(".")).unwrap().instance(4).unwrap();
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let mut held = 0.0_f64;
         for k in 0..300 {
             let t = k as f64 * 0.05;
             atm.step_point(&point(t), if k == 0 { 0.0 } else { 0.05 }).unwrap();
             let mut kin = point(t + 0.005).kinematics();
             kin.body_rates_rad_s = squall::field::Vec3::new(0.02, -0.01, 0.005 * (k as f64).sin());
             let d = atm.at(&kin, t + 0.005);
-            let (w, r) = atm.wind_body_and_rates(&kin, t + 0.005);
-            let g = &d.gust_rates;
+            let w = atm.wind_body_m_s(&kin, t + 0.005);
             assert_eq!(bits(w.as_slice()), bits(d.wind_body_m_s.as_slice()), "{method:?}, t = {t}");
-            assert_eq!(
-                bits(&[r.p_g_rad_s, r.q_g_rad_s, r.r1_g_rad_s, r.r2_g_rad_s]),
-                bits(&[g.p_g_rad_s, g.q_g_rad_s, g.r1_g_rad_s, g.r2_g_rad_s]),
-                "{method:?}, t = {t}"
-            );
+            held = held.max(atm.frame_gusts().wind_body_m_s.norm());
         }
+        assert!(held > 0.1, "the held M1 gusts should be part of the wind: largest {held} m/s");
     }
 }
 

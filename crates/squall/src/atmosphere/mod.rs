@@ -322,13 +322,14 @@ impl Atmosphere {
         with_gusts(d, &cg, &self.held, kin)
     }
 
-    /// Of [`Atmosphere::at`], only the total wind at the c.g. in body axes (`W_B`, m/s) and
-    /// the gust rates `p_G, q_G, r1_G, r2_G` (rad/s), with the same bits: what an integrator
-    /// stage of an inertial-velocity state needs. With the four-point model the four points
-    /// take the field's wind alone (no gradients, rates along the path or F-factor).
-    pub fn wind_body_and_rates(&self, kin: &AircraftKinematics, t_s: f64) -> (Vec3, GustRates) {
-        let (w, r) = self.four_point.wind_body_and_rates(self.field.as_ref(), kin, t_s);
-        (w + self.held.wind_body_m_s, add_rates(&r, &self.held.rates))
+    /// Of [`Atmosphere::at`], only the total wind at the c.g. in body axes (`W_B`, m/s), with
+    /// the same bits: the field's wind alone at the c.g. (no gradient, rates along the path,
+    /// four-point samples or F-factor) plus the held frame gusts. What an integrator stage
+    /// of an inertial-velocity state needs when it holds Eq. 7's gust rates over the frame,
+    /// as squall-sim's RK4 does (docs/models.md §1.4).
+    #[inline]
+    pub fn wind_body_m_s(&self, kin: &AircraftKinematics, t_s: f64) -> Vec3 {
+        kin.dcm_ned_to_body * self.field.wind_ned_m_s(kin.position_ned_m, t_s) + self.held.wind_body_m_s
     }
 
     /// Advance every frame source by `dt_s` (s, finite and ≥ 0; `0` on a run's first call)

@@ -25,6 +25,11 @@ pub const MAX_OUTPUTS: usize = 4;
 pub struct DiscreteShaping {
     pub(super) n: usize,
     pub(super) r: usize,
+    /// Normal draws per step: n for the exact discretisation, 1 for Tustin — fixed by the
+    /// method and the size, never by `r`, so that the stream's position after k steps does
+    /// not depend on whether round-off kept a direction of tiny variance (the draws beyond
+    /// r meet zero columns of G).
+    pub(super) draws: usize,
     pub(super) m: usize,
     /// Φ, row-major with row stride MAX_STATES.
     pub(super) phi: [f64; MAX_STATES * MAX_STATES],
@@ -262,7 +267,12 @@ impl DiscreteShaping {
         for i in 0..sys.m {
             c[i * MAX_STATES..i * MAX_STATES + sys.n].copy_from_slice(&sys.c[i][..sys.n]);
         }
-        Ok(Self { n: sys.n, r: d.r, m: sys.m, phi: d.phi, g: d.g, c, x: [0.0; MAX_STATES], chol_p: d.chol_p, p: d.p })
+        let draws = match method {
+            Discretisation::Exact => sys.n,
+            Discretisation::Tustin => 1,
+        };
+        let (phi, g, chol_p, p) = (d.phi, d.g, d.chol_p, d.p);
+        Ok(Self { n: sys.n, r: d.r, draws, m: sys.m, phi, g, c, x: [0.0; MAX_STATES], chol_p, p })
     }
 
     /// Draw the state from the stationary distribution, `x = S η`.
@@ -323,12 +333,13 @@ impl DiscreteShaping {
     }
 
     /// `x ← Φ x + G η` for `N ≥ n` (rows and columns beyond n are zero in the fixed
-    /// storage, and so are the draws beyond the noise dimension r).
+    /// storage, and so are G's columns beyond the noise dimension r, which the draws beyond
+    /// r meet).
     #[inline(always)]
     fn step_fixed<const N: usize>(&mut self, rng: &mut NoiseRng) {
         const S: usize = MAX_STATES;
         let mut eta = [0.0; N];
-        for e in eta.iter_mut().take(self.r) {
+        for e in eta.iter_mut().take(self.draws) {
             *e = standard_normal(rng);
         }
         let mut xn = [0.0; N];
@@ -355,9 +366,16 @@ impl DiscreteShaping {
         self.m
     }
 
-    /// Number of normal draws per step.
+    /// Number of directions of positive noise variance (the columns of G that are used);
+    /// at most [`DiscreteShaping::draws_per_step`].
     pub fn noise_dimension(&self) -> usize {
         self.r
+    }
+
+    /// Number of normal draws per step: the number of states for the exact discretisation,
+    /// 1 for Tustin, whatever [`DiscreteShaping::noise_dimension`] round-off left.
+    pub fn draws_per_step(&self) -> usize {
+        self.draws
     }
 
     /// Exact covariance between output `i` at step k and output `j` at step k + `lag` of the

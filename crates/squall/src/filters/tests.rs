@@ -196,3 +196,32 @@ fn bad_filters_are_rejected() {
     assert!(DiscreteShaping::new(&ss(tf::dryden_u(1.0)), 0.0, Discretisation::Exact).is_err());
     assert!(DiscreteShaping::new(&ss(tf::dryden_u(1.0)), f64::NAN, Discretisation::Exact).is_err());
 }
+
+/// A step draws one normal per state (exact discretisation) even where the noise has fewer
+/// directions: two identical first-order states driven by one noise (Q of rank 1 exactly)
+/// keep one column of G, and after 50 steps the stream stands where 100 draws leave it, so a
+/// direction that round-off keeps or drops cannot shift the rest of a sample path. Tustin
+/// draws one normal a step.
+#[test]
+fn a_step_draws_one_normal_per_state_whatever_the_noise_rank() {
+    use nalgebra::{DMatrix, DVector};
+    let sys = StateSpace {
+        a: DMatrix::from_row_slice(2, 2, &[-1.0, 0.0, 0.0, -1.0]),
+        b: DVector::from_row_slice(&[1.0, 1.0]),
+        c: DMatrix::from_row_slice(1, 2, &[1.0, 0.0]),
+    };
+    for (method, draws) in [(Discretisation::Exact, 2), (Discretisation::Tustin, 1)] {
+        let mut d = DiscreteShaping::new(&sys, 0.05, method).unwrap();
+        assert_eq!(d.noise_dimension(), 1, "{method:?}");
+        assert_eq!(d.draws_per_step(), draws, "{method:?}");
+        let (mut stepped, mut drawn) = (stream(3, "draws"), stream(3, "draws"));
+        for _ in 0..50 {
+            d.step(&mut stepped);
+        }
+        for _ in 0..50 * draws {
+            crate::rng::standard_normal(&mut drawn);
+        }
+        let next = |r: &mut crate::rng::NoiseRng| crate::rng::standard_normal(r).to_bits();
+        assert_eq!(next(&mut stepped), next(&mut drawn), "{method:?}");
+    }
+}
