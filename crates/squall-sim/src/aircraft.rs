@@ -33,11 +33,29 @@ pub const RHO0_KG_M3: f64 = 1.225;
 /// Standard gravity, m/s² (squall's [`squall::units::STANDARD_GRAVITY_M_S2`]).
 pub const G_M_S2: f64 = squall::units::STANDARD_GRAVITY_M_S2;
 
+/// ISA troposphere: the temperature ratio's lapse `θ = 1 − k h` per metre, k in 1/m.
+const ISA_LAPSE_PER_M: f64 = 2.255_77e-5;
+/// ISA troposphere: the density exponent, `ρ/ρ0 = θ^4.25588`.
+const ISA_DENSITY_EXPONENT: f64 = 4.255_88;
+/// The heights over which [`density_kg_m3`] follows the ISA law (clamped outside), m.
+const ISA_HEIGHTS_M: (f64, f64) = (-500.0, 11_000.0);
+
 /// ISA troposphere density at geometric height `h_m` above sea level (runway at sea level),
 /// kg/m³: `ρ0 (1 − 2.25577e-5 h)^4.25588`, clamped to the troposphere.
 pub fn density_kg_m3(h_m: f64) -> f64 {
-    let h = h_m.clamp(-500.0, 11_000.0);
-    RHO0_KG_M3 * (1.0 - 2.255_77e-5 * h).powf(4.255_88)
+    let h = h_m.clamp(ISA_HEIGHTS_M.0, ISA_HEIGHTS_M.1);
+    RHO0_KG_M3 * (1.0 - ISA_LAPSE_PER_M * h).powf(ISA_DENSITY_EXPONENT)
+}
+
+/// [`density_kg_m3`] at `h_m` and its height derivative `dρ/dh = −4.25588 k ρ/θ` (kg/m⁴;
+/// zero where the height is clamped): the line that an integrator's stages within one
+/// frame take instead of the power law (docs/models.md §1.4).
+pub fn density_and_gradient(h_m: f64) -> (f64, f64) {
+    let rho = density_kg_m3(h_m);
+    let inside = h_m > ISA_HEIGHTS_M.0 && h_m < ISA_HEIGHTS_M.1;
+    let gradient =
+        if inside { -ISA_DENSITY_EXPONENT * ISA_LAPSE_PER_M * rho / (1.0 - ISA_LAPSE_PER_M * h_m) } else { 0.0 };
+    (rho, gradient)
 }
 
 /// The thrust error, as a fraction of the maximum thrust per engine, over which the engine

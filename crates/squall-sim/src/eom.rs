@@ -25,7 +25,7 @@
 //! Eq. 5 form the gusts' frame-to-frame change is applied to the air-velocity state as a
 //! jump (`V_B ← V_B − ΔW_B`), which is what the inertial form does implicitly.
 
-use crate::aircraft::{AirState, Aircraft, Controls, G_M_S2, Loads, density_kg_m3};
+use crate::aircraft::{AirState, Aircraft, Controls, G_M_S2, Loads, density_and_gradient, density_kg_m3};
 use nalgebra::{Quaternion, UnitQuaternion};
 use serde::{Deserialize, Serialize};
 use squall::atmosphere::Atmosphere;
@@ -227,14 +227,50 @@ pub struct Outputs {
     pub gear_height_m: f64,
 }
 
-/// The wind terms of one derivative evaluation.
-struct StageWind {
+/// What the RK stages of one frame hold from its start: Eq. 7's gust rates, and the air
+/// density as a line in height (docs/models.md §1.4).
+struct FrameHeld {
+    /// Eq. 7's gust rates, rad/s.
+    gust_rates: GustRates,
+    /// ρ near the frame-start height.
+    density: DensityLine,
+}
+
+/// `ρ(h) ≈ ρ(h0) + ρ'(h0)(h − h0)` about a frame's start height `h0` (m): over one frame the
+/// height moves by centimetres, where the line's error is ~1e-11 of ρ; at `h0` itself it is
+/// [`density_kg_m3`] bit for bit.
+#[derive(Clone, Copy)]
+struct DensityLine {
+    /// h0, m.
+    height_m: f64,
+    /// ρ(h0), kg/m³.
+    density_kg_m3: f64,
+    /// dρ/dh at h0, kg/m⁴.
+    gradient_kg_m4: f64,
+}
+
+impl DensityLine {
+    fn at(height_m: f64) -> Self {
+        let (density_kg_m3, gradient_kg_m4) = density_and_gradient(height_m);
+        Self { height_m, density_kg_m3, gradient_kg_m4 }
+    }
+
+    #[inline]
+    fn at_height(&self, h_m: f64) -> f64 {
+        self.density_kg_m3 + self.gradient_kg_m4 * (h_m - self.height_m)
+    }
+}
+
+/// The air of one derivative evaluation: the wind terms and the density.
+struct StageAir {
     /// `W_B`, m/s.
     wind_body_m_s: Vec3,
     /// Eq. 7's gust rates, rad/s.
     gust_rates: squall::coupling::GustRates,
     /// The wind rate the translational form subtracts (zero for the inertial form), m/s².
     wind_rate_m_s2: Vec3,
+    /// Air density, kg/m³.
+    density_kg_m3: f64,
 }
 
 /// The right-hand side: aircraft and atmosphere.
@@ -338,13 +374,12 @@ impl Dynamics<'_> {
         dx: &mut [f64; N_STATE],
         with_commands: bool,
     ) -> Outputs {
-        let wind_rate = match self.form {
-            EomForm::Inertial => Vec3::zeros(),
-            EomForm::Eq5 => dist.wind_component_rate_body_m_s2,
-            EomForm::Eq5MisusedEarthRate => dist.wind_rate_in_body_m_s2,
+        let wind = StageAir {
+            wind_body_m_s: dist.wind_body_m_s,
+            gust_rates: dist.gust_rates,
+            wind_rate_m_s2: self.wind_rate(dist),
+            density_kg_m3: density_kg_m3(-kin.position_ned_m.z),
         };
-        let wind =
-            StageWind { wind_body_m_s: dist.wind_body_m_s, gust_rates: dist.gust_rates, wind_rate_m_s2: wind_rate };
         let (loads, v_air, gear_h) = self.rates(s, kin, &wind, ctl, dx, with_commands);
         Outputs {
             disturbance: *dist,
@@ -378,7 +413,8 @@ impl Dynamics<'_> {
     ) -> [f64; N_STATE] {
         let mut dx = [0.0; N_STATE];
         let ctl = FrameControls::new(cmd, stabilizer_rad, alpha_dot_rad_s);
-        self.stage_derivative_into(s, t_s, gust_rates, ctl, &mut dx);
+        let held = FrameHeld { gust_rates: *gust_rates, density: DensityLine::at(-s.position_ned_m().z) };
+        self.stage_derivative_into(s, t_s, &held, ctl, &mut dx);
         dx
     }
 
@@ -388,21 +424,38 @@ impl Dynamics<'_> {
         &self,
         s: &State,
         t_s: f64,
-        gust_rates: &GustRates,
+        held: &FrameHeld,
         ctl: FrameControls,
         dx: &mut [f64; N_STATE],
     ) {
         let kin = self.kinematics(s, t_s);
-        match self.form {
+        let density_kg_m3 = held.density.at_height(-kin.position_ned_m.z);
+        let wind = match self.form {
             EomForm::Inertial => {
                 let wind_body_m_s = self.atmosphere.wind_body_m_s(&kin, t_s);
-                let wind = StageWind { wind_body_m_s, gust_rates: *gust_rates, wind_rate_m_s2: Vec3::zeros() };
-                self.rates(s, &kin, &wind, ctl, dx, true);
+                StageAir { wind_body_m_s, gust_rates: held.gust_rates, wind_rate_m_s2: Vec3::zeros(), density_kg_m3 }
             }
             _ => {
-                let dist = Disturbance { gust_rates: *gust_rates, ..self.atmosphere.at(&kin, t_s) };
-                self.outputs_into(s, &kin, &dist, ctl, dx, true);
+                let dist = self.atmosphere.at(&kin, t_s);
+                StageAir {
+                    wind_body_m_s: dist.wind_body_m_s,
+                    gust_rates: held.gust_rates,
+                    wind_rate_m_s2: self.wind_rate(&dist),
+                    density_kg_m3,
+                }
             }
+        };
+        self.rates(s, &kin, &wind, ctl, dx, true);
+    }
+
+    /// The wind rate the translational form subtracts: zero for the inertial form, `Ẇ_B`
+    /// for Eq. 5, `C_BE dW_E/dt` for its misuse.
+    #[inline]
+    fn wind_rate(&self, dist: &Disturbance) -> Vec3 {
+        match self.form {
+            EomForm::Inertial => Vec3::zeros(),
+            EomForm::Eq5 => dist.wind_component_rate_body_m_s2,
+            EomForm::Eq5MisusedEarthRate => dist.wind_rate_in_body_m_s2,
         }
     }
 
@@ -414,7 +467,7 @@ impl Dynamics<'_> {
         &self,
         s: &State,
         kin: &AircraftKinematics,
-        wind: &StageWind,
+        wind: &StageAir,
         ctl: FrameControls,
         dx: &mut [f64; N_STATE],
         with_commands: bool,
@@ -440,7 +493,7 @@ impl Dynamics<'_> {
             v_air_body_m_s: v_air,
             rates: rel,
             alpha_dot_rad_s,
-            density_kg_m3: density_kg_m3(-pos.z),
+            density_kg_m3: wind.density_kg_m3,
             gear_height_m: gear_h,
         };
         let thrust = s.thrust_n();
@@ -523,7 +576,8 @@ impl Dynamics<'_> {
         dt_s: f64,
         ctl: FrameControls,
     ) {
-        let f = |st: &State, t: f64, k: &mut [f64; N_STATE]| self.stage_derivative_into(st, t, gust_rates, ctl, k);
+        let held = FrameHeld { gust_rates: *gust_rates, density: DensityLine::at(-s.position_ned_m().z) };
+        let f = |st: &State, t: f64, k: &mut [f64; N_STATE]| self.stage_derivative_into(st, t, &held, ctl, k);
         let add = |a: &State, k: &[f64; N_STATE], h: f64| State { x: std::array::from_fn(|i| a.x[i] + h * k[i]) };
         let (mut k2, mut k3, mut k4) = ([0.0; N_STATE], [0.0; N_STATE], [0.0; N_STATE]);
         f(&add(s, k1, 0.5 * dt_s), t_s + 0.5 * dt_s, &mut k2);
@@ -601,6 +655,30 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The frame's density line: ISA's ρ bit for bit at its own height, its slope the
+    /// central difference of the power law (to 1e-7), within 1e-10 of ρ over ±0.1 m (a
+    /// frame's height change at 10 m/s and 100 Hz; the line's error grows as the square,
+    /// 3.5e-11 here), and flat where the height is clamped.
+    #[test]
+    fn the_density_line_follows_the_isa_law_over_a_frame() {
+        for h in [0.0, 35.0, 300.0, 1500.0, 10_000.0] {
+            let line = DensityLine::at(h);
+            assert_eq!(line.at_height(h).to_bits(), density_kg_m3(h).to_bits(), "h = {h} m");
+            let d = 1e-2;
+            let slope = (density_kg_m3(h + d) - density_kg_m3(h - d)) / (2.0 * d);
+            assert!(
+                (line.gradient_kg_m4 - slope).abs() < 1e-7 * slope.abs(),
+                "h = {h} m: {} against {slope}",
+                line.gradient_kg_m4
+            );
+            for dh in [-0.1, -0.01, 0.01, 0.1] {
+                let rho = density_kg_m3(h + dh);
+                assert!((line.at_height(h + dh) - rho).abs() < 1e-10 * rho, "h = {h} m, dh = {dh} m");
+            }
+        }
+        assert_eq!(DensityLine::at(12_000.0).gradient_kg_m4, 0.0);
     }
 
     /// An integrator stage's derivative, given the gust rates of `derivative`'s own

@@ -51,18 +51,20 @@ fn campaign_summary_is_pinned_and_thread_count_free() {
     // field's air alone (Taylor's hypothesis, docs/models.md): min and max airspeed move by
     // under 0.004 m/s, max α by under 0.004°, the height below the glide slope by under
     // 0.006 m from the first re-pin. Re-pinned again when the RK4 stages began to hold Eq. 7's
-    // gust rates over the frame (docs/models.md §1.4) and the exact filters to draw one
-    // normal per state every step: max α moved by 1.5e-7°, the height below the glide slope
-    // by 8e-8 m, the airspeeds by under 7e-9 m/s. CHANGELOG.md names all three.
+    // gust rates and the density's tangent line over the frame (docs/models.md §1.4), the
+    // exact filters to draw one normal per state every step, and ESDU's L_u to be formed
+    // with two powers fewer (within 4 ulp): max α moved by 1.5e-7°, the
+    // height below the glide slope by 8e-8 m, the airspeeds by under 8e-9 m/s. CHANGELOG.md
+    // names all three.
     let pinned: &[u64] = &[
-        0x4052dc2b4cbe549d,
-        0x40539af619c9d787,
-        0x4014db904c778fde,
-        0x3ff80134f89edf00,
-        0x405318e1c510f1b2,
-        0x40538bdbe135fdac,
-        0x401386eda60d208b,
-        0x3ff8d42c84fa8300,
+        0x4052dc2b4cbee0fd,
+        0x40539af619c9d812,
+        0x4014db904cf08cfa,
+        0x3ff80134f91c7400,
+        0x405318e1c510f2bc,
+        0x40538bdbe135fdb7,
+        0x401386eda5e56eba,
+        0x3ff8d42c85143200,
     ];
     assert_eq!(
         one,

@@ -48,6 +48,10 @@ struct Constants {
     n: f64,
 }
 
+/// `0.115^(3/2)`: eq. A2.14's `A^(3/2)` is `0.115^(3/2) [1 + 0.315(1 − z/h)⁶]` exactly (the
+/// powers 2/3 and 3/2 cancel), so `at_height` forms neither.
+const A_SCALE_POW_1_5: f64 = 0.038_998_397_402_970_29;
+
 impl Constants {
     fn new(friction_velocity_m_s: f64, coriolis_per_s: f64, roughness_length_m: f64) -> Self {
         let (us, f, z0) = (friction_velocity_m_s, coriolis_per_s, roughness_length_m);
@@ -196,9 +200,11 @@ impl TurbulenceProfile for Esdu85020 {
         // eq. A2.14
         let Constants { k0, b, n, .. } = self.constants;
         let zh = z / h;
-        let a = 0.115 * (1.0 + 0.315 * (1.0 - zh).powi(6)).powf(2.0 / 3.0);
+        // A^(3/2) with A = 0.115[1 + 0.315(1 − z/h)⁶]^(2/3), and K_z^(3/2) = K_z √K_z
+        let a_pow_1_5 = A_SCALE_POW_1_5 * (1.0 + 0.315 * (1.0 - zh).powi(6));
         let kz = 0.19 - (0.19 - k0) * (-b * zh.powf(n)).exp();
-        let lu = a.powf(1.5) * (su / us).powi(3) * z / (2.5 * kz.powf(1.5) * (1.0 - zh).powi(2) * (1.0 + 5.75 * zh));
+        let kz_pow_1_5 = kz * kz.sqrt();
+        let lu = a_pow_1_5 * (su / us).powi(3) * z / (2.5 * kz_pow_1_5 * (1.0 - zh).powi(2) * (1.0 + 5.75 * zh));
         // eqs. 7.1, 7.2
         let lv = 0.5 * lu * (sv / su).powi(3);
         let lw = 0.5 * lu * (sw / su).powi(3);
@@ -235,6 +241,20 @@ mod tests {
             assert_eq!(back.at_height(h), e.at_height(h));
         }
         let intensity = crate::turbulence::Intensity::Esdu(e);
+        assert_eq!(A_SCALE_POW_1_5, 0.115f64.powf(1.5));
+        // the simplified A^(3/2) and K_z^(3/2) against eq. A2.14 as written
+        for i in 0..=100 {
+            let z = e.clamp(5.0 * i as f64);
+            let (us, h, c) = (e.friction_velocity_m_s, e.depth_m, e.constants);
+            let zh = z / h;
+            let a = 0.115 * (1.0 + 0.315 * (1.0 - zh).powi(6)).powf(2.0 / 3.0);
+            let kz = 0.19 - (0.19 - c.k0) * (-c.b * zh.powf(c.n)).exp();
+            let su = e.sigmas(z)[0];
+            let lu =
+                a.powf(1.5) * (su / us).powi(3) * z / (2.5 * kz.powf(1.5) * (1.0 - zh).powi(2) * (1.0 + 5.75 * zh));
+            let got = e.at_height(z).length_u_m;
+            assert!((got - lu).abs() <= 4.0 * f64::EPSILON * lu, "z = {z} m: {got} against {lu}");
+        }
         assert_eq!(bits(intensity.sigmas_at_height(123.4)), bits(e.at_height(123.4).sigmas_m_s()));
     }
 }
