@@ -289,7 +289,7 @@ pub struct Loads {
     pub thrust_n: f64,
     /// The airspeed `|V_B|` the loads were computed at, m/s.
     pub airspeed_m_s: f64,
-    /// The angle of attack they were computed at, `atan2(w, u)`, rad.
+    /// The angle of attack they were computed at, `atan2(w, u)` ([`squall::frames::angle_of`]), rad.
     pub alpha_rad: f64,
     /// The sideslip they were computed at, `asin(v/V)` (0 at V = 0), rad.
     pub beta_rad: f64,
@@ -492,8 +492,18 @@ impl Aircraft {
         let dv = &d.derivatives;
         let v = air.v_air_body_m_s;
         let speed = v.norm();
-        let alpha = v.z.atan2(v.x);
+        let alpha = squall::frames::angle_of(v.z, v.x);
         let beta = if speed > 0.0 { (v.y / speed).clamp(-1.0, 1.0).asin() } else { 0.0 };
+        // sin α and cos α from the components, w/√(u² + w²) and u/√(u² + w²), where that is
+        // finite and non-zero (the same values as `alpha.sin_cos()` to round-off, without
+        // the trigonometry)
+        let uw = (v.x * v.x + v.z * v.z).sqrt();
+        let (sa, ca) = if uw > 0.0 && uw.is_finite() {
+            let inv = 1.0 / uw;
+            (v.z * inv, v.x * inv)
+        } else {
+            alpha.sin_cos()
+        };
         let (cl0, cd0, cm0) = self.basic_coefficients(alpha);
         let (ka, kb) = if d.ground_effect { ground_effect_factors(air.gear_height_m) } else { (0.0, 0.0) };
         let a_deg = alpha.to_degrees();
@@ -506,7 +516,6 @@ impl Aircraft {
         // Rate terms use c̄/2V and b/2V; below 1 m/s the reference speed is held at 1 m/s.
         let vref = speed.max(1.0);
         let (c2v, b2v) = (d.chord_m / (2.0 * vref), d.span_m / (2.0 * vref));
-        let (sa, ca) = alpha.sin_cos();
         let rr = &air.rates;
         // stability-axis roll and yaw rates (Eq. 6 rates, r1 for roll, r2 for yaw)
         let p_s_roll = rr.p_rad_s * ca + rr.r_roll_rad_s * sa;

@@ -54,6 +54,17 @@ pub fn dcm_ned_to_body(psi_rad: f64, theta_rad: f64, phi_rad: f64) -> Mat3 {
     )
 }
 
+/// The angle `atan2(y, x)` (rad, in (−π, π]), taken as `atan(y/x)` where `x > 0`: the same
+/// angle to about 2 ulp (the quotient's rounding and atan's) for about half the instructions
+/// of glibc's `atan2`, which the per-frame paths call several times a frame (α of every
+/// derivative evaluation, the Euler roll angle). `atan2` itself for `x ≤ 0` or non-finite
+/// arguments.
+#[inline]
+pub fn angle_of(y: f64, x: f64) -> f64 {
+    let q = y / x;
+    if x > 0.0 && q.is_finite() { q.atan() } else { y.atan2(x) }
+}
+
 /// Euler angles (ψ, θ, φ) from `C_BE`. At θ = ±π/2 (gimbal lock) φ is set to 0 and the
 /// whole rotation about the vertical is put into ψ; ψ is returned in (−π, π].
 pub fn euler_from_dcm_ned_to_body(c: &Mat3) -> EulerAngles {
@@ -65,7 +76,7 @@ pub fn euler_from_dcm_ned_to_body(c: &Mat3) -> EulerAngles {
         return EulerAngles::new(psi, theta, 0.0);
     }
     let psi = c[(0, 1)].atan2(c[(0, 0)]);
-    let phi = c[(1, 2)].atan2(c[(2, 2)]);
+    let phi = angle_of(c[(1, 2)], c[(2, 2)]);
     EulerAngles::new(psi, theta, phi)
 }
 
@@ -110,7 +121,7 @@ impl AirData {
                 beta_rad: 0.0,
             };
         }
-        let alpha = v_air_body_m_s.z.atan2(v_air_body_m_s.x);
+        let alpha = angle_of(v_air_body_m_s.z, v_air_body_m_s.x);
         let beta = (v_air_body_m_s.y / airspeed).clamp(-1.0, 1.0).asin();
         Self { airspeed_m_s: airspeed, alpha_rad: alpha, beta_rad: beta }
     }
@@ -139,6 +150,44 @@ pub fn dcm_body_to_wind_sin_cos((sa, ca): (f64, f64), (sb, cb): (f64, f64)) -> M
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `angle_of` is `atan2` to 2 ulp where x > 0 (a sweep of angles within ±89.9° and
+    /// magnitudes from 1e-3 to 1e3), and `atan2` bit for bit where x ≤ 0, at zero and with
+    /// infinities and NaN.
+    #[test]
+    fn angle_of_is_atan2() {
+        let ulps = |a: f64, b: f64| (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs();
+        let mut worst = 0;
+        for i in 0..=20_000 {
+            let a = (-89.9 + 179.8 * i as f64 / 20_000.0).to_radians();
+            for m in [1e-3, 0.7, 77.0, 1e3] {
+                let (y, x) = (m * a.sin(), m * a.cos());
+                let (got, want) = (angle_of(y, x), y.atan2(x));
+                if want != 0.0 {
+                    worst = worst.max(ulps(got, want));
+                }
+                assert!((got - want).abs() <= 4.0 * f64::EPSILON * want.abs().max(f64::MIN_POSITIVE), "{y}, {x}");
+            }
+        }
+        assert!(worst <= 2, "largest difference {worst} ulp");
+        for (y, x) in [
+            (1.0, -1.0),
+            (-1.0, -2.0),
+            (0.5, 0.0),
+            (-0.5, -0.0),
+            (0.0, 0.0),
+            (1.0, f64::INFINITY),
+            (f64::INFINITY, 1.0),
+            (f64::NAN, 1.0),
+            (1.0, f64::NAN),
+        ] {
+            let (got, want) = (angle_of(y, x), y.atan2(x));
+            assert!(
+                got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
+                "{y}, {x}: {got} against {want}"
+            );
+        }
+    }
 
     #[test]
     fn dcm_is_orthonormal_and_round_trips() {
