@@ -49,6 +49,17 @@ impl WindSample {
     pub fn rate_along(&self, v_ned_m_s: &Vec3) -> Vec3 {
         self.time_rate_ned_m_s2 + self.gradient_ned_per_s * v_ned_m_s
     }
+
+    /// The sample's first-order expansion: the wind at an offset `dp_ned_m` (NED, m) and a
+    /// time `dt_s` (s) from where and when it was taken, `W + (∇W) dp + (∂W/∂t) dt` (m/s);
+    /// `W` itself, bit for bit, at zero offset and time.
+    #[inline]
+    pub fn wind_near_ned_m_s(&self, dp_ned_m: &Vec3, dt_s: f64) -> Vec3 {
+        if *dp_ned_m == Vec3::zeros() && dt_s == 0.0 {
+            return self.wind_ned_m_s;
+        }
+        self.wind_ned_m_s + self.gradient_ned_per_s * dp_ned_m + self.time_rate_ned_m_s2 * dt_s
+    }
 }
 
 impl std::ops::Add for WindSample {

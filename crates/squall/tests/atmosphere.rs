@@ -271,6 +271,41 @@ fn the_stage_wind_is_the_disturbances_wind_bit_for_bit() {
     }
 }
 
+/// The frame-start tangent (the field's c.g. sample at the last step) gives `W_B` bit for
+/// bit at its own point and time, and within 1e-5 m/s of a new sample over the metre and
+/// the 10 ms of one RK4 frame (the TR1 ring with a 300 m core and a mean wind; before the
+/// first step there is no tangent).
+#[test]
+fn the_frame_tangent_is_the_fields_wind_near_the_frame_start() {
+    let section = "[atmosphere.mean_wind]\nspeed_m_s = 8.0\nreference_height_m = 10.0\n\
+                   [atmosphere.turbulence]\nmodel = \"m1\"\n\
+                   [[atmosphere.downburst]]\nmodel = \"triple-ring\"\ncirculation_m2_s = 45907.0\n\
+                   radius_m = 2525.48\nheight_m = 986.30\ncentre_north_m = -5000.0\ncentre_east_m = 300.0\n\
+                   core_radius_m = 300.0\n";
+    let config = AtmosphereConfig::from_scenario_toml(&format!("name = \"t\"\n{section}"), "t").unwrap();
+    let mut atm =
+        PreparedAtmosphere::new(&config, AtmosphereContext::default(), Path::new(".")).unwrap().instance(4).unwrap();
+    assert!(atm.frame_tangent().is_none());
+    let bits = |v: &squall::field::Vec3| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let mut largest = 0.0_f64;
+    for k in 0..300 {
+        let t = k as f64 * 0.05;
+        let p = point(t);
+        atm.step_point(&p, if k == 0 { 0.0 } else { 0.05 }).unwrap();
+        let tangent = atm.frame_tangent().unwrap();
+        let kin = p.kinematics();
+        assert_eq!(bits(&atm.wind_body_m_s_from(&tangent, &kin, t)), bits(&atm.wind_body_m_s(&kin, t)), "t = {t}");
+        for (dt, dp) in [(0.005, [0.4, 0.02, -0.02]), (0.01, [0.8, -0.05, 0.04])] {
+            let mut near = kin;
+            near.position_ned_m += squall::field::Vec3::from(dp);
+            let err = (atm.wind_body_m_s_from(&tangent, &near, t + dt) - atm.wind_body_m_s(&near, t + dt)).norm();
+            largest = largest.max(err);
+        }
+    }
+    assert!(largest < 1e-5, "the tangent is {largest} m/s from the field over one frame");
+    assert!(largest > 0.0, "the field should vary along the path");
+}
+
 /// Many tabulated downbursts are refused together before any table is built: cells whose
 /// default tables take 864 MB each (R 1000 m, h 500 m, a 4 m Lamb–Oseen core: spacing 4/3 m
 /// over 4000 × 1500 m), more of them than the memory holds (40 here, 34 GB); the error names

@@ -44,9 +44,31 @@ pub use shear::{KARMAN_CONSTANT, SHEAR_SIGMA_COEFFICIENT, ShearProducedGusts};
 
 use crate::coupling::{AircraftKinematics, Disturbance, FourPointModel, GustRates};
 use crate::error::{Error, Result};
-use crate::field::{Mat3, Vec3, WindField};
+use crate::field::{Mat3, Vec3, WindField, WindSample};
 use crate::turbulence::{GustSample, Intensity, TurbulenceModel, YawGust};
 use std::sync::Arc;
+
+/// The continuous field's sample at one point and time, for its first-order expansion
+/// nearby ([`WindSample::wind_near_ned_m_s`]): what an integrator's later stages within one
+/// frame take in place of new samples (squall-sim's RK4, docs/models.md §1.4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FieldTangent {
+    /// Where the sample was taken, F_E (NED), m.
+    pub position_ned_m: Vec3,
+    /// When, s.
+    pub t_s: f64,
+    /// The field's sample there (wind, gradient, time rate; without the frame gusts).
+    pub sample: WindSample,
+}
+
+impl FieldTangent {
+    /// The expansion's wind in F_E at `p_ned_m` (m), `t_s` (s), m/s: the sample's wind bit
+    /// for bit at the sample's own point and time.
+    #[inline]
+    pub fn wind_ned_m_s(&self, p_ned_m: &Vec3, t_s: f64) -> Vec3 {
+        self.sample.wind_near_ned_m_s(&(p_ned_m - self.position_ned_m), t_s - self.t_s)
+    }
+}
 
 /// Gusts from the per-frame sources, held over one frame: body-axis wind and the Eq. 7
 /// rotation rates.
@@ -199,6 +221,8 @@ pub struct Atmosphere {
     four_point: FourPointModel,
     sources: Vec<Box<dyn FrameGustSource>>,
     held: FrameGusts,
+    /// The field's sample at the c.g. at the last step.
+    frame_tangent: Option<FieldTangent>,
     turbulence_profile: Option<Intensity>,
     /// The profile is the one the frame sources were built from ([`Atmosphere::intended_sigmas`]).
     profile_drives_source: bool,
@@ -212,6 +236,7 @@ impl Atmosphere {
             four_point,
             sources: Vec::new(),
             held: FrameGusts::default(),
+            frame_tangent: None,
             turbulence_profile: None,
             profile_drives_source: false,
         }
@@ -332,6 +357,26 @@ impl Atmosphere {
         kin.dcm_ned_to_body * self.field.wind_ned_m_s(kin.position_ned_m, t_s) + self.held.wind_body_m_s
     }
 
+    /// The field's sample at the c.g. where and when the last [`Atmosphere::step`] took it
+    /// (`None` before the first step): the frame-start tangent of the continuous field.
+    pub fn frame_tangent(&self) -> Option<FieldTangent> {
+        self.frame_tangent
+    }
+
+    /// The continuous field's tangent at `p_ned_m` (NED, m) and `t_s` (s), sampled now.
+    pub fn tangent_at(&self, p_ned_m: Vec3, t_s: f64) -> FieldTangent {
+        FieldTangent { position_ned_m: p_ned_m, t_s, sample: self.field.sample(p_ned_m, t_s) }
+    }
+
+    /// `W_B` (m/s) at the kinematics' c.g. and `t_s` from the field's tangent `tangent`
+    /// (instead of a new sample) plus the held frame gusts: [`Atmosphere::wind_body_m_s`] to
+    /// first order in the distance and time from the tangent's point, bit for bit at that
+    /// point.
+    #[inline]
+    pub fn wind_body_m_s_from(&self, tangent: &FieldTangent, kin: &AircraftKinematics, t_s: f64) -> Vec3 {
+        kin.dcm_ned_to_body * tangent.wind_ned_m_s(&kin.position_ned_m, t_s) + self.held.wind_body_m_s
+    }
+
     /// Advance every frame source by `dt_s` (s, finite and ≥ 0; `0` on a run's first call)
     /// at the aircraft state `kin` at time `t_s`, and return the disturbance to hold over
     /// the frame. Errors: a non-finite state or step, or a source's failure (a filter
@@ -351,6 +396,7 @@ impl Atmosphere {
     /// `dt_s >= 0`.
     fn advance(&mut self, kin: &AircraftKinematics, t_s: f64, dt_s: f64) -> Result<Disturbance> {
         let (d, cg) = self.four_point.evaluate_with_sample(self.field.as_ref(), kin, t_s);
+        self.frame_tangent = Some(FieldTangent { position_ned_m: kin.position_ned_m, t_s, sample: cg });
         if !self.sources.is_empty() {
             // Taylor's frozen-field hypothesis: the gusts are frozen in the air mass that the
             // field (mean wind, shear, downbursts, grids) carries, so the filters' L/V and b/V

@@ -172,7 +172,9 @@ impl FixedStateSpace {
         for (j, v) in num.iter().enumerate() {
             s.c[0][j] = v / dn / pw[j];
         }
-        if s.a.iter().flatten().chain(&s.b).chain(s.c.iter().flatten()).any(|v| !v.is_finite()) {
+        // the entries set above (the rest of the fixed storage is zero)
+        let used = s.a[..n].iter().flat_map(|row| &row[..n]).chain(&s.b[..n]).chain(&s.c[0][..num.len()]);
+        if used.clone().any(|v| !v.is_finite()) {
             return Err(Error::Invalid(format!(
                 "a shaping filter's realisation overflows (time scale {tau:e} s): its coefficients are out of range"
             )));

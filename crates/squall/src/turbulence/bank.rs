@@ -287,9 +287,8 @@ pub(super) fn ladder_spec(outs: &[Out], v: f64, l: [f64; 3], b: f64) -> Result<L
 /// The shared-noise system of a filter group, in fixed storage (no allocation: this runs at
 /// every retune).
 pub(super) fn group_system(outs: &[Out], v: f64, l: [f64; 3], b: f64) -> Result<FixedStateSpace> {
-    let mut parts = [FixedStateSpace::from_transfer_function(&tf::dryden_u(1.0))?; crate::filters::MAX_OUTPUTS];
-    if outs.len() > parts.len() {
-        return Err(Error::Invalid(format!("a filter group has at most {} outputs", parts.len())));
+    if outs.len() > crate::filters::MAX_OUTPUTS {
+        return Err(Error::Invalid(format!("a filter group has at most {} outputs", crate::filters::MAX_OUTPUTS)));
     }
     // a component and its rate filter (q on w, r on v): the minimal cascade realisation
     if let [parent, rate @ (Out::PitchFromW(_) | Out::YawFromV(_))] = outs {
@@ -300,7 +299,15 @@ pub(super) fn group_system(outs: &[Out], v: f64, l: [f64; 3], b: f64) -> Result<
         let p = FixedStateSpace::from_transfer_function(&parent.transfer(v, l, b)?)?;
         return FixedStateSpace::with_rate_output(&p, sign, v, tau);
     }
-    for (p, o) in parts.iter_mut().zip(outs) {
+    let Some(head) = outs.first() else {
+        return Err(Error::Invalid("a filter group needs at least one output".into()));
+    };
+    let first = FixedStateSpace::from_transfer_function(&head.transfer(v, l, b)?)?;
+    if outs.len() == 1 {
+        return Ok(first);
+    }
+    let mut parts = [first; crate::filters::MAX_OUTPUTS];
+    for (p, o) in parts.iter_mut().zip(outs).skip(1) {
         *p = FixedStateSpace::from_transfer_function(&o.transfer(v, l, b)?)?;
     }
     FixedStateSpace::sharing_noise(&parts[..outs.len()])
