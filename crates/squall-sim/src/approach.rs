@@ -36,6 +36,27 @@ pub(crate) struct Sensed {
     height_m: f64,
 }
 
+impl Sensed {
+    /// The frame slot [`Approach::sense`] fills every frame. Until the first frame it holds
+    /// the outputs of `sim`'s initial state (the atmosphere evaluated there, not advanced:
+    /// nothing of the run changes) and zeros.
+    pub fn new(sim: &Simulation) -> Self {
+        let dynamics =
+            Dynamics { aircraft: &sim.aircraft, atmosphere: &sim.atmosphere, form: sim.settings.eom_form, gear: None };
+        let (k1, out) = dynamics.derivative(&sim.state, 0.0, &Commands::default(), sim.trim.stabilizer_rad, 0.0);
+        Self {
+            k1,
+            out,
+            position_ned_m: Vec3::zeros(),
+            euler: EulerAngles::default(),
+            rates_rad_s: Vec3::zeros(),
+            along_m: 0.0,
+            cross_m: 0.0,
+            height_m: 0.0,
+        }
+    }
+}
+
 /// The approach's running state: the frame count and time, the pilot's last commands, the
 /// α̇ estimate, the history and statistics so far, and how the run ended.
 pub(crate) struct Approach {
@@ -79,43 +100,32 @@ impl Approach {
     }
 
     /// Frame steps 1 and 2: the atmosphere advances and the first RK stage at the
-    /// start-of-frame state senses it (with the last frame's commands); the α̇ estimate
-    /// follows.
-    pub fn sense(&mut self, sim: &mut Simulation) -> Result<Sensed, SimError> {
+    /// start-of-frame state senses it (with the last frame's commands), written into the
+    /// frame's slot `s` (one slot for the whole run: nothing this size is moved per frame);
+    /// the α̇ estimate follows.
+    pub fn sense(&mut self, sim: &mut Simulation, s: &mut Sensed) -> Result<(), SimError> {
         let dt = sim.settings.dt_s;
         // 1. atmosphere: the frame sources advance, the disturbance at the frame start
         let (kin, dist) = sim.step_atmosphere(self.t, dt, None)?;
-        // the frame-start attitude and position (kinematics of the state, which the
-        // atmosphere step leaves as they were)
-        let (c, pos) = (kin.dcm_ned_to_body, kin.position_ned_m);
         let dynamics =
             Dynamics { aircraft: &sim.aircraft, atmosphere: &sim.atmosphere, form: sim.settings.eom_form, gear: None };
         // 2. sensing (first RK stage)
         let stab = sim.trim.stabilizer_rad;
-        let mut k1 = [0.0; N_STATE];
-        let out = dynamics.sense(
-            &sim.state,
-            &kin,
-            &dist,
-            crate::eom::FrameControls::new(&self.cmd, stab, self.alpha_dot),
-            &mut k1,
-        );
+        let ctl = crate::eom::FrameControls::new(&self.cmd, stab, self.alpha_dot);
+        dynamics.sense_into(&sim.state, &kin, &dist, ctl, &mut s.k1, &mut s.out);
         if self.frame > 0 {
-            self.alpha_dot = (out.alpha_rad - self.prev_alpha) / dt;
+            self.alpha_dot = (s.out.alpha_rad - self.prev_alpha) / dt;
         }
-        self.prev_alpha = out.alpha_rad;
-        let euler = squall::frames::euler_from_dcm_ned_to_body(&c);
-        let (along, cross) = self.ils.along_cross_m(&pos);
-        Ok(Sensed {
-            k1,
-            out,
-            position_ned_m: pos,
-            euler,
-            rates_rad_s: sim.state.body_rates_rad_s(),
-            along_m: along,
-            cross_m: cross,
-            height_m: -pos.z,
-        })
+        self.prev_alpha = s.out.alpha_rad;
+        // the frame-start attitude and position (kinematics of the state, which the
+        // atmosphere step leaves as they were)
+        let pos = kin.position_ned_m;
+        s.euler = squall::frames::euler_from_dcm_ned_to_body(&kin.dcm_ned_to_body);
+        (s.along_m, s.cross_m) = self.ils.along_cross_m(&pos);
+        s.position_ned_m = pos;
+        s.rates_rad_s = sim.state.body_rates_rad_s();
+        s.height_m = -pos.z;
+        Ok(())
     }
 
     /// Frame step 3: the task's guidance and the pilot's commands for the sensed frame

@@ -326,6 +326,21 @@ impl Dynamics<'_> {
         self.outputs_into(s, kin, dist, ctl, dx, false)
     }
 
+    /// [`Dynamics::sense`] with the outputs written into `out` (an executive's frame slot).
+    #[inline]
+    pub fn sense_into(
+        &self,
+        s: &State,
+        kin: &AircraftKinematics,
+        dist: &Disturbance,
+        ctl: FrameControls,
+        dx: &mut [f64; N_STATE],
+        out: &mut Outputs,
+    ) {
+        *dx = [0.0; N_STATE];
+        *out = self.outputs_into(s, kin, dist, ctl, dx, false);
+    }
+
     /// The body of [`Dynamics::derivative_with`] and [`Dynamics::sense`].
     #[inline(always)]
     fn outputs_into(

@@ -16,7 +16,7 @@
 //! [`SimError::Diverged`] before anything non-finite is recorded.
 
 use crate::aircraft::Aircraft;
-use crate::approach::Approach;
+use crate::approach::{Approach, Sensed};
 use crate::eom::{Dynamics, EomForm, State};
 pub use crate::metrics::{ChannelStats, ZoneStats};
 use crate::pilot::{Pilot, PilotGains, Recovery};
@@ -403,9 +403,10 @@ impl Simulation {
             return crate::takeoff::run(self);
         }
         let mut approach = Approach::new(&self);
+        let mut frame = Sensed::new(&self);
         loop {
             // 1.–2. atmosphere and sensing at the start-of-frame state
-            let mut frame = approach.sense(&mut self)?;
+            approach.sense(&mut self, &mut frame)?;
             // 3. task and pilot
             let guidance = approach.command(&mut self, &mut frame);
             // 5. metrics and log (for the start-of-frame state)
