@@ -357,6 +357,35 @@ pub struct Pilot {
     /// Remnant states (elevator, aileron), deg.
     remnant: [f64; 2],
     remnant_rng: squall::rng::NoiseRng,
+    /// The remnant's and the lag's discretisation factors at the last frame step.
+    factors: StepFactors,
+}
+
+/// The exact-discretisation factors of the remnant and the neuromuscular lag at frame step
+/// `dt_s`: they depend on the gains and the step alone, so they are formed once, not every
+/// frame (the same bits).
+#[derive(Debug, Clone, Copy)]
+struct StepFactors {
+    /// The frame step they were formed at, s.
+    dt_s: f64,
+    /// Remnant `a = exp(−Δt/T)`.
+    remnant_a: f64,
+    /// Remnant `b = √(1 − a²)`.
+    remnant_b: f64,
+    /// Neuromuscular lag `exp(−Δt/T_N)`.
+    lag_a: f64,
+}
+
+impl StepFactors {
+    fn new(g: &PilotGains, dt_s: f64) -> Self {
+        let remnant_a = (-dt_s / g.remnant_time_constant_s).exp();
+        Self {
+            dt_s,
+            remnant_a,
+            remnant_b: (1.0 - remnant_a * remnant_a).sqrt(),
+            lag_a: (-dt_s / g.neuromuscular_lag_s).exp(),
+        }
+    }
 }
 
 /// An angle wrapped into [−π, π), rad.
@@ -405,6 +434,7 @@ impl Pilot {
             lagged: [0.0; 2],
             remnant: [0.0; 2],
             remnant_rng: squall::rng::stream(0, "pilot/remnant"),
+            factors: StepFactors::new(&gains, dt_s),
         })
     }
 
@@ -527,9 +557,11 @@ impl Pilot {
         }
         // remnant: x ← a x + σ √(1 − a²) η, stationary with SD σ (exact discretisation of a
         // first-order Gauss–Markov process)
+        if self.factors.dt_s.to_bits() != dt_s.to_bits() {
+            self.factors = StepFactors::new(&g, dt_s);
+        }
         if g.remnant_elevator_deg > 0.0 || g.remnant_aileron_deg > 0.0 {
-            let a = (-dt_s / g.remnant_time_constant_s).exp();
-            let b = (1.0 - a * a).sqrt();
+            let (a, b) = (self.factors.remnant_a, self.factors.remnant_b);
             for (x, s) in self.remnant.iter_mut().zip([g.remnant_elevator_deg, g.remnant_aileron_deg]) {
                 *x = a * *x + s * b * squall::rng::standard_normal(&mut self.remnant_rng);
             }
@@ -551,7 +583,7 @@ impl Pilot {
         self.head = (self.head + 1) % MAX_DELAY_FRAMES;
         // neuromuscular lag 1/(1 + T_N s), exact for a command held over the frame
         let [de, da] = if g.neuromuscular_lag_s > 0.0 {
-            let a = (-dt_s / g.neuromuscular_lag_s).exp();
+            let a = self.factors.lag_a;
             for (y, u) in self.lagged.iter_mut().zip([de, da]) {
                 *y = a * *y + (1.0 - a) * u;
             }
