@@ -12,7 +12,7 @@ use crate::metrics::Fpdp;
 use crate::pilot::{Instruments, Mode, wrap};
 use crate::sim::{Outcome, Row, RunResult, SimError, Simulation, Summary, Touchdown};
 use crate::takeoff::Rollout;
-use crate::task::{Guidance, IlsGeometry, Nav};
+use crate::task::{Guidance, IlsFrame, Nav};
 use squall::field::Vec3;
 use squall::frames::EulerAngles;
 
@@ -61,7 +61,7 @@ impl Sensed {
 /// α̇ estimate, the history and statistics so far, and how the run ended.
 pub(crate) struct Approach {
     max_frames: u64,
-    ils: IlsGeometry,
+    ils: IlsFrame,
     rows: Vec<Row>,
     stats: RunStats,
     cmd: Commands,
@@ -84,7 +84,7 @@ impl Approach {
         let max_frames = (st.max_time_s / st.dt_s).ceil() as u64;
         Self {
             max_frames,
-            ils: *sim.task.ils(),
+            ils: IlsFrame::new(*sim.task.ils()),
             rows: Vec::with_capacity((max_frames as usize) / st.log_every + 2),
             stats: RunStats::new(max_frames),
             cmd: Commands { throttle: sim.trim.throttle, ..Default::default() },
@@ -133,7 +133,7 @@ impl Approach {
     pub fn command(&mut self, sim: &mut Simulation, s: &mut Sensed) -> Guidance {
         let (dt, ils, out) = (sim.settings.dt_s, &self.ils, &s.out);
         let v_e = out.velocity_ned_m_s;
-        let (sh, ch) = ils.runway_heading_rad.sin_cos();
+        let (sh, ch) = ils.heading_sin_cos();
         let along_speed = v_e.x * ch + v_e.y * sh;
         let cross_rate = -v_e.x * sh + v_e.y * ch;
         let (euler, rates, height) = (s.euler, s.rates_rad_s, s.height_m);

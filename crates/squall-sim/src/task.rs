@@ -89,9 +89,14 @@ impl IlsGeometry {
     /// (along, cross) of a point, m.
     #[inline]
     pub fn along_cross_m(&self, p: &Vec3) -> (f64, f64) {
+        self.along_cross_with(p, self.runway_heading_rad.sin_cos())
+    }
+
+    /// [`IlsGeometry::along_cross_m`] with the runway heading's sine and cosine given.
+    #[inline]
+    fn along_cross_with(&self, p: &Vec3, (s, c): (f64, f64)) -> (f64, f64) {
         let dx = p.x - self.threshold_ned_m[0];
         let dy = p.y - self.threshold_ned_m[1];
-        let (s, c) = self.runway_heading_rad.sin_cos();
         (dx * c + dy * s, -dx * s + dy * c)
     }
 
@@ -109,7 +114,68 @@ impl IlsGeometry {
     /// point).
     #[inline]
     pub fn glide_slope_height_m(&self, along_m: f64) -> f64 {
-        ((self.aim_point_m - along_m) * self.glide_slope_rad.tan()).max(0.0)
+        self.glide_slope_height_with(along_m, self.glide_slope_rad.tan())
+    }
+
+    /// [`IlsGeometry::glide_slope_height_m`] with the glide slope's tangent given.
+    #[inline]
+    fn glide_slope_height_with(&self, along_m: f64, tan_glide_slope: f64) -> f64 {
+        ((self.aim_point_m - along_m) * tan_glide_slope).max(0.0)
+    }
+}
+
+/// An [`IlsGeometry`] with the trigonometric functions of its two fixed angles formed once:
+/// the runway heading's sine and cosine and the glide slope's tangent, which a frame loop
+/// needs every frame. Its [`IlsFrame::along_cross_m`] and [`IlsFrame::glide_slope_height_m`]
+/// give the geometry's bits; everything else of the geometry is reached through `Deref`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IlsFrame {
+    geometry: IlsGeometry,
+    heading_sin_cos: (f64, f64),
+    tan_glide_slope: f64,
+}
+
+impl IlsFrame {
+    /// The frame of `geometry`.
+    pub fn new(geometry: IlsGeometry) -> Self {
+        let heading_sin_cos = geometry.runway_heading_rad.sin_cos();
+        Self { geometry, heading_sin_cos, tan_glide_slope: geometry.glide_slope_rad.tan() }
+    }
+
+    /// The geometry.
+    pub fn geometry(&self) -> &IlsGeometry {
+        &self.geometry
+    }
+
+    /// `(sin, cos)` of the runway heading.
+    #[inline]
+    pub fn heading_sin_cos(&self) -> (f64, f64) {
+        self.heading_sin_cos
+    }
+
+    /// `tan` of the glide-slope angle.
+    #[inline]
+    pub fn tan_glide_slope(&self) -> f64 {
+        self.tan_glide_slope
+    }
+
+    /// [`IlsGeometry::along_cross_m`], m.
+    #[inline]
+    pub fn along_cross_m(&self, p: &Vec3) -> (f64, f64) {
+        self.geometry.along_cross_with(p, self.heading_sin_cos)
+    }
+
+    /// [`IlsGeometry::glide_slope_height_m`], m.
+    #[inline]
+    pub fn glide_slope_height_m(&self, along_m: f64) -> f64 {
+        self.geometry.glide_slope_height_with(along_m, self.tan_glide_slope)
+    }
+}
+
+impl std::ops::Deref for IlsFrame {
+    type Target = IlsGeometry;
+    fn deref(&self) -> &IlsGeometry {
+        &self.geometry
     }
 }
 
@@ -361,7 +427,7 @@ pub struct Nav {
 #[derive(Debug, Clone)]
 pub struct Task {
     kind: TaskKind,
-    ils: IlsGeometry,
+    ils: IlsFrame,
     approach_speed_m_s: f64,
     zone: u8,
     descent_ref_m: f64,
@@ -386,12 +452,12 @@ impl Task {
                 (0, Some(TrackLeg::course(0.0)))
             }
         };
-        Ok(Self { kind, ils, approach_speed_m_s, zone, descent_ref_m: 0.0, track })
+        Ok(Self { kind, ils: IlsFrame::new(ils), approach_speed_m_s, zone, descent_ref_m: 0.0, track })
     }
 
     /// The ILS geometry.
     pub fn ils(&self) -> &IlsGeometry {
-        &self.ils
+        self.ils.geometry()
     }
 
     /// The task kind.
@@ -438,9 +504,9 @@ impl Task {
     /// Advance the zone logic with `nav` over `dt_s` and return the guidance.
     pub fn guidance(&mut self, nav: &Nav, dt_s: f64) -> Guidance {
         let va = self.approach_speed_m_s;
-        let gs = |ils: &IlsGeometry| Vertical {
+        let gs = |ils: &IlsFrame| Vertical {
             height_m: ils.glide_slope_height_m(nav.along_m),
-            rate_m_s: -nav.along_speed_m_s * ils.glide_slope_rad.tan(),
+            rate_m_s: -nav.along_speed_m_s * ils.tan_glide_slope(),
             glide_slope: true,
         };
         let TaskKind::Full(g) = self.kind else {
