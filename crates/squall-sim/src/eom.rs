@@ -149,9 +149,11 @@ impl State {
         [self.x[THRUST], self.x[THRUST + 1], self.x[THRUST + 2], self.x[THRUST + 3]]
     }
 
-    /// True when every number is finite.
+    /// True when every number is finite (all twenty tested without an early exit: the
+    /// common case, a finite state, costs no branch per number).
+    #[inline]
     pub fn is_finite(&self) -> bool {
-        self.x.iter().all(|v| v.is_finite())
+        self.x.iter().fold(true, |all, v| all & v.is_finite())
     }
 
     fn normalise_quaternion(&mut self) {
