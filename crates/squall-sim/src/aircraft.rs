@@ -431,7 +431,7 @@ impl Aircraft {
     }
 
     /// Basic (Hanke) CL, CD, Cm at body α (rad), out of ground effect, without gear.
-    #[inline]
+    #[inline(always)]
     pub fn basic_coefficients(&self, alpha_rad: f64) -> (f64, f64, f64) {
         let a = alpha_rad.to_degrees();
         let [cl, cd, cm] = &BASIC[self.flap_row];
@@ -468,7 +468,9 @@ impl Aircraft {
         e / tau
     }
 
-    /// Forces and moments (except gravity and gear reaction) in body axes.
+    /// Forces and moments (except gravity and gear reaction) in body axes. Inlined into
+    /// the equations of motion (`Dynamics::rates`), which keep only what they use of it.
+    #[inline(always)]
     pub fn loads(&self, air: &AirState, controls: &Controls, thrust_per_engine_n: &[f64; 4]) -> Loads {
         let d = &self.data;
         let dv = &d.derivatives;

@@ -413,7 +413,9 @@ impl Dynamics<'_> {
     /// The one function where wind enters the equations of motion: the derivative, the
     /// loads, the air-relative velocity and the main-gear height for the wind terms `wind`,
     /// the derivative written into `dx` (its actuator and engine entries only
-    /// `with_commands`).
+    /// `with_commands`). Inlined into its callers: an integrator stage drops the loads, so
+    /// they are never copied out.
+    #[inline(always)]
     fn rates(
         &self,
         s: &State,
@@ -426,7 +428,7 @@ impl Dynamics<'_> {
         let FrameControls { cmd, stabilizer_rad, alpha_dot_rad_s } = ctl;
         let ac = self.aircraft;
         let data = ac.data();
-        let c = kin.dcm_ned_to_body;
+        let c = &kin.dcm_ned_to_body;
         let pos = kin.position_ned_m;
         let w_rates = kin.body_rates_rad_s;
         let vel = s.velocity_body_m_s();
@@ -437,7 +439,7 @@ impl Dynamics<'_> {
             _ => vel,
         };
         let rel = wind.gust_rates.relative_to(&w_rates);
-        let gear_h = self.gear_height_m(s, &c);
+        let gear_h = self.gear_height_m(s, c);
         let surf = s.surfaces_rad();
         let controls = Controls { elevator_rad: surf[0], aileron_rad: surf[1], rudder_rad: surf[2], stabilizer_rad };
         let air = AirState {
@@ -452,7 +454,7 @@ impl Dynamics<'_> {
         // the gear reaction: the one place where the ground enters the equations of motion
         if let Some(gear) = self.gear {
             let input = crate::gear::GearInput { rudder_rad: surf[2], brake: cmd.brake };
-            let gl = gear.loads(&pos, &c, &v_ned, &w_rates, &input);
+            let gl = gear.loads(&pos, c, &v_ned, &w_rates, &input);
             loads.force_body_n += gl.force_body_n;
             loads.moment_body_n_m += gl.moment_body_n_m;
         }
@@ -487,7 +489,7 @@ impl Dynamics<'_> {
     /// The actuator and engine rates for commands `cmd` (the only part of the derivative
     /// that depends on the commands; the executive senses with one command and flies
     /// another without a second evaluation).
-    #[inline]
+    #[inline(always)]
     pub fn command_rates(&self, s: &State, cmd: &Commands, dx: &mut [f64; N_STATE]) {
         let ac = self.aircraft;
         let data = ac.data();

@@ -198,6 +198,7 @@ impl RunStats {
 
     /// Add frame `v` with its channel values `values` (in [`CHANNELS`] order); the zone's
     /// statistics leave out the recovery.
+    #[inline]
     pub fn record(
         &mut self,
         v: &FrameView,
