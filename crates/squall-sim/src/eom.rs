@@ -261,7 +261,7 @@ impl Dynamics<'_> {
 
     /// The kinematics of state `s` at `t_s` as the atmosphere needs them (with the
     /// air-relative forms, the inertial velocity needs the wind first).
-    #[inline]
+    #[inline(always)]
     pub fn kinematics(&self, s: &State, t_s: f64) -> AircraftKinematics {
         let c = s.dcm_ned_to_body();
         let pos = s.position_ned_m();
