@@ -152,7 +152,7 @@ impl Approach {
             theta_rad: euler.theta_rad,
             phi_rad: euler.phi_rad,
             psi_rad: euler.psi_rad,
-            track_rad: v_e.y.atan2(v_e.x),
+            ground_velocity_ne_m_s: [v_e.x, v_e.y],
             rates_rad_s: [rates.x, rates.y, rates.z],
             height_m: height,
             gear_height_m: out.gear_height_m,

@@ -290,8 +290,9 @@ pub struct Instruments {
     pub phi_rad: f64,
     /// Heading, rad.
     pub psi_rad: f64,
-    /// Ground track angle, rad.
-    pub track_rad: f64,
+    /// Ground speed, north and east components, m/s (the track angle is
+    /// [`Instruments::track_rad`], formed only by the laws that fly a track).
+    pub ground_velocity_ne_m_s: [f64; 2],
     /// Body rates p, q, r, rad/s.
     pub rates_rad_s: [f64; 3],
     /// c.g. height above the runway, m.
@@ -314,6 +315,15 @@ pub struct Instruments {
     pub aim_point_m: f64,
     /// F-factor (instantaneous), dimensionless.
     pub f_factor: f64,
+}
+
+impl Instruments {
+    /// Ground track angle, rad (`atan2(v_east, v_north)`).
+    #[inline]
+    pub fn track_rad(&self) -> f64 {
+        let [north, east] = self.ground_velocity_ne_m_s;
+        east.atan2(north)
+    }
 }
 
 /// Which law is flying.
@@ -617,7 +627,7 @@ impl Pilot {
                 let corr = (g.cross_track_gain_deg_per_m * e
                     + g.cross_track_rate_gain_deg_per_m_s * ins.cross_rate_m_s)
                     .clamp(-g.intercept_limit_deg, g.intercept_limit_deg);
-                wrap(ins.runway_heading_rad - corr.to_radians() - ins.track_rad)
+                wrap(ins.runway_heading_rad - corr.to_radians() - ins.track_rad())
             }
         };
         (g.heading_gain_deg_per_deg * err.to_degrees()).clamp(-g.bank_limit_deg, g.bank_limit_deg)
