@@ -152,7 +152,7 @@ impl GearSample {
 
 /// The statistics a run accumulates frame by frame.
 pub(crate) struct RunStats {
-    zones: [[Welford; CHANNELS.len()]; 7],
+    zones: [Welford<{ CHANNELS.len() }>; 7],
     zone_time_s: [f64; 7],
     f_average: FFactorAverage,
     approach: Vec<ApproachSample>,
@@ -180,7 +180,7 @@ impl RunStats {
     /// Empty statistics for a run of at most `max_frames` frames.
     pub fn new(max_frames: u64) -> Self {
         Self {
-            zones: [[Welford::default(); CHANNELS.len()]; 7],
+            zones: [Welford::default(); 7],
             zone_time_s: [0.0; 7],
             f_average: FFactorAverage::new(),
             approach: Vec::with_capacity(max_frames as usize + 2),
@@ -209,9 +209,7 @@ impl RunStats {
         let (out, dt) = (v.out, v.dt_s);
         let zi = (v.zone.clamp(1, 7) - 1) as usize;
         if !v.recovery {
-            for (w, x) in self.zones[zi].iter_mut().zip(values) {
-                w.push(x);
-            }
+            self.zones[zi].push(values);
             self.zone_time_s[zi] += dt;
         }
         self.min_airspeed_m_s = self.min_airspeed_m_s.min(out.airspeed_m_s);
@@ -260,8 +258,12 @@ impl RunStats {
                 duration_s: self.zone_time_s[i],
                 channels: CHANNELS
                     .iter()
-                    .zip(self.zones[i].iter())
-                    .map(|(n, w)| ChannelStats { channel: (*n).to_string(), mean: w.mean, sd: w.sd() })
+                    .enumerate()
+                    .map(|(k, n)| ChannelStats {
+                        channel: (*n).to_string(),
+                        mean: self.zones[i].mean[k],
+                        sd: self.zones[i].sd(k),
+                    })
                     .collect(),
             })
             .collect()

@@ -96,23 +96,37 @@ pub fn fpdp(samples: &[ApproachSample], approach_speed_m_s: f64, window: FpdpWin
     Fpdp { gs_plus: q(i_gp, t_gp), gs_minus: q(i_gm, t_gm), v_plus_m_s: q(i_vp, t_vp), v_minus_m_s: q(i_vm, t_vm) }
 }
 
-/// Running mean and variance (Welford's algorithm) of one channel in one zone.
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct Welford {
+/// Running means and variances (Welford's algorithm) of `K` channels sampled together (the
+/// channels of one zone): one count for all, converted to a float once per sample.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Welford<const K: usize> {
     n: u64,
-    pub(crate) mean: f64,
-    m2: f64,
+    pub(crate) mean: [f64; K],
+    m2: [f64; K],
 }
 
-impl Welford {
-    pub(crate) fn push(&mut self, x: f64) {
-        self.n += 1;
-        let d = x - self.mean;
-        self.mean += d / self.n as f64;
-        self.m2 += d * (x - self.mean);
+impl<const K: usize> Default for Welford<K> {
+    fn default() -> Self {
+        Self { n: 0, mean: [0.0; K], m2: [0.0; K] }
     }
-    pub(crate) fn sd(&self) -> f64 {
-        if self.n > 1 { (self.m2 / (self.n - 1) as f64).sqrt() } else { 0.0 }
+}
+
+impl<const K: usize> Welford<K> {
+    /// Add one sample of every channel.
+    #[inline]
+    pub(crate) fn push(&mut self, x: [f64; K]) {
+        self.n += 1;
+        let n = self.n as f64;
+        for k in 0..K {
+            let d = x[k] - self.mean[k];
+            self.mean[k] += d / n;
+            self.m2[k] += d * (x[k] - self.mean[k]);
+        }
+    }
+
+    /// The sample standard deviation of channel `k` (0 below two samples).
+    pub(crate) fn sd(&self, k: usize) -> f64 {
+        if self.n > 1 { (self.m2[k] / (self.n - 1) as f64).sqrt() } else { 0.0 }
     }
 }
 
