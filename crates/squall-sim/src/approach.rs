@@ -12,7 +12,7 @@ use crate::metrics::Fpdp;
 use crate::pilot::{Instruments, Mode, wrap};
 use crate::sim::{Outcome, Row, RunResult, SimError, Simulation, Summary, Touchdown};
 use crate::takeoff::Rollout;
-use crate::task::{Guidance, IlsGeometry, Nav};
+use crate::task::{Guidance, IlsFrame, Nav};
 use squall::field::Vec3;
 use squall::frames::EulerAngles;
 
@@ -36,11 +36,32 @@ pub(crate) struct Sensed {
     height_m: f64,
 }
 
+impl Sensed {
+    /// The frame slot [`Approach::sense`] fills every frame. Until the first frame it holds
+    /// the outputs of `sim`'s initial state (the atmosphere evaluated there, not advanced:
+    /// nothing of the run changes) and zeros.
+    pub fn new(sim: &Simulation) -> Self {
+        let dynamics =
+            Dynamics { aircraft: &sim.aircraft, atmosphere: &sim.atmosphere, form: sim.settings.eom_form, gear: None };
+        let (k1, out) = dynamics.derivative(&sim.state, 0.0, &Commands::default(), sim.trim.stabilizer_rad, 0.0);
+        Self {
+            k1,
+            out,
+            position_ned_m: Vec3::zeros(),
+            euler: EulerAngles::default(),
+            rates_rad_s: Vec3::zeros(),
+            along_m: 0.0,
+            cross_m: 0.0,
+            height_m: 0.0,
+        }
+    }
+}
+
 /// The approach's running state: the frame count and time, the pilot's last commands, the
 /// α̇ estimate, the history and statistics so far, and how the run ended.
 pub(crate) struct Approach {
     max_frames: u64,
-    ils: IlsGeometry,
+    ils: IlsFrame,
     rows: Vec<Row>,
     stats: RunStats,
     cmd: Commands,
@@ -63,7 +84,7 @@ impl Approach {
         let max_frames = (st.max_time_s / st.dt_s).ceil() as u64;
         Self {
             max_frames,
-            ils: *sim.task.ils(),
+            ils: IlsFrame::new(*sim.task.ils()),
             rows: Vec::with_capacity((max_frames as usize) / st.log_every + 2),
             stats: RunStats::new(max_frames),
             cmd: Commands { throttle: sim.trim.throttle, ..Default::default() },
@@ -79,43 +100,32 @@ impl Approach {
     }
 
     /// Frame steps 1 and 2: the atmosphere advances and the first RK stage at the
-    /// start-of-frame state senses it (with the last frame's commands); the α̇ estimate
-    /// follows.
-    pub fn sense(&mut self, sim: &mut Simulation) -> Result<Sensed, SimError> {
+    /// start-of-frame state senses it (with the last frame's commands), written into the
+    /// frame's slot `s` (one slot for the whole run: nothing this size is moved per frame);
+    /// the α̇ estimate follows.
+    pub fn sense(&mut self, sim: &mut Simulation, s: &mut Sensed) -> Result<(), SimError> {
         let dt = sim.settings.dt_s;
         // 1. atmosphere: the frame sources advance, the disturbance at the frame start
         let (kin, dist) = sim.step_atmosphere(self.t, dt, None)?;
-        // the frame-start attitude and position (kinematics of the state, which the
-        // atmosphere step leaves as they were)
-        let (c, pos) = (kin.dcm_ned_to_body, kin.position_ned_m);
         let dynamics =
             Dynamics { aircraft: &sim.aircraft, atmosphere: &sim.atmosphere, form: sim.settings.eom_form, gear: None };
         // 2. sensing (first RK stage)
         let stab = sim.trim.stabilizer_rad;
-        let mut k1 = [0.0; N_STATE];
-        let out = dynamics.sense(
-            &sim.state,
-            &kin,
-            &dist,
-            crate::eom::FrameControls::new(&self.cmd, stab, self.alpha_dot),
-            &mut k1,
-        );
+        let ctl = crate::eom::FrameControls::new(&self.cmd, stab, self.alpha_dot);
+        dynamics.sense_into(&sim.state, &kin, &dist, ctl, &mut s.k1, &mut s.out);
         if self.frame > 0 {
-            self.alpha_dot = (out.alpha_rad - self.prev_alpha) / dt;
+            self.alpha_dot = (s.out.alpha_rad - self.prev_alpha) / dt;
         }
-        self.prev_alpha = out.alpha_rad;
-        let euler = squall::frames::euler_from_dcm_ned_to_body(&c);
-        let (along, cross) = self.ils.along_cross_m(&pos);
-        Ok(Sensed {
-            k1,
-            out,
-            position_ned_m: pos,
-            euler,
-            rates_rad_s: sim.state.body_rates_rad_s(),
-            along_m: along,
-            cross_m: cross,
-            height_m: -pos.z,
-        })
+        self.prev_alpha = s.out.alpha_rad;
+        // the frame-start attitude and position (kinematics of the state, which the
+        // atmosphere step leaves as they were)
+        let pos = kin.position_ned_m;
+        s.euler = squall::frames::euler_from_dcm_ned_to_body(&kin.dcm_ned_to_body);
+        (s.along_m, s.cross_m) = self.ils.along_cross_m(&pos);
+        s.position_ned_m = pos;
+        s.rates_rad_s = sim.state.body_rates_rad_s();
+        s.height_m = -pos.z;
+        Ok(())
     }
 
     /// Frame step 3: the task's guidance and the pilot's commands for the sensed frame
@@ -123,7 +133,7 @@ impl Approach {
     pub fn command(&mut self, sim: &mut Simulation, s: &mut Sensed) -> Guidance {
         let (dt, ils, out) = (sim.settings.dt_s, &self.ils, &s.out);
         let v_e = out.velocity_ned_m_s;
-        let (sh, ch) = ils.runway_heading_rad.sin_cos();
+        let (sh, ch) = ils.heading_sin_cos();
         let along_speed = v_e.x * ch + v_e.y * sh;
         let cross_rate = -v_e.x * sh + v_e.y * ch;
         let (euler, rates, height) = (s.euler, s.rates_rad_s, s.height_m);
@@ -142,7 +152,7 @@ impl Approach {
             theta_rad: euler.theta_rad,
             phi_rad: euler.phi_rad,
             psi_rad: euler.psi_rad,
-            track_rad: v_e.y.atan2(v_e.x),
+            ground_velocity_ne_m_s: [v_e.x, v_e.y],
             rates_rad_s: [rates.x, rates.y, rates.z],
             height_m: height,
             gear_height_m: out.gear_height_m,

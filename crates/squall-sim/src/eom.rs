@@ -150,9 +150,11 @@ impl State {
         [self.x[THRUST], self.x[THRUST + 1], self.x[THRUST + 2], self.x[THRUST + 3]]
     }
 
-    /// True when every number is finite.
+    /// True when every number is finite (all twenty tested without an early exit: the
+    /// common case, a finite state, costs no branch per number).
+    #[inline]
     pub fn is_finite(&self) -> bool {
-        self.x.iter().all(|v| v.is_finite())
+        self.x.iter().fold(true, |all, v| all & v.is_finite())
     }
 
     fn normalise_quaternion(&mut self) {
@@ -296,7 +298,7 @@ impl Dynamics<'_> {
 
     /// The kinematics of state `s` at `t_s` as the atmosphere needs them (with the
     /// air-relative forms, the inertial velocity needs the wind first).
-    #[inline]
+    #[inline(always)]
     pub fn kinematics(&self, s: &State, t_s: f64) -> AircraftKinematics {
         let c = s.dcm_ned_to_body();
         let pos = s.position_ned_m();
@@ -361,6 +363,21 @@ impl Dynamics<'_> {
     ) -> Outputs {
         *dx = [0.0; N_STATE];
         self.outputs_into(s, kin, dist, ctl, dx, false)
+    }
+
+    /// [`Dynamics::sense`] with the outputs written into `out` (an executive's frame slot).
+    #[inline]
+    pub fn sense_into(
+        &self,
+        s: &State,
+        kin: &AircraftKinematics,
+        dist: &Disturbance,
+        ctl: FrameControls,
+        dx: &mut [f64; N_STATE],
+        out: &mut Outputs,
+    ) {
+        *dx = [0.0; N_STATE];
+        *out = self.outputs_into(s, kin, dist, ctl, dx, false);
     }
 
     /// The body of [`Dynamics::derivative_with`] and [`Dynamics::sense`].
@@ -462,7 +479,9 @@ impl Dynamics<'_> {
     /// The one function where wind enters the equations of motion: the derivative, the
     /// loads, the air-relative velocity and the main-gear height for the wind terms `wind`,
     /// the derivative written into `dx` (its actuator and engine entries only
-    /// `with_commands`).
+    /// `with_commands`). Inlined into its callers: an integrator stage drops the loads, so
+    /// they are never copied out.
+    #[inline(always)]
     fn rates(
         &self,
         s: &State,
@@ -475,7 +494,7 @@ impl Dynamics<'_> {
         let FrameControls { cmd, stabilizer_rad, alpha_dot_rad_s } = ctl;
         let ac = self.aircraft;
         let data = ac.data();
-        let c = kin.dcm_ned_to_body;
+        let c = &kin.dcm_ned_to_body;
         let pos = kin.position_ned_m;
         let w_rates = kin.body_rates_rad_s;
         let vel = s.velocity_body_m_s();
@@ -486,7 +505,7 @@ impl Dynamics<'_> {
             _ => vel,
         };
         let rel = wind.gust_rates.relative_to(&w_rates);
-        let gear_h = self.gear_height_m(s, &c);
+        let gear_h = self.gear_height_m(s, c);
         let surf = s.surfaces_rad();
         let controls = Controls { elevator_rad: surf[0], aileron_rad: surf[1], rudder_rad: surf[2], stabilizer_rad };
         let air = AirState {
@@ -501,7 +520,7 @@ impl Dynamics<'_> {
         // the gear reaction: the one place where the ground enters the equations of motion
         if let Some(gear) = self.gear {
             let input = crate::gear::GearInput { rudder_rad: surf[2], brake: cmd.brake };
-            let gl = gear.loads(&pos, &c, &v_ned, &w_rates, &input);
+            let gl = gear.loads(&pos, c, &v_ned, &w_rates, &input);
             loads.force_body_n += gl.force_body_n;
             loads.moment_body_n_m += gl.moment_body_n_m;
         }
@@ -536,7 +555,7 @@ impl Dynamics<'_> {
     /// The actuator and engine rates for commands `cmd` (the only part of the derivative
     /// that depends on the commands; the executive senses with one command and flies
     /// another without a second evaluation).
-    #[inline]
+    #[inline(always)]
     pub fn command_rates(&self, s: &State, cmd: &Commands, dx: &mut [f64; N_STATE]) {
         let ac = self.aircraft;
         let data = ac.data();
