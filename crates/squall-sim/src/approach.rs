@@ -6,7 +6,7 @@
 //! aircraft ([`Approach::advance`]); [`Approach::finish`] makes the run's summary.
 
 use crate::aircraft::G_M_S2;
-use crate::eom::{Commands, Dynamics, N_STATE, Outputs};
+use crate::eom::{Commands, Dynamics, FrameHold, N_STATE, Outputs};
 use crate::frame_log::{FrameView, GearSample, RunStats, part60_cues};
 use crate::metrics::Fpdp;
 use crate::pilot::{Instruments, Mode, wrap};
@@ -263,10 +263,11 @@ impl Approach {
         let dynamics =
             Dynamics { aircraft: &sim.aircraft, atmosphere: &sim.atmosphere, form: sim.settings.eom_form, gear: None };
         let stab = sim.trim.stabilizer_rad;
+        let hold = FrameHold::new(&sim.atmosphere, sim.state.position_ned_m(), self.t, s.out.disturbance.gust_rates);
         dynamics.rk4_step_from(
             &mut sim.state,
             &s.k1,
-            &s.out.disturbance.gust_rates,
+            &hold,
             self.t,
             dt,
             crate::eom::FrameControls::new(&self.cmd, stab, self.alpha_dot),

@@ -21,14 +21,15 @@
 //! The two correct forms agree to integration error (tested along a downburst approach).
 //! Per-frame gusts from time-domain models (M1, M2, MIL, or a box sampled once per frame)
 //! and Eq. 7's gust rates (formed at the frame start) are held constant over a frame, and
-//! the field's wind at the c.g. is sampled at every RK stage (docs/models.md §1.4). With the
+//! the later RK stages take the field's wind at the c.g. from its first-order expansion about
+//! the frame start (docs/models.md §1.4, [`FrameHold`]). With the
 //! Eq. 5 form the gusts' frame-to-frame change is applied to the air-velocity state as a
 //! jump (`V_B ← V_B − ΔW_B`), which is what the inertial form does implicitly.
 
 use crate::aircraft::{AirState, Aircraft, Controls, G_M_S2, Loads, density_and_gradient, density_kg_m3};
 use nalgebra::{Quaternion, UnitQuaternion};
 use serde::{Deserialize, Serialize};
-use squall::atmosphere::Atmosphere;
+use squall::atmosphere::{Atmosphere, FieldTangent};
 use squall::coupling::{AircraftKinematics, Disturbance, GustRates};
 use squall::field::{Mat3, Vec3};
 
@@ -229,11 +230,35 @@ pub struct Outputs {
     pub gear_height_m: f64,
 }
 
-/// What the RK stages of one frame hold from its start: Eq. 7's gust rates, and the air
-/// density as a line in height (docs/models.md §1.4).
-struct FrameHeld {
+/// What an RK4 frame's later stages hold from its start (docs/models.md §1.4): Eq. 7's gust
+/// rates of the frame-start disturbance, and the continuous field's sample there, which they
+/// expand to first order in place of new samples.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameHold {
     /// Eq. 7's gust rates, rad/s.
-    gust_rates: GustRates,
+    pub gust_rates: GustRates,
+    /// The field's c.g. sample at the frame start.
+    pub field: FieldTangent,
+}
+
+impl FrameHold {
+    /// The hold of a frame that starts at `position_ned_m` (F_E, m) and `t_s` (s) with the
+    /// gust rates `gust_rates` (rad/s): the field's sample from the atmosphere's step there
+    /// ([`Atmosphere::frame_tangent`]), or a new one when the atmosphere was last stepped
+    /// elsewhere or not at all.
+    pub fn new(atmosphere: &Atmosphere, position_ned_m: Vec3, t_s: f64, gust_rates: GustRates) -> Self {
+        let field = match atmosphere.frame_tangent() {
+            Some(f) if f.position_ned_m == position_ned_m && f.t_s.to_bits() == t_s.to_bits() => f,
+            _ => atmosphere.tangent_at(position_ned_m, t_s),
+        };
+        Self { gust_rates, field }
+    }
+}
+
+/// [`FrameHold`] and the air density as a line in height, for the stages.
+struct FrameHeld {
+    /// What the executive holds.
+    hold: FrameHold,
     /// ρ near the frame-start height.
     density: DensityLine,
 }
@@ -279,8 +304,8 @@ struct StageAir {
 pub struct Dynamics<'a> {
     /// The aircraft.
     pub aircraft: &'a Aircraft,
-    /// The atmosphere: its continuous field's wind at the c.g. is evaluated at every
-    /// integrator stage, its frame gusts and the gust rates are those held over the frame.
+    /// The atmosphere: stepped at the frame start by the executive; the later stages take
+    /// its field's tangent, its held frame gusts and the held gust rates ([`FrameHold`]).
     pub atmosphere: &'a Atmosphere,
     /// The translational form.
     pub form: EomForm,
@@ -412,25 +437,24 @@ impl Dynamics<'_> {
         }
     }
 
-    /// The state derivative alone at an integrator stage (state `s` at `t_s`) with the gust
-    /// rates `gust_rates` held over the frame (rad/s; the frame-start disturbance's, which
-    /// [`Atmosphere::step`] formed): what [`Dynamics::derivative`] returns first, with the
-    /// same bits when `gust_rates` are the derivative's own. The wind at the c.g. is the
-    /// field's at the stage ([`Atmosphere::wind_body_m_s`]; the air-relative forms take the
-    /// whole disturbance there for their wind rates). Holding Eq. 7's rates over a frame, as
-    /// the time-domain gusts are held, costs one field sample a stage instead of four (docs/models.md §1.4).
+    /// The state derivative alone at an integrator stage (state `s` at `t_s`) with what the
+    /// frame holds, `hold` (its gust rates, and the field's tangent for the wind at the c.g.;
+    /// the air-relative forms sample the whole disturbance at the stage for their wind
+    /// rates, and take the held gust rates): what [`Dynamics::derivative`] returns first,
+    /// with the same bits when `hold` is of the derivative's own state and disturbance
+    /// (docs/models.md §1.4).
     pub fn stage_derivative(
         &self,
         s: &State,
         t_s: f64,
-        gust_rates: &GustRates,
+        hold: &FrameHold,
         cmd: &Commands,
         stabilizer_rad: f64,
         alpha_dot_rad_s: f64,
     ) -> [f64; N_STATE] {
         let mut dx = [0.0; N_STATE];
         let ctl = FrameControls::new(cmd, stabilizer_rad, alpha_dot_rad_s);
-        let held = FrameHeld { gust_rates: *gust_rates, density: DensityLine::at(-s.position_ned_m().z) };
+        let held = FrameHeld { hold: *hold, density: DensityLine::at(-s.position_ned_m().z) };
         self.stage_derivative_into(s, t_s, &held, ctl, &mut dx);
         dx
     }
@@ -449,14 +473,15 @@ impl Dynamics<'_> {
         let density_kg_m3 = held.density.at_height(-kin.position_ned_m.z);
         let wind = match self.form {
             EomForm::Inertial => {
-                let wind_body_m_s = self.atmosphere.wind_body_m_s(&kin, t_s);
-                StageAir { wind_body_m_s, gust_rates: held.gust_rates, wind_rate_m_s2: Vec3::zeros(), density_kg_m3 }
+                let wind_body_m_s = self.atmosphere.wind_body_m_s_from(&held.hold.field, &kin, t_s);
+                let gust_rates = held.hold.gust_rates;
+                StageAir { wind_body_m_s, gust_rates, wind_rate_m_s2: Vec3::zeros(), density_kg_m3 }
             }
             _ => {
                 let dist = self.atmosphere.at(&kin, t_s);
                 StageAir {
                     wind_body_m_s: dist.wind_body_m_s,
-                    gust_rates: held.gust_rates,
+                    gust_rates: held.hold.gust_rates,
                     wind_rate_m_s2: self.wind_rate(&dist),
                     density_kg_m3,
                 }
@@ -584,18 +609,18 @@ impl Dynamics<'_> {
     }
 
     /// The rest of an RK4 step whose first stage `k1` (with `cmd`'s rates) is already known,
-    /// with Eq. 7's gust rates `gust_rates` (rad/s, those of `k1`'s disturbance) held over the
-    /// frame.
+    /// with what the frame holds from its start, `hold` ([`FrameHold::new`] at `s` and
+    /// `t_s` with `k1`'s gust rates).
     pub fn rk4_step_from(
         &self,
         s: &mut State,
         k1: &[f64; N_STATE],
-        gust_rates: &GustRates,
+        hold: &FrameHold,
         t_s: f64,
         dt_s: f64,
         ctl: FrameControls,
     ) {
-        let held = FrameHeld { gust_rates: *gust_rates, density: DensityLine::at(-s.position_ned_m().z) };
+        let held = FrameHeld { hold: *hold, density: DensityLine::at(-s.position_ned_m().z) };
         let f = |st: &State, t: f64, k: &mut [f64; N_STATE]| self.stage_derivative_into(st, t, &held, ctl, k);
         let add = |a: &State, k: &[f64; N_STATE], h: f64| State { x: std::array::from_fn(|i| a.x[i] + h * k[i]) };
         let (mut k2, mut k3, mut k4) = ([0.0; N_STATE], [0.0; N_STATE], [0.0; N_STATE]);
@@ -621,7 +646,8 @@ impl Dynamics<'_> {
     ) -> Outputs {
         let (k1, out) = self.derivative(s, t_s, cmd, stabilizer_rad, alpha_dot_rad_s);
         let ctl = FrameControls::new(cmd, stabilizer_rad, alpha_dot_rad_s);
-        self.rk4_step_from(s, &k1, &out.disturbance.gust_rates, t_s, dt_s, ctl);
+        let hold = FrameHold::new(self.atmosphere, s.position_ned_m(), t_s, out.disturbance.gust_rates);
+        self.rk4_step_from(s, &k1, &hold, t_s, dt_s, ctl);
         out
     }
 }
@@ -722,8 +748,8 @@ mod tests {
                 );
                 let t = 0.37 * x;
                 let (full, full_out) = dynamics.derivative(&s, t, &cmd, 0.01, 0.002);
-                let rates = full_out.disturbance.gust_rates;
-                let stage = dynamics.stage_derivative(&s, t, &rates, &cmd, 0.01, 0.002);
+                let hold = FrameHold::new(&atmosphere, s.position_ned_m(), t, full_out.disturbance.gust_rates);
+                let stage = dynamics.stage_derivative(&s, t, &hold, &cmd, 0.01, 0.002);
                 assert_eq!(full.map(f64::to_bits), stage.map(f64::to_bits), "{form:?}, k = {k}");
                 // sensing leaves the command entries to `command_rates`, the rest bit for bit
                 let kin = dynamics.kinematics(&s, t);

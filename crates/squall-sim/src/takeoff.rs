@@ -13,7 +13,7 @@
 //! **Survived** ([`TakeoffEvents::survived`]): the end height reached with no ground contact
 //! after liftoff and α below the stall α throughout.
 
-use crate::eom::{Commands, Dynamics, EomForm, State};
+use crate::eom::{Commands, Dynamics, EomForm, FrameHold, State};
 use crate::gear::{Gear, GearInput};
 use crate::sim::{Outcome, Row, RunResult, SimError, Simulation, Summary};
 use crate::takeoff_pilot::{Phase, TakeoffInstruments, TakeoffPilot};
@@ -293,7 +293,8 @@ pub(crate) fn run(mut sim: Simulation) -> Result<RunResult, SimError> {
             break;
         }
         let ctl = crate::eom::FrameControls::new(&cmd, stab, alpha_dot);
-        dynamics.rk4_step_from(&mut sim.state, &k1, &out.disturbance.gust_rates, t, dt, ctl);
+        let hold = FrameHold::new(&sim.atmosphere, sim.state.position_ned_m(), t, out.disturbance.gust_rates);
+        dynamics.rk4_step_from(&mut sim.state, &k1, &hold, t, dt, ctl);
         t = crate::sim::frame_time_s(frame + 1, dt);
         frame += 1;
         check_finite(&sim.state, t)?;
@@ -450,7 +451,8 @@ pub(crate) fn rollout(sim: &mut Simulation, t0_s: f64, touchdown_along_m: f64) -
         };
         dynamics.command_rates(&sim.state, &cmd, &mut k1);
         let ctl = crate::eom::FrameControls::new(&cmd, stab, alpha_dot);
-        dynamics.rk4_step_from(&mut sim.state, &k1, &o.disturbance.gust_rates, t, dt, ctl);
+        let hold = FrameHold::new(&sim.atmosphere, sim.state.position_ned_m(), t, o.disturbance.gust_rates);
+        dynamics.rk4_step_from(&mut sim.state, &k1, &hold, t, dt, ctl);
         t += dt;
         check_finite(&sim.state, t)?;
     }

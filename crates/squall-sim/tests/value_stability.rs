@@ -50,22 +50,21 @@ fn campaign_summary_is_pinned_and_thread_count_free() {
     // 5.211/4.883°, seed 1/seed 2), together with the frame sources' airspeed relative to the
     // field's air alone (Taylor's hypothesis, docs/models.md): min and max airspeed move by
     // under 0.004 m/s, max α by under 0.004°, the height below the glide slope by under
-    // 0.006 m from the first re-pin. Re-pinned again when the RK4 stages began to hold Eq. 7's
-    // gust rates and the density's tangent line over the frame (docs/models.md §1.4), the
-    // exact filters to draw one normal per state every step, ESDU's L_u to be formed with
-    // two powers fewer (within 4 ulp), and α as atan(w/u) with its sine and cosine from the
-    // components (within 2 ulp): max α moved by 1.5e-7°, the
-    // height below the glide slope by 8e-8 m, the airspeeds by under 8e-9 m/s. CHANGELOG.md
-    // names all three.
+    // 0.006 m from the first re-pin. Re-pinned again for five changes that CHANGELOG.md
+    // names: the RK4 stages hold Eq. 7's gust rates and take the field's wind and the density
+    // from their tangents at the frame start (docs/models.md §1.4); the exact filters draw one
+    // normal per state every step; ESDU's L_u is formed with two powers fewer (within 4 ulp);
+    // α is atan(w/u) with its sine and cosine from the components (within 2 ulp). Max α moved
+    // by 1.5e-7°, the height below the glide slope by 8e-8 m, the airspeeds by under 8e-9 m/s.
     let pinned: &[u64] = &[
-        0x4052dc2b4cbee0fd,
-        0x40539af619c9d812,
-        0x4014db904cf08cfa,
-        0x3ff80134f91c7400,
-        0x405318e1c510f2bb,
-        0x40538bdbe135fdb7,
-        0x401386eda5e56ebc,
-        0x3ff8d42c85143200,
+        0x4052dc2b4cbe45f6,
+        0x40539af619c9cb02,
+        0x4014db904ca1149a,
+        0x3ff80134f8c20000,
+        0x405318e1c510d999,
+        0x40538bdbe135fcc9,
+        0x401386eda5edbd66,
+        0x3ff8d42c84cf0500,
     ];
     assert_eq!(
         one,

@@ -349,9 +349,10 @@ impl Atmosphere {
 
     /// Of [`Atmosphere::at`], only the total wind at the c.g. in body axes (`W_B`, m/s), with
     /// the same bits: the field's wind alone at the c.g. (no gradient, rates along the path,
-    /// four-point samples or F-factor) plus the held frame gusts. What an integrator stage
-    /// of an inertial-velocity state needs when it holds Eq. 7's gust rates over the frame,
-    /// as squall-sim's RK4 does (docs/models.md §1.4).
+    /// four-point samples or F-factor) plus the held frame gusts: what an integrator stage
+    /// of an inertial-velocity state needs when it holds Eq. 7's gust rates over the frame
+    /// (squall-sim's RK4 takes [`Atmosphere::wind_body_m_s_from`] the frame's tangent
+    /// instead, docs/models.md §1.4).
     #[inline]
     pub fn wind_body_m_s(&self, kin: &AircraftKinematics, t_s: f64) -> Vec3 {
         kin.dcm_ned_to_body * self.field.wind_ned_m_s(kin.position_ned_m, t_s) + self.held.wind_body_m_s
