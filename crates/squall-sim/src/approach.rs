@@ -263,7 +263,7 @@ impl Approach {
         let dynamics =
             Dynamics { aircraft: &sim.aircraft, atmosphere: &sim.atmosphere, form: sim.settings.eom_form, gear: None };
         let stab = sim.trim.stabilizer_rad;
-        let hold = FrameHold::new(&sim.atmosphere, sim.state.position_ned_m(), self.t, s.out.disturbance.gust_rates);
+        let hold = FrameHold::new(&sim.atmosphere, sim.state.position_ned_m(), self.t, &s.out);
         dynamics.rk4_step_from(
             &mut sim.state,
             &s.k1,

@@ -26,7 +26,7 @@
 //! Eq. 5 form the gusts' frame-to-frame change is applied to the air-velocity state as a
 //! jump (`V_B ← V_B − ΔW_B`), which is what the inertial form does implicitly.
 
-use crate::aircraft::{AirState, Aircraft, Controls, G_M_S2, Loads, density_and_gradient, density_kg_m3};
+use crate::aircraft::{AirState, Aircraft, Controls, G_M_S2, Loads, density_gradient_kg_m4, density_kg_m3};
 use nalgebra::{Quaternion, UnitQuaternion};
 use serde::{Deserialize, Serialize};
 use squall::atmosphere::{Atmosphere, FieldTangent};
@@ -228,6 +228,8 @@ pub struct Outputs {
     pub loads: Loads,
     /// Main-gear height above ground, m.
     pub gear_height_m: f64,
+    /// Air density the loads were computed with, kg/m³.
+    pub density_kg_m3: f64,
 }
 
 /// What an RK4 frame's later stages hold from its start (docs/models.md §1.4): Eq. 7's gust
@@ -239,19 +241,21 @@ pub struct FrameHold {
     pub gust_rates: GustRates,
     /// The field's c.g. sample at the frame start.
     pub field: FieldTangent,
+    /// The air density at the frame start, kg/m³ (the later stages take its tangent line).
+    pub density_kg_m3: f64,
 }
 
 impl FrameHold {
     /// The hold of a frame that starts at `position_ned_m` (F_E, m) and `t_s` (s) with the
-    /// gust rates `gust_rates` (rad/s): the field's sample from the atmosphere's step there
-    /// ([`Atmosphere::frame_tangent`]), or a new one when the atmosphere was last stepped
-    /// elsewhere or not at all.
-    pub fn new(atmosphere: &Atmosphere, position_ned_m: Vec3, t_s: f64, gust_rates: GustRates) -> Self {
+    /// outputs `start` of its first evaluation: their gust rates and density, and the
+    /// field's sample from the atmosphere's step there ([`Atmosphere::frame_tangent`]), or a
+    /// new one when the atmosphere was last stepped elsewhere or not at all.
+    pub fn new(atmosphere: &Atmosphere, position_ned_m: Vec3, t_s: f64, start: &Outputs) -> Self {
         let field = match atmosphere.frame_tangent() {
             Some(f) if f.position_ned_m == position_ned_m && f.t_s.to_bits() == t_s.to_bits() => f,
             _ => atmosphere.tangent_at(position_ned_m, t_s),
         };
-        Self { gust_rates, field }
+        Self { gust_rates: start.disturbance.gust_rates, field, density_kg_m3: start.density_kg_m3 }
     }
 }
 
@@ -277,9 +281,16 @@ struct DensityLine {
 }
 
 impl DensityLine {
+    #[cfg(test)]
     fn at(height_m: f64) -> Self {
-        let (density_kg_m3, gradient_kg_m4) = density_and_gradient(height_m);
+        let (density_kg_m3, gradient_kg_m4) = crate::aircraft::density_and_gradient(height_m);
         Self { height_m, density_kg_m3, gradient_kg_m4 }
+    }
+
+    /// The line at `height_m` (m) where the density is `density_kg_m3` ([`density_kg_m3`]'s
+    /// value there, kg/m³).
+    fn through(height_m: f64, density_kg_m3: f64) -> Self {
+        Self { height_m, density_kg_m3, gradient_kg_m4: density_gradient_kg_m4(height_m, density_kg_m3) }
     }
 
     #[inline]
@@ -434,6 +445,7 @@ impl Dynamics<'_> {
             beta_rad: loads.beta_rad,
             loads,
             gear_height_m: gear_h,
+            density_kg_m3: wind.density_kg_m3,
         }
     }
 
@@ -454,7 +466,7 @@ impl Dynamics<'_> {
     ) -> [f64; N_STATE] {
         let mut dx = [0.0; N_STATE];
         let ctl = FrameControls::new(cmd, stabilizer_rad, alpha_dot_rad_s);
-        let held = FrameHeld { hold: *hold, density: DensityLine::at(-s.position_ned_m().z) };
+        let held = FrameHeld { hold: *hold, density: DensityLine::through(-s.position_ned_m().z, hold.density_kg_m3) };
         self.stage_derivative_into(s, t_s, &held, ctl, &mut dx);
         dx
     }
@@ -620,7 +632,7 @@ impl Dynamics<'_> {
         dt_s: f64,
         ctl: FrameControls,
     ) {
-        let held = FrameHeld { hold: *hold, density: DensityLine::at(-s.position_ned_m().z) };
+        let held = FrameHeld { hold: *hold, density: DensityLine::through(-s.position_ned_m().z, hold.density_kg_m3) };
         let f = |st: &State, t: f64, k: &mut [f64; N_STATE]| self.stage_derivative_into(st, t, &held, ctl, k);
         let add = |a: &State, k: &[f64; N_STATE], h: f64| State { x: std::array::from_fn(|i| a.x[i] + h * k[i]) };
         let (mut k2, mut k3, mut k4) = ([0.0; N_STATE], [0.0; N_STATE], [0.0; N_STATE]);
@@ -646,7 +658,7 @@ impl Dynamics<'_> {
     ) -> Outputs {
         let (k1, out) = self.derivative(s, t_s, cmd, stabilizer_rad, alpha_dot_rad_s);
         let ctl = FrameControls::new(cmd, stabilizer_rad, alpha_dot_rad_s);
-        let hold = FrameHold::new(self.atmosphere, s.position_ned_m(), t_s, out.disturbance.gust_rates);
+        let hold = FrameHold::new(self.atmosphere, s.position_ned_m(), t_s, &out);
         self.rk4_step_from(s, &k1, &hold, t_s, dt_s, ctl);
         out
     }
@@ -748,7 +760,7 @@ mod tests {
                 );
                 let t = 0.37 * x;
                 let (full, full_out) = dynamics.derivative(&s, t, &cmd, 0.01, 0.002);
-                let hold = FrameHold::new(&atmosphere, s.position_ned_m(), t, full_out.disturbance.gust_rates);
+                let hold = FrameHold::new(&atmosphere, s.position_ned_m(), t, &full_out);
                 let stage = dynamics.stage_derivative(&s, t, &hold, &cmd, 0.01, 0.002);
                 assert_eq!(full.map(f64::to_bits), stage.map(f64::to_bits), "{form:?}, k = {k}");
                 // sensing leaves the command entries to `command_rates`, the rest bit for bit

@@ -293,7 +293,7 @@ pub(crate) fn run(mut sim: Simulation) -> Result<RunResult, SimError> {
             break;
         }
         let ctl = crate::eom::FrameControls::new(&cmd, stab, alpha_dot);
-        let hold = FrameHold::new(&sim.atmosphere, sim.state.position_ned_m(), t, out.disturbance.gust_rates);
+        let hold = FrameHold::new(&sim.atmosphere, sim.state.position_ned_m(), t, &out);
         dynamics.rk4_step_from(&mut sim.state, &k1, &hold, t, dt, ctl);
         t = crate::sim::frame_time_s(frame + 1, dt);
         frame += 1;
@@ -451,7 +451,7 @@ pub(crate) fn rollout(sim: &mut Simulation, t0_s: f64, touchdown_along_m: f64) -
         };
         dynamics.command_rates(&sim.state, &cmd, &mut k1);
         let ctl = crate::eom::FrameControls::new(&cmd, stab, alpha_dot);
-        let hold = FrameHold::new(&sim.atmosphere, sim.state.position_ned_m(), t, o.disturbance.gust_rates);
+        let hold = FrameHold::new(&sim.atmosphere, sim.state.position_ned_m(), t, &o);
         dynamics.rk4_step_from(&mut sim.state, &k1, &hold, t, dt, ctl);
         t += dt;
         check_finite(&sim.state, t)?;
