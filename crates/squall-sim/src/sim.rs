@@ -6,8 +6,9 @@
 //!    α, β, loads and the wind terms (one evaluation serves both);
 //! 3. **task and pilot**: the zone logic gives the guidance, the pilot the commands;
 //! 4. **aircraft**: the remaining RK4 stages integrate the equations of motion over the
-//!    frame with the commands and frame gusts held, sampling the continuous wind field
-//!    (mean wind, downbursts, gridded data) at every stage through the four-point model;
+//!    frame with the commands, the frame gusts and Eq. 7's gust rates held, taking the
+//!    continuous wind field (mean wind, downbursts, gridded data) from its frame-start
+//!    sample's first-order expansion at each stage (docs/models.md §1.4);
 //! 5. **metrics and log**: the frame's sample goes to the accumulators (and, every
 //!    `log_every` frames, to the time history).
 //!

@@ -1,5 +1,5 @@
 //! The atmosphere as one object: everything that makes wind for an aircraft, stepped once a
-//! frame and evaluated at every integrator stage, returning one [`Disturbance`].
+//! frame (and evaluated again wherever asked), returning one [`Disturbance`].
 //!
 //! An [`Atmosphere`] holds
 //! 1. the **continuous field** (mean wind with height, downburst cells, gridded playback):
@@ -12,13 +12,16 @@
 //!
 //! The data path (the one place where wind is made):
 //! ```text
-//! step(kinematics, t, dt)                      at(kinematics, t)  (each integrator stage)
+//! step(kinematics, t, dt)                      at(kinematics, t)  (any other state)
 //!   ├─ field through the four-point model        ├─ field through the four-point model
 //!   ├─ airspeed |C_BE V_E − W_B,field|           └─ + the held frame gusts
 //!   ├─ every frame source advanced by dt              → Disturbance
 //!   ├─ held frame gusts ← their sum
 //!   └─ + the held frame gusts → Disturbance (with the F-factor at the total airspeed)
 //! ```
+//! `step` also keeps the field's c.g. sample ([`Atmosphere::frame_tangent`]): an integrator's
+//! later stages within the frame take its first-order expansion
+//! ([`Atmosphere::wind_body_m_s_from`]) instead of new samples (docs/models.md §1.4).
 //! Conventions of [`Disturbance`]: `wind_ned_m_s`/`wind_body_m_s` are the total wind (field
 //! plus frame gusts) at the c.g.; the wind rates (`wind_rate_in_body_m_s2 = C_BE dW_E/dt`,
 //! and Eq. 5's `wind_component_rate_body_m_s2 = C_BE dW_E/dt − ω_B × W_B`) are those of the
