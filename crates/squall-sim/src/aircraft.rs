@@ -47,16 +47,10 @@ pub fn density_kg_m3(h_m: f64) -> f64 {
     RHO0_KG_M3 * (1.0 - ISA_LAPSE_PER_M * h).powf(ISA_DENSITY_EXPONENT)
 }
 
-/// [`density_kg_m3`] at `h_m` and its height derivative `dρ/dh = −4.25588 k ρ/θ` (kg/m⁴;
-/// zero where the height is clamped): the line that an integrator's stages within one
-/// frame take instead of the power law (docs/models.md §1.4).
-pub fn density_and_gradient(h_m: f64) -> (f64, f64) {
-    let rho = density_kg_m3(h_m);
-    (rho, density_gradient_kg_m4(h_m, rho))
-}
-
 /// The height derivative of [`density_kg_m3`] at `h_m` (m) where the density is `rho_kg_m3`
-/// (that function's value there), kg/m⁴: `−4.25588 k ρ/θ`, zero where the height is clamped.
+/// (that function's value there), kg/m⁴: `−4.25588 k ρ/θ`, zero where the height is
+/// clamped; the slope of the line that an integrator's stages within one frame take instead
+/// of the power law (docs/models.md §1.4).
 pub fn density_gradient_kg_m4(h_m: f64, rho_kg_m3: f64) -> f64 {
     let inside = h_m > ISA_HEIGHTS_M.0 && h_m < ISA_HEIGHTS_M.1;
     if inside { -ISA_DENSITY_EXPONENT * ISA_LAPSE_PER_M * rho_kg_m3 / (1.0 - ISA_LAPSE_PER_M * h_m) } else { 0.0 }

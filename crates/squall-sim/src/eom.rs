@@ -283,8 +283,7 @@ struct DensityLine {
 impl DensityLine {
     #[cfg(test)]
     fn at(height_m: f64) -> Self {
-        let (density_kg_m3, gradient_kg_m4) = crate::aircraft::density_and_gradient(height_m);
-        Self { height_m, density_kg_m3, gradient_kg_m4 }
+        Self::through(height_m, density_kg_m3(height_m))
     }
 
     /// The line at `height_m` (m) where the density is `density_kg_m3` ([`density_kg_m3`]'s
@@ -412,8 +411,7 @@ impl Dynamics<'_> {
         dx: &mut [f64; N_STATE],
         out: &mut Outputs,
     ) {
-        *dx = [0.0; N_STATE];
-        *out = self.outputs_into(s, kin, dist, ctl, dx, false);
+        *out = self.sense(s, kin, dist, ctl, dx);
     }
 
     /// The body of [`Dynamics::derivative_with`] and [`Dynamics::sense`].
